@@ -1,0 +1,164 @@
+"""Build a manipulation task as a gymnasium env: the one place the wrapper stack is assembled.
+
+Stack, inside out: :class:`DmEnvAdapter` (dm_env to gymnasium, lazy camera) -> observation
+preset -> :class:`ScaleAction` -> :class:`ActionRepeat` -> :class:`FrameStack`. Every option is
+a keyword argument, so ``gym.make(id, **env_kwargs)`` and YAML ``env_kwargs`` can set it.
+"""
+
+from __future__ import annotations
+
+import enum
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from harness.errors import ConfigError, did_you_mean
+from wrappers.dm_env_adapter import DmEnvAdapter, LazyObservation
+from wrappers.observations import FlatFeaturesObservation, PixelObservation, PixelsProprioObservation
+from wrappers.registry import Modality, TaskSpec, resolve_task
+from wrappers.rendering import RenderQuality, apply_render_quality, require_rendering
+from wrappers.transforms import ActionRepeat, FrameStack, ScaleAction, check_positive_int
+
+#: The manipulation tasks' only camera, and the key of its observation.
+CAMERA = "front_close"
+
+
+class ObservationMode(str, enum.Enum):
+    """What the learner observes."""
+
+    PIXELS = "pixels"
+    PIXELS_PROPRIO = "pixels_proprio"
+    FEATURES = "features"
+
+
+_MODES_FOR: dict[Modality, tuple[ObservationMode, ...]] = {
+    Modality.VISION: (ObservationMode.PIXELS, ObservationMode.PIXELS_PROPRIO),
+    Modality.FEATURES: (ObservationMode.FEATURES,),
+}
+
+
+def _parse_mode(value: str | ObservationMode | None, task: TaskSpec) -> ObservationMode:
+    allowed = [m.value for m in _MODES_FOR[task.modality]]
+    if value is None:
+        return _MODES_FOR[task.modality][0]
+    name = value.value if isinstance(value, ObservationMode) else value
+    if name not in allowed:
+        raise ConfigError(
+            f"observation={name!r} is not available for task {task.name!r}; allowed: {allowed}."
+            f"{did_you_mean(str(name), allowed)}"
+        )
+    return ObservationMode(name)
+
+
+def _parse_render_size(value: Any) -> tuple[int, int]:
+    if (
+        not isinstance(value, list | tuple)
+        or len(value) != 2
+        or not all(isinstance(v, int) and not isinstance(v, bool) and 16 <= v <= 480 for v in value)
+    ):
+        raise ConfigError(f"render_size must be (height, width) with integers in [16, 480], got {value!r}")
+    return int(value[0]), int(value[1])
+
+
+def _load_dm_env(task: TaskSpec, seed: int | None, quality: RenderQuality) -> Any:
+    # Imported here, not at module top: wrappers/__init__ must choose MUJOCO_GL first.
+    from dm_control import manipulation
+
+    env = manipulation.load(task.dm_control_name, seed=seed)
+    if quality is not RenderQuality.DEFAULT:
+        apply_render_quality(env.task.root_entity.mjcf_model, quality)
+    if task.modality is Modality.VISION:
+        # The adapter renders the camera itself (only when the frame is used); the composer
+        # observable would render on every control step. Takes effect at the next reset.
+        env.task.observables[CAMERA].enabled = False
+    return env
+
+
+def _render_camera(env: Any) -> np.ndarray:
+    # The observable's own callable renders exactly what composer would have put in the
+    # observation (same size, camera and options); it binds to the current physics, which
+    # composer rebuilds on every reset.
+    camera = env.task.observables[CAMERA]
+    return np.asarray(camera.observation_callable(env.physics, env.random_state)())
+
+
+def make_env(
+    task: str,
+    *,
+    observation: str | None = None,
+    frame_stack: int = 1,
+    action_repeat: int = 1,
+    render_quality: str = "default",
+    render_mode: str | None = None,
+    render_size: tuple[int, int] | list[int] = (256, 256),
+) -> gym.Env[Any, np.ndarray]:
+    """Build one manipulation task as a gymnasium env.
+
+    Seed it with ``env.reset(seed=...)``; each seeded reset rebuilds the dm_control env with
+    that seed, so two envs reset with the same seed produce the same episode.
+
+    :param task: short name (``reach_site``, ``reach_site_features``), dm_control name or gym id.
+    :param observation: ``pixels`` (default for pixel tasks) or ``pixels_proprio`` for pixel
+        tasks; ``features`` (the only choice) for ``_features`` tasks.
+    :param frame_stack: stack the last k observations along the channel axis.
+    :param action_repeat: repeat each action k control steps and sum the rewards.
+    :param render_quality: ``default`` (dm_control's pixels) or ``fast`` (see RenderQuality).
+    :param render_mode: ``None`` or ``rgb_array`` (frames for videos from ``env.render()``).
+    :param render_size: ``(height, width)`` of ``render()`` frames, at most 480.
+    :raises UnknownTaskError: for a task that is not registered.
+    :raises ConfigError: for an invalid keyword argument, naming the allowed values.
+    """
+    spec = resolve_task(task)
+    mode = _parse_mode(observation, spec)
+    frame_stack = check_positive_int("frame_stack", frame_stack)
+    action_repeat = check_positive_int("action_repeat", action_repeat)
+    quality = RenderQuality.parse(render_quality)
+    height, width = _parse_render_size(render_size)
+    if render_mode not in (None, "rgb_array"):
+        raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+    if spec.modality is Modality.VISION or render_mode is not None:
+        require_rendering()
+
+    lazy = {}
+    if spec.modality is Modality.VISION:
+        from gymnasium import spaces
+
+        shape = (84, 84, 3)  # dm_control's manipulation camera settings (observations.VISION)
+        lazy[CAMERA] = LazyObservation(spaces.Box(0, 255, shape=shape, dtype=np.uint8), _render_camera)
+
+    def render_frame(env: Any) -> np.ndarray:
+        return np.asarray(env.physics.render(height, width, camera_id=CAMERA))
+
+    env: gym.Env[Any, np.ndarray] = DmEnvAdapter(
+        lambda seed: _load_dm_env(spec, seed, quality),
+        lazy_observations=lazy,
+        render_frame=render_frame,
+        render_mode=render_mode,
+    )
+    if mode is ObservationMode.PIXELS:
+        env = PixelObservation(env, CAMERA)
+    elif mode is ObservationMode.PIXELS_PROPRIO:
+        env = PixelsProprioObservation(env, CAMERA)
+    else:
+        env = FlatFeaturesObservation(env)
+    env = ScaleAction(env)
+    if action_repeat > 1:
+        env = ActionRepeat(env, action_repeat)
+    if frame_stack > 1:
+        env = FrameStack(env, frame_stack)
+    return env
+
+
+def register_envs() -> None:
+    """Register every task with gymnasium as ``rmbench/<name>-v0`` (idempotent)."""
+    from wrappers.registry import TASKS
+
+    for spec in TASKS.values():
+        if spec.gym_id not in gym.registry:
+            gym.register(
+                id=spec.gym_id,
+                entry_point="wrappers.factory:make_env",
+                kwargs={"task": spec.name},
+                nondeterministic=spec.nondeterministic,
+            )
