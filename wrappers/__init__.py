@@ -19,13 +19,14 @@ from wrappers.rendering import RenderQuality, select_gl_backend
 
 select_gl_backend()
 
-from wrappers.factory import CAMERA, ObservationMode, make_env, register_envs  # noqa: E402
+from wrappers.factory import CAMERA, EnvSettings, ObservationMode, make_env, register_envs  # noqa: E402
 from wrappers.registry import PAPER_TASKS, TASKS, Modality, TaskSpec, resolve_task, tasks  # noqa: E402
 
 register_envs()
 
 __all__ = [
     "CAMERA",
+    "EnvSettings",
     "PAPER_TASKS",
     "TASKS",
     "Modality",

@@ -73,6 +73,8 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
     :param lazy_observations: observations the adapter computes itself, by key.
     :param render_frame: returns an RGB frame of the current state for ``render()``.
     :param render_mode: ``None`` or ``"rgb_array"``.
+    :param settings: what built this env (e.g. ``EnvSettings``), readable from any wrapper as
+        ``env.get_wrapper_attr("settings")`` so run records can state it.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
@@ -83,6 +85,7 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         lazy_observations: Mapping[str, LazyObservation] | None = None,
         render_frame: Callable[[dm_env.Environment], np.ndarray] | None = None,
         render_mode: str | None = None,
+        settings: Any = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
@@ -92,6 +95,7 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         self._lazy = dict(lazy_observations or {})
         self._render_frame = render_frame
         self.render_mode = render_mode
+        self.settings = settings
         self._env = make_dm_env(None)
         self._defer_lazy = False
         self._last_lazy: DictObs = {}

@@ -8,6 +8,7 @@ a keyword argument, so ``gym.make(id, **env_kwargs)`` and YAML ``env_kwargs`` ca
 from __future__ import annotations
 
 import enum
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -36,6 +37,26 @@ _MODES_FOR: dict[Modality, tuple[ObservationMode, ...]] = {
     Modality.VISION: (ObservationMode.PIXELS, ObservationMode.PIXELS_PROPRIO),
     Modality.FEATURES: (ObservationMode.FEATURES,),
 }
+
+
+@dataclass(frozen=True)
+class EnvSettings:
+    """The resolved options an env was built with; run records store :meth:`as_dict`."""
+
+    task: str
+    observation: ObservationMode
+    frame_stack: int
+    action_repeat: int
+    render_quality: RenderQuality
+    render_size: tuple[int, int]
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain-typed values (strings, ints, lists), ready for YAML or JSON."""
+        out = asdict(self)
+        out["observation"] = self.observation.value
+        out["render_quality"] = self.render_quality.value
+        out["render_size"] = list(self.render_size)
+        return out
 
 
 def _parse_mode(value: str | ObservationMode | None, task: TaskSpec) -> ObservationMode:
@@ -135,6 +156,7 @@ def make_env(
         lazy_observations=lazy,
         render_frame=render_frame,
         render_mode=render_mode,
+        settings=EnvSettings(spec.name, mode, frame_stack, action_repeat, quality, (height, width)),
     )
     if mode is ObservationMode.PIXELS:
         env = PixelObservation(env, CAMERA)

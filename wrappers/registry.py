@@ -48,10 +48,12 @@ _EXTRA_VISION_TASKS: tuple[str, ...] = (
 #: dm_control tasks that exist only as ``_features``.
 _FEATURES_ONLY_TASKS: tuple[str, ...] = ("stack_3_bricks_random_order",)
 
-#: Tasks whose episodes differ between two envs given the same seed. dm_control's
-#: reassemble_5_bricks_random_order draws its brick order outside the seeded random state
-#: (shimmy's registry marks it nondeterministic too); our seeding test confirms the rest.
-NONDETERMINISTIC_BASES: frozenset[str] = frozenset({"reassemble_5_bricks_random_order"})
+#: Tasks whose episodes differ between two envs given the same seed: none. shimmy marks
+#: reassemble_5_bricks_random_order nondeterministic because it seeds the random state after
+#: the task is built, and that task draws its brick order at construction. We build the task
+#: with the seed (``manipulation.load(name, seed=seed)``), which makes it deterministic;
+#: ``tests/test_tasks.py::test_seeding`` checks every task, across processes too.
+NONDETERMINISTIC_BASES: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,203 @@
+"""Integration tests on real dm_control: every task, seeding, the render-once identity.
+
+Pixel tasks that only need to be *valid* run at the ``fast`` render quality to keep the suite
+short on CPU; anything about pixel values runs at ``default``.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import warnings
+from collections.abc import Iterator
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+from stable_baselines3.common.preprocessing import is_image_space
+
+import wrappers
+from wrappers import TASKS, Modality
+
+ALL_TASKS = sorted(TASKS)
+VISION_TASKS = [name for name in ALL_TASKS if TASKS[name].modality is Modality.VISION]
+
+# gymnasium's checker says this of any wrapped env; our wrapper stack *is* the env.
+_EXPECTED_WARNINGS = ("is different from the unwrapped version",)
+
+
+@pytest.fixture
+def make() -> Iterator[Any]:
+    """Build envs through gym.make and close them after the test."""
+    built: list[gym.Env[Any, Any]] = []
+
+    def _make(name: str, **kwargs: Any) -> gym.Env[Any, Any]:
+        env = gym.make(TASKS[name].gym_id, disable_env_checker=True, **kwargs)
+        built.append(env)
+        return env
+
+    yield _make
+    for env in built:
+        env.close()
+
+
+def _rollout(env: gym.Env[Any, Any], seed: int, steps: int) -> list[Any]:
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    trace = [obs]
+    for _ in range(steps):
+        action = rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)
+        obs, reward, terminated, truncated, _ = env.step(action)
+        trace += [obs, reward, terminated, truncated]
+    return trace
+
+
+def _equal(a: Any, b: Any) -> bool:
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+    return bool(np.array_equal(a, b))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ALL_TASKS)
+def test_task_builds_passes_checkers_and_steps(name: str, make: Any) -> None:
+    k = 2
+    env = make(name, action_repeat=k, render_quality="fast")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        gym_check_env(env, skip_render_check=True)
+        sb3_check_env(env, warn=True)
+    unexpected = [str(w.message) for w in caught if not any(e in str(w.message) for e in _EXPECTED_WARNINGS)]
+    assert unexpected == []
+    if TASKS[name].modality is Modality.VISION:
+        assert env.observation_space.shape == (84, 84, 3)
+        assert is_image_space(env.observation_space)
+    else:
+        assert env.observation_space.dtype == np.float32 and len(env.observation_space.shape) == 1
+    assert env.action_space == gym.spaces.Box(-1, 1, (9,), np.float32)
+    trace = _rollout(env, seed=1, steps=4)
+    for obs in trace[::4]:
+        assert env.observation_space.contains(obs)
+    rewards = np.array(trace[1::4], dtype=np.float64)
+    assert np.all(np.isfinite(rewards)) and np.all((rewards >= 0) & (rewards <= k))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ALL_TASKS)
+def test_seeding(name: str, make: Any) -> None:
+    kwargs: dict[str, Any] = {"render_quality": "fast"}
+    if TASKS[name].modality is Modality.VISION:
+        kwargs["observation"] = "pixels_proprio"
+    a, b, c = make(name, **kwargs), make(name, **kwargs), make(name, **kwargs)
+    first, second, other = _rollout(a, 3, 5), _rollout(b, 3, 5), _rollout(c, 4, 5)
+    assert all(_equal(x, y) for x, y in zip(first, second, strict=True))
+    assert not _equal(first[0], other[0]), "a different seed should start differently"
+
+
+_HASH_SCRIPT = """
+import hashlib, sys, numpy as np, wrappers
+env = wrappers.make_env(sys.argv[1], render_quality="fast")
+obs, _ = env.reset(seed=5)
+digest = hashlib.sha256(obs.tobytes())
+for _ in range(3):
+    obs, reward, *_ = env.step(np.full(9, 0.3, np.float32))
+    digest.update(obs.tobytes()); digest.update(repr(reward).encode())
+print(digest.hexdigest())
+"""
+
+
+@pytest.mark.slow
+def test_seeding_holds_across_processes() -> None:
+    # reassemble_5_bricks_random_order is the task shimmy marks nondeterministic (registry.py).
+    digests = {
+        subprocess.run(
+            [sys.executable, "-c", _HASH_SCRIPT, "reassemble_5_bricks_random_order"],
+            env={"PYTHONHASHSEED": str(hash_seed), "PATH": "/usr/bin:/bin"},
+            capture_output=True, text=True, check=True,
+        ).stdout.strip()
+        for hash_seed in (1, 2)
+    }
+    assert len(digests) == 1
+
+
+@pytest.mark.parametrize("task", ["reach_site", "lift_brick"])
+def test_action_repeat_renders_once_and_matches_rendering_every_step(
+    task: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from dm_control import manipulation
+    from dm_control.mujoco import engine
+
+    renders = {"n": 0}
+    original = engine.Physics.render
+
+    def counting_render(self: Any, *args: Any, **kwargs: Any) -> Any:
+        renders["n"] += 1
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(engine.Physics, "render", counting_render)
+    k, steps, seed = 2, 4, 11
+    ours = wrappers.make_env(task, action_repeat=k)
+    ours_obs, _ = ours.reset(seed=seed)
+    renders["n"] = 0
+    # dm_control's own env, camera observable on: it renders at every control step.
+    stock = manipulation.load(TASKS[task].dm_control_name, seed=seed)
+    timestep = stock.reset()
+    assert np.array_equal(ours_obs, timestep.observation[wrappers.CAMERA][0])
+    low, high = stock.action_spec().minimum, stock.action_spec().maximum
+    rng = np.random.default_rng(0)
+    for _ in range(steps):
+        action = rng.uniform(-1, 1, 9).astype(np.float32)
+        before = renders["n"]
+        ours_obs, ours_reward, *_ = ours.step(action)
+        assert renders["n"] - before == 1, "action repeat must render once per agent step"
+        native = low + (action.astype(np.float64) + 1) * 0.5 * (high - low)
+        stock_reward = 0.0
+        for _ in range(k):
+            timestep = stock.step(native)
+            stock_reward += timestep.reward
+        assert np.array_equal(ours_obs, timestep.observation[wrappers.CAMERA][0])
+        assert ours_reward == pytest.approx(stock_reward, rel=0, abs=1e-12)
+    ours.close()
+    stock.close()
+
+
+def test_time_limit_is_a_truncation() -> None:
+    env = wrappers.make_env("reach_site_features", action_repeat=2)
+    env.reset(seed=0)
+    steps, terminated, truncated = 0, False, False
+    while not (terminated or truncated):
+        _, _, terminated, truncated, _ = env.step(np.zeros(9, np.float32))
+        steps += 1
+    assert (steps, terminated, truncated) == (125, False, True)
+
+
+def test_rgb_array_render_is_larger() -> None:
+    env = wrappers.make_env("reach_site", render_mode="rgb_array", render_size=(120, 160))
+    env.reset(seed=0)
+    frame = env.render()
+    assert isinstance(frame, np.ndarray)
+    assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8 and frame.std() > 0
+    env.close()
+
+
+def test_fast_quality_changes_pixels_and_is_recorded() -> None:
+    default = wrappers.make_env("reach_site")
+    fast = wrappers.make_env("reach_site", render_quality="fast")
+    a, _ = default.reset(seed=2)
+    b, _ = fast.reset(seed=2)
+    assert a.shape == b.shape and not np.array_equal(a, b)
+    assert np.abs(a.astype(int) - b.astype(int)).mean() < 5, "same scene, cheaper rendering"
+    assert fast.get_wrapper_attr("settings").as_dict()["render_quality"] == "fast"
+    assert default.get_wrapper_attr("settings").as_dict()["render_quality"] == "default"
+
+
+def test_frame_stack_on_real_task() -> None:
+    env = wrappers.make_env("reach_site", frame_stack=3, action_repeat=2, render_quality="fast")
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (84, 84, 9)
+    assert np.array_equal(obs[..., :3], obs[..., 6:])
+    obs, *_ = env.step(np.ones(9, np.float32))
+    assert obs.shape == (84, 84, 9) and np.array_equal(obs[..., :3], obs[..., 3:6])
