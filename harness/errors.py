@@ -37,9 +37,7 @@ class UnknownTaskError(HarnessError, ValueError):
 
     def __init__(self, name: str, known: Iterable[str]) -> None:
         known = sorted(known)
-        super().__init__(
-            f"unknown task {name!r}.{did_you_mean(name, known)} Known tasks: {', '.join(known)}"
-        )
+        super().__init__(f"unknown task {name!r}.{did_you_mean(name, known)} Known tasks: {', '.join(known)}")
         self.name = name
 
 

@@ -1,8 +1,9 @@
-"""Test configuration: make ``tests/`` importable for the fakes it holds."""
+"""Shared test configuration.
+
+``wrappers`` is imported first on purpose: it chooses ``MUJOCO_GL`` and the torch/dm_control
+import order before any test module touches dm_control.
+"""
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).parent))
+import wrappers  # noqa: F401

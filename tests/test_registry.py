@@ -68,10 +68,16 @@ def test_every_task_is_a_gym_id() -> None:
     [
         ({"frame_stack": 0}, "frame_stack must be an integer >= 1, got 0"),
         ({"action_repeat": -2}, "action_repeat must be an integer >= 1, got -2"),
-        ({"observation": "pixel"}, "observation='pixel' is not available for task 'reach_site'; allowed: "
-         "['pixels', 'pixels_proprio']. Did you mean: 'pixels'"),
+        (
+            {"observation": "pixel"},
+            "observation='pixel' is not available for task 'reach_site'; allowed: "
+            "['pixels', 'pixels_proprio']. Did you mean: 'pixels'",
+        ),
         ({"observation": "features"}, "allowed: ['pixels', 'pixels_proprio']"),
-        ({"render_quality": "fats"}, "render_quality must be one of ['default', 'fast'], got 'fats'. Did you mean: 'fast'"),
+        (
+            {"render_quality": "fats"},
+            "render_quality must be one of ['default', 'fast'], got 'fats'. Did you mean: 'fast'",
+        ),
         ({"render_size": (84, 1000)}, "render_size must be (height, width) with integers in [16, 480]"),
         ({"render_mode": "human"}, "render_mode must be None or 'rgb_array', got 'human'"),
     ],
@@ -113,7 +119,9 @@ class TestBackendSelection:
         assert os.environ["MUJOCO_GL"] == "osmesa"
 
     def test_nothing_works_gives_one_clear_error(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(rendering, "_PROBES", {"egl": lambda: "no libEGL", "osmesa": lambda: "no libOSMesa"})
+        monkeypatch.setattr(
+            rendering, "_PROBES", {"egl": lambda: "no libEGL", "osmesa": lambda: "no libOSMesa"}
+        )
         with pytest.raises(RenderingUnavailableError) as info:
             rendering.require_rendering()
         message = str(info.value)

@@ -25,8 +25,13 @@ from wrappers import TASKS, Modality
 ALL_TASKS = sorted(TASKS)
 VISION_TASKS = [name for name in ALL_TASKS if TASKS[name].modality is Modality.VISION]
 
-# gymnasium's checker says this of any wrapped env; our wrapper stack *is* the env.
-_EXPECTED_WARNINGS = ("is different from the unwrapped version",)
+# gymnasium's checker says the first of any wrapped env (our wrapper stack *is* the env), and
+# the other two of unbounded state vectors (joint velocities, positions are unbounded).
+_EXPECTED_WARNINGS = (
+    "is different from the unwrapped version",
+    "minimum value is -infinity",
+    "maximum value is infinity",
+)
 
 
 @pytest.fixture
@@ -44,15 +49,17 @@ def make() -> Iterator[Any]:
         env.close()
 
 
-def _rollout(env: gym.Env[Any, Any], seed: int, steps: int) -> list[Any]:
+def _rollout(env: gym.Env[Any, Any], seed: int, steps: int) -> tuple[list[Any], list[float]]:
+    """Reset with ``seed`` and take ``steps`` random actions; return observations and rewards."""
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
-    trace = [obs]
+    observations, rewards = [obs], []
     for _ in range(steps):
         action = rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)
-        obs, reward, terminated, truncated, _ = env.step(action)
-        trace += [obs, reward, terminated, truncated]
-    return trace
+        obs, reward, _, _, _ = env.step(action)
+        observations.append(obs)
+        rewards.append(float(reward))
+    return observations, rewards
 
 
 def _equal(a: Any, b: Any) -> bool:
@@ -78,10 +85,10 @@ def test_task_builds_passes_checkers_and_steps(name: str, make: Any) -> None:
     else:
         assert env.observation_space.dtype == np.float32 and len(env.observation_space.shape) == 1
     assert env.action_space == gym.spaces.Box(-1, 1, (9,), np.float32)
-    trace = _rollout(env, seed=1, steps=4)
-    for obs in trace[::4]:
+    observations, reward_list = _rollout(env, seed=1, steps=4)
+    for obs in observations:
         assert env.observation_space.contains(obs)
-    rewards = np.array(trace[1::4], dtype=np.float64)
+    rewards = np.array(reward_list)
     assert np.all(np.isfinite(rewards)) and np.all((rewards >= 0) & (rewards <= k))
 
 
@@ -92,9 +99,11 @@ def test_seeding(name: str, make: Any) -> None:
     if TASKS[name].modality is Modality.VISION:
         kwargs["observation"] = "pixels_proprio"
     a, b, c = make(name, **kwargs), make(name, **kwargs), make(name, **kwargs)
-    first, second, other = _rollout(a, 3, 5), _rollout(b, 3, 5), _rollout(c, 4, 5)
-    assert all(_equal(x, y) for x, y in zip(first, second, strict=True))
-    assert not _equal(first[0], other[0]), "a different seed should start differently"
+    (obs_a, rew_a), (obs_b, rew_b) = _rollout(a, 3, 5), _rollout(b, 3, 5)
+    assert all(_equal(x, y) for x, y in zip(obs_a, obs_b, strict=True))
+    assert rew_a == rew_b
+    other = _rollout(c, 4, 5)[0]
+    assert not _equal(obs_a[0], other[0]), "a different seed should start differently"
 
 
 _HASH_SCRIPT = """
@@ -116,7 +125,9 @@ def test_seeding_holds_across_processes() -> None:
         subprocess.run(
             [sys.executable, "-c", _HASH_SCRIPT, "reassemble_5_bricks_random_order"],
             env={"PYTHONHASHSEED": str(hash_seed), "PATH": "/usr/bin:/bin"},
-            capture_output=True, text=True, check=True,
+            capture_output=True,
+            text=True,
+            check=True,
         ).stdout.strip()
         for hash_seed in (1, 2)
     }

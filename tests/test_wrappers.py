@@ -10,8 +10,8 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
 import wrappers  # noqa: F401  (import order: wrappers before anything touching dm_control)
-from fake_dm_env import HEIGHT, HIGH, LOW, WIDTH, FakeDmEnv
 from harness.errors import ConfigError
+from tests.fake_dm_env import HEIGHT, HIGH, LOW, WIDTH, FakeDmEnv
 from wrappers.dm_env_adapter import DmEnvAdapter, LazyObservation
 from wrappers.observations import FlatFeaturesObservation, PixelObservation, PixelsProprioObservation
 from wrappers.transforms import ActionRepeat, FrameStack, ScaleAction
@@ -75,7 +75,9 @@ def test_seeded_reset_rebuilds_the_dm_env_with_that_seed() -> None:
 
 
 @pytest.mark.parametrize(("final_discount", "terminated"), [(1.0, False), (0.0, True)])
-def test_time_limit_is_truncation_and_discount_zero_is_termination(final_discount: float, terminated: bool) -> None:
+def test_time_limit_is_truncation_and_discount_zero_is_termination(
+    final_discount: float, terminated: bool
+) -> None:
     env = DmEnvAdapter(Factory(length=3, final_discount=final_discount))
     env.reset(seed=0)
     flags = [env.step(np.zeros(2))[2:4] for _ in range(3)]
@@ -89,7 +91,7 @@ def test_observations_share_no_memory() -> None:
     env = DmEnvAdapter(Factory())
     first, _ = env.reset(seed=0)
     second = env.step(np.zeros(2))[0]
-    fake = env.dm_env
+    fake = env.inner_env
     assert isinstance(fake, FakeDmEnv)
     for key in ("camera", "joints"):
         assert not np.shares_memory(first[key], second[key])
@@ -149,9 +151,14 @@ def test_scale_action_maps_unit_box_onto_native_bounds() -> None:
     env = ScaleAction(adapter)
     assert env.action_space == spaces.Box(-1.0, 1.0, (2,), np.float32)
     env.reset(seed=0)
-    for action, expected in [([-1, -1], LOW), ([1, 1], HIGH), ([0, 0], (LOW + HIGH) / 2), ([5, -5], [HIGH[0], LOW[1]])]:
+    for action, expected in [
+        ([-1, -1], LOW),
+        ([1, 1], HIGH),
+        ([0, 0], (LOW + HIGH) / 2),
+        ([5, -5], [HIGH[0], LOW[1]]),
+    ]:
         env.step(np.array(action, dtype=np.float32))
-        fake = adapter.dm_env
+        fake = adapter.inner_env
         assert isinstance(fake, FakeDmEnv)
         np.testing.assert_allclose(fake.actions[-1], expected)
 
@@ -198,7 +205,7 @@ def test_action_repeat_sums_rewards_and_stops_at_episode_end() -> None:
         if terminated or truncated:
             break
     # control rewards 0.1 .. 0.5; agent steps: (0.1+0.2), (0.3+0.4), (0.5) then the time limit.
-    np.testing.assert_allclose(rewards, [0.3, 0.7, 0.5])
+    np.testing.assert_allclose(np.array(rewards, dtype=float), [0.3, 0.7, 0.5])
     assert flags == [(False, False), (False, False), (False, True)]
     assert render.calls == 1 + 3, "one render at reset and one per agent step"
 

@@ -26,9 +26,9 @@ register_envs()
 
 __all__ = [
     "CAMERA",
-    "EnvSettings",
     "PAPER_TASKS",
     "TASKS",
+    "EnvSettings",
     "Modality",
     "ObservationMode",
     "RenderQuality",

@@ -21,7 +21,8 @@ from dm_env import specs
 from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
-DictObs = dict[str, np.ndarray]
+#: A ``Dict`` observation: arrays by key.
+DictObs = dict[str, Any]
 
 
 @dataclass(frozen=True)
@@ -100,6 +101,7 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         self._defer_lazy = False
         self._last_lazy: DictObs = {}
         self._needs_reset = True
+        self._closed = False
         entries: OrderedDict[str, spaces.Space[Any]] = OrderedDict()
         for key, value in self._lazy.items():
             entries[key] = value.space
@@ -113,7 +115,7 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         self.action_space = spec_to_space(action_spec)
 
     @property
-    def dm_env(self) -> dm_env.Environment:
+    def inner_env(self) -> dm_env.Environment:
         """The wrapped dm_env (rebuilt by every seeded reset)."""
         return self._env
 
@@ -140,12 +142,15 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
             obs[key] = np.array(array.reshape(_strip_buffer_dim(array.shape)), copy=True)
         return obs
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[DictObs, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[DictObs, dict[str, Any]]:
         """Start an episode; a seed rebuilds the dm_env with that seed."""
         super().reset(seed=seed)
         if seed is not None:
-            self._env.close()
+            self.close()
             self._env = self._make_dm_env(seed)
+        self._closed = False
         timestep = self._env.reset()
         self._needs_reset = False
         self._last_lazy = {}
@@ -164,12 +169,15 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         reward = 0.0 if timestep.reward is None else float(timestep.reward)
         return obs, reward, terminated, truncated, {"discount": float(timestep.discount)}
 
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
+    def render(self) -> np.ndarray | None:
         """Return an RGB frame of the current state when ``render_mode="rgb_array"``."""
         if self.render_mode is None or self._render_frame is None:
             return None
         return self._render_frame(self._env)
 
     def close(self) -> None:
-        """Free the dm_env (its physics and GL context)."""
-        self._env.close()
+        """Free the dm_env (its physics and GL context); closing twice is harmless."""
+        # composer's close() fails on an already-freed physics; gymnasium requires it to be safe.
+        if not self._closed:
+            self._closed = True
+            self._env.close()

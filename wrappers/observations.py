@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -26,7 +27,7 @@ def _dict_space(env: gym.Env[Any, Any]) -> spaces.Dict:
 
 
 def _flat_box(dict_space: spaces.Dict, keys: Sequence[str]) -> spaces.Box:
-    size = sum(int(np.prod(dict_space[key].shape)) for key in keys)
+    size = sum(math.prod(dict_space[key].shape or ()) for key in keys)
     return spaces.Box(low=-np.inf, high=np.inf, shape=(size,), dtype=np.float32)
 
 
@@ -51,7 +52,8 @@ class PixelObservation(gym.ObservationWrapper[np.ndarray, np.ndarray, DictObs]):
 
     def observation(self, observation: DictObs) -> np.ndarray:
         """Return the image."""
-        return observation[self._key]
+        image: np.ndarray = observation[self._key]
+        return image
 
 
 class PixelsProprioObservation(gym.ObservationWrapper[DictObs, np.ndarray, DictObs]):
@@ -68,7 +70,7 @@ class PixelsProprioObservation(gym.ObservationWrapper[DictObs, np.ndarray, DictO
         super().__init__(env)
         dict_space = _dict_space(env)
         self._key = key
-        self._proprio_keys = list(proprio_keys or [k for k in dict_space.keys() if k != key])
+        self._proprio_keys = list(proprio_keys or [k for k in dict_space if k != key])
         image = PixelObservation(env, key).observation_space
         self.observation_space = spaces.Dict(
             {"pixels": image, "proprio": _flat_box(dict_space, self._proprio_keys)}

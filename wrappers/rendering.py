@@ -112,7 +112,7 @@ def select_gl_backend() -> BackendChoice:
     if user_value:
         _choice = BackendChoice(backend=user_value, source="user")
         return _choice
-    failures = []
+    failures: list[tuple[str, str]] = []
     for name, probe in _PROBES.items():
         reason = probe()
         if reason is None:

@@ -63,9 +63,11 @@ class ActionRepeat(gym.Wrapper[Any, Any, Any, Any]):
     def __init__(self, env: gym.Env[Any, Any], k: int) -> None:
         super().__init__(env)
         self.k = check_positive_int("action_repeat", k)
-        self._set_defer = env.get_wrapper_attr("set_defer_lazy_observations") if env.has_wrapper_attr(
-            "set_defer_lazy_observations"
-        ) else None
+        self._set_defer = (
+            env.get_wrapper_attr("set_defer_lazy_observations")
+            if env.has_wrapper_attr("set_defer_lazy_observations")
+            else None
+        )
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
         """Step ``k`` times (fewer if the episode ends) and return the summed reward."""
@@ -111,7 +113,7 @@ class FrameStack(gym.ObservationWrapper[Any, Any, Any]):
         stacked = spaces.Box(
             low=np.concatenate([inner.low] * self.k, axis=-1),
             high=np.concatenate([inner.high] * self.k, axis=-1),
-            dtype=inner.dtype,  # type: ignore[arg-type]
+            dtype=inner.dtype,
         )
         if self._key is None:
             self.observation_space = stacked
@@ -120,7 +122,9 @@ class FrameStack(gym.ObservationWrapper[Any, Any, Any]):
             self.observation_space = spaces.Dict({**space.spaces, key: stacked})
         self._frames: deque[np.ndarray] = deque(maxlen=self.k)
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Any, dict[str, Any]]:
         """Reset and fill the stack with copies of the first observation."""
         obs, info = self.env.reset(seed=seed, options=options)
         frame = obs if self._key is None else obs[self._key]

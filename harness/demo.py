@@ -1,0 +1,75 @@
+"""``make demo``: build every registered task, then play one random-policy episode.
+
+Usage: ``python -m harness.demo [--task reach_site] [--seed 0] [--render-quality default]``.
+The training CLI (``python -m harness.train``) will take this command's place in ``make demo``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
+from harness.errors import HarnessError
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """Parse the demo's flags."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", default="reach_site", help="task to play an episode of")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--render-quality", default="default", choices=["default", "fast"])
+    parser.add_argument("--skip-build-all", action="store_true", help="only play the episode")
+    return parser.parse_args(argv)
+
+
+def build_all() -> None:
+    """Build and reset every registered task once, printing its spaces and build time."""
+    for name, spec in wrappers.TASKS.items():
+        start = time.perf_counter()
+        env = wrappers.make_env(name, render_quality="fast")
+        obs, _ = env.reset(seed=0)
+        env.close()
+        print(
+            f"  {name:42s} {spec.modality.value:8s} obs {tuple(obs.shape)!s:14s} "
+            f"{time.perf_counter() - start:5.2f} s"
+        )
+
+
+def play_episode(task: str, seed: int, render_quality: str) -> float:
+    """Run one episode with uniform random actions and return its undiscounted return."""
+    env = wrappers.make_env(task, render_quality=render_quality)
+    env.action_space.seed(seed)
+    env.reset(seed=seed)
+    total, steps, done = 0.0, 0, False
+    start = time.perf_counter()
+    while not done:
+        _, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+        total += float(reward)
+        steps += 1
+        done = terminated or truncated
+    elapsed = time.perf_counter() - start
+    env.close()
+    rate = steps / elapsed
+    print(f"{task}: random policy, seed {seed}: return {total:.3f} over {steps} steps ({rate:.1f} steps/s)")
+    return total
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the process exit code."""
+    args = parse_args(argv)
+    try:
+        print(f"MUJOCO_GL={wrappers.select_gl_backend().backend}")
+        if not args.skip_build_all:
+            print(f"Building all {len(wrappers.TASKS)} tasks:")
+            build_all()
+        play_episode(args.task, args.seed, args.render_quality)
+    except HarnessError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
