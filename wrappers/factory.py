@@ -82,6 +82,51 @@ def _parse_render_size(value: Any) -> tuple[int, int]:
     return int(value[0]), int(value[1])
 
 
+#: The keyword arguments ``make_env`` takes besides the task (what YAML env_kwargs may set).
+ENV_KWARGS = ("observation", "frame_stack", "action_repeat", "render_quality", "render_mode", "render_size")
+
+
+def resolve_settings(
+    task: str,
+    *,
+    observation: str | None = None,
+    frame_stack: int = 1,
+    action_repeat: int = 1,
+    render_quality: str = "default",
+    render_size: tuple[int, int] | list[int] = (256, 256),
+) -> EnvSettings:
+    """Validate env options and return them resolved, without building anything.
+
+    :raises UnknownTaskError: for a task that is not registered.
+    :raises ConfigError: for an invalid value, naming the allowed values.
+    """
+    spec = resolve_task(task)
+    return EnvSettings(
+        task=spec.name,
+        observation=_parse_mode(observation, spec),
+        frame_stack=check_positive_int("frame_stack", frame_stack),
+        action_repeat=check_positive_int("action_repeat", action_repeat),
+        render_quality=RenderQuality.parse(render_quality),
+        render_size=_parse_render_size(render_size),
+    )
+
+
+def check_env_kwargs(task: str, env_kwargs: dict[str, Any]) -> EnvSettings:
+    """Validate a dict of env kwargs (from YAML or ``--env-kwargs``) for ``task``.
+
+    :raises ConfigError: for an unknown key (with "did you mean") or an invalid value.
+    """
+    for key in env_kwargs:
+        if key not in ENV_KWARGS:
+            raise ConfigError(
+                f"unknown env kwarg {key!r}.{did_you_mean(key, ENV_KWARGS)} Allowed: {', '.join(ENV_KWARGS)}"
+            )
+    render_mode = env_kwargs.get("render_mode")
+    if render_mode not in (None, "rgb_array"):
+        raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+    return resolve_settings(task, **{k: v for k, v in env_kwargs.items() if k != "render_mode"})
+
+
 def _load_dm_env(task: TaskSpec, seed: int | None, quality: RenderQuality) -> Any:
     # Imported here, not at module top: wrappers/__init__ must choose MUJOCO_GL first.
     from dm_control import manipulation
@@ -130,14 +175,20 @@ def make_env(
     :raises UnknownTaskError: for a task that is not registered.
     :raises ConfigError: for an invalid keyword argument, naming the allowed values.
     """
-    spec = resolve_task(task)
-    mode = _parse_mode(observation, spec)
-    frame_stack = check_positive_int("frame_stack", frame_stack)
-    action_repeat = check_positive_int("action_repeat", action_repeat)
-    quality = RenderQuality.parse(render_quality)
-    height, width = _parse_render_size(render_size)
+    settings = resolve_settings(
+        task,
+        observation=observation,
+        frame_stack=frame_stack,
+        action_repeat=action_repeat,
+        render_quality=render_quality,
+        render_size=render_size,
+    )
     if render_mode not in (None, "rgb_array"):
         raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+    spec = resolve_task(settings.task)
+    mode, quality = settings.observation, settings.render_quality
+    height, width = settings.render_size
+    frame_stack, action_repeat = settings.frame_stack, settings.action_repeat
     if spec.modality is Modality.VISION or render_mode is not None:
         require_rendering()
 
@@ -156,7 +207,7 @@ def make_env(
         lazy_observations=lazy,
         render_frame=render_frame,
         render_mode=render_mode,
-        settings=EnvSettings(spec.name, mode, frame_stack, action_repeat, quality, (height, width)),
+        settings=settings,
     )
     if mode is ObservationMode.PIXELS:
         env = PixelObservation(env, CAMERA)

@@ -63,7 +63,6 @@ def _probe_egl() -> str | None:
     )
     egl.eglInitialize.restype = ctypes.c_uint
     egl.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
-    egl.eglTerminate.argtypes = [ctypes.c_void_p]
     count = ctypes.c_int(0)
     if not query_devices(0, None, ctypes.byref(count)) or count.value == 0:
         return "no EGL device found"
@@ -71,8 +70,9 @@ def _probe_egl() -> str | None:
     query_devices(count.value, devices, ctypes.byref(count))
     for device in devices[: count.value]:
         display = get_display(_EGL_PLATFORM_DEVICE_EXT, device, None)
+        # No eglTerminate: a device's display is one shared handle, so terminating it would
+        # break dm_control's context if it already holds one; initialising twice is a no-op.
         if display and egl.eglInitialize(display, None, None):
-            egl.eglTerminate(display)
             return None
     return f"none of the {count.value} EGL devices could be initialised"
 

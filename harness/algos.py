@@ -1,0 +1,50 @@
+"""The algorithm registry: ``--algo`` names and the classes behind them.
+
+``vpg`` is SB3's A2C configured as vanilla policy gradient by its YAML (``hyperparams/*/vpg.yml``):
+one gradient step per long rollout (A2C always takes exactly one), Adam instead of RMSprop,
+GAE lambda 0.95, normalised advantages, no entropy bonus and no gradient clipping. What A2C
+cannot express: the original trains the value net with its own optimizer for 80 steps per
+rollout; here policy and value share one Adam step (``vf_coef`` weights the value loss).
+"""
+
+from __future__ import annotations
+
+from sb3_contrib import TRPO
+from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+
+from harness.errors import ConfigError, did_you_mean
+
+ALGOS: dict[str, type[BaseAlgorithm]] = {
+    "vpg": A2C,
+    "trpo": TRPO,
+    "ppo": PPO,
+    "ddpg": DDPG,
+    "td3": TD3,
+    "sac": SAC,
+}
+
+
+def get_algo(name: str) -> type[BaseAlgorithm]:
+    """Return the class for ``--algo name``.
+
+    :raises ConfigError: naming the known algorithms when ``name`` is not one.
+    """
+    try:
+        return ALGOS[name]
+    except KeyError:
+        known = sorted(ALGOS)
+        raise ConfigError(f"unknown algorithm {name!r}.{did_you_mean(name, known)} Known: {', '.join(known)}") from None
+
+
+def is_off_policy(name: str) -> bool:
+    """Whether ``--algo name`` learns from a replay buffer."""
+    return issubclass(get_algo(name), OffPolicyAlgorithm)
+
+
+def register_with_rl_zoo() -> None:
+    """Add our names to rl_zoo3's registry so its experiment code resolves them."""
+    from rl_zoo3.utils import ALGOS as ZOO_ALGOS
+
+    ZOO_ALGOS.update(ALGOS)

@@ -1,0 +1,408 @@
+"""Hyperparameter files: loading, safe parsing of overrides, and validation before training.
+
+The format is rl-baselines3-zoo's (one YAML per algorithm, one entry per task, a ``default``
+entry), with three fixes:
+
+- no ``eval()``: ``policy_kwargs`` is a YAML mapping (or rl-zoo's ``"dict(...)"`` string, read
+  by :func:`parse_value`, which accepts literals and a whitelist of names only);
+- every key is checked against the algorithm's constructor (with "did you mean"), and types and
+  ranges are checked, before any env is built or folder written;
+- YAML floats like ``3e-4`` parse as numbers (PyYAML's YAML 1.1 reads them as strings).
+"""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from stable_baselines3.common.base_class import BaseAlgorithm
+
+from harness.algos import get_algo
+from harness.errors import ConfigError, did_you_mean
+from wrappers.factory import check_env_kwargs
+from wrappers.registry import Modality, TaskSpec
+
+HYPERPARAMS_DIR = Path(__file__).resolve().parent.parent / "hyperparams"
+PROTOCOLS = ("default", "paper")
+
+#: Keys the harness consumes itself (the rest go to the algorithm's constructor).
+HARNESS_KEYS = frozenset({"n_timesteps", "n_envs", "policy", "policy_kwargs", "env_kwargs", "noise_type", "noise_std"})
+
+#: rl-zoo keys we do not take, and what to use instead (one place per job).
+REJECTED_KEYS = {
+    "frame_stack": "set env_kwargs: {frame_stack: k}; frames are stacked inside the env",
+    "normalize": "observation normalisation is not used by this benchmark",
+    "env_wrapper": "the wrapper stack is fixed by wrappers.make_env; set env_kwargs",
+    "vec_env_wrapper": "the wrapper stack is fixed by wrappers.make_env; set env_kwargs",
+    "callback": "callbacks come from the CLI flags",
+    "monitor_kwargs": "the monitor records every episode already",
+}
+
+#: Constructor arguments the harness sets from CLI flags, never from a hyperparameter file.
+_CLI_OWNED = frozenset({"env", "seed", "verbose", "device", "tensorboard_log", "_init_setup_model"})
+
+ACTIVATIONS = ("Tanh", "ReLU", "ELU", "GELU", "LeakyReLU", "SiLU")
+OPTIMIZERS = ("Adam", "AdamW", "RMSprop", "SGD")
+FEATURES_EXTRACTORS = ("NatureCNN", "FlattenExtractor", "CombinedExtractor")
+NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
+
+
+# --------------------------------------------------------------------------- parsing
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads ``1e-3`` and ``4e5`` as floats (YAML 1.2 behaviour)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+][0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def load_yaml(path: Path) -> Any:
+    """Read a YAML file with the float-friendly safe loader.
+
+    :raises ConfigError: naming the file when it is missing or not valid YAML.
+    """
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"cannot read hyperparameter file {str(path)!r}: {exc.strerror}") from None
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506  (_Loader is a SafeLoader)
+    except yaml.YAMLError as exc:
+        where = getattr(exc, "problem_mark", None)
+        line = f" at line {where.line + 1}" if where is not None else ""
+        raise ConfigError(f"{str(path)!r} is not valid YAML{line}") from None
+
+
+_SAFE_NAMES = {"True": True, "False": False, "None": None}
+
+
+def _literal(node: ast.AST, text: str) -> Any:
+    if isinstance(node, ast.Constant):
+        return node.value
+    if isinstance(node, ast.List | ast.Tuple):
+        return [_literal(e, text) for e in node.elts]
+    if isinstance(node, ast.Dict):
+        return {_literal(k, text): _literal(v, text) for k, v in zip(node.keys, node.values, strict=True) if k}
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
+        value = _literal(node.operand, text)
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            return -value if isinstance(node.op, ast.USub) else value
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
+        return {kw.arg: _literal(kw.value, text) for kw in node.keywords if kw.arg is not None}
+    if isinstance(node, ast.Attribute):
+        # rl-zoo writes activation_fn=nn.ReLU; keep the class *name*, resolved by a whitelist later.
+        return node.attr
+    if isinstance(node, ast.Name) and node.id in _SAFE_NAMES:
+        return _SAFE_NAMES[node.id]
+    raise ConfigError(f"unsupported expression {ast.unparse(node)!r} in {text!r}: only literals, dict(...) and nn.<Name>")
+
+
+def parse_value(text: str) -> Any:
+    """Parse a value given on the command line, without ``eval``.
+
+    ``dict(net_arch=[64, 64], activation_fn=nn.ReLU)`` (rl-zoo style) is read as a literal with
+    class names kept as strings; anything else is read as YAML (``1e-3``, ``[1, step]``,
+    ``{net_arch: [64]}``, ``true``, ``lin_3e-4``).
+
+    :raises ConfigError: for a ``dict(...)`` string that holds anything but literals.
+    """
+    stripped = text.strip()
+    if stripped.startswith("dict("):
+        try:
+            tree = ast.parse(stripped, mode="eval")
+        except SyntaxError:
+            raise ConfigError(f"cannot parse {text!r}") from None
+        return _literal(tree.body, text)
+    try:
+        return yaml.load(stripped, Loader=_Loader)  # noqa: S506
+    except yaml.YAMLError:
+        return stripped
+
+
+def parse_key_values(pairs: list[str] | None, flag: str) -> dict[str, Any]:
+    """Parse ``key:value`` arguments (``-params``, ``--env-kwargs``) into a dict.
+
+    :raises ConfigError: for an item without ``:``.
+    """
+    out: dict[str, Any] = {}
+    for pair in pairs or []:
+        key, sep, value = pair.partition(":")
+        if not sep or not key:
+            raise ConfigError(f"{flag} takes key:value pairs, got {pair!r}")
+        out[key] = parse_value(value)
+    return out
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _as_int(key: str, value: Any, minimum: int | None = None) -> int:
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(f"hyperparameter {key} must be an integer, got {value!r} ({type(value).__name__})")
+    if minimum is not None and value < minimum:
+        raise ConfigError(f"hyperparameter {key} must be >= {minimum}, got {value}")
+    return value
+
+
+def _as_float(key: str, value: Any, low: float | None = None, high: float | None = None, open_low: bool = False) -> float:
+    if not _is_number(value):
+        raise ConfigError(f"hyperparameter {key} must be a number, got {value!r} ({type(value).__name__})")
+    value = float(value)
+    too_low = low is not None and (value <= low if open_low else value < low)
+    if too_low or (high is not None and value > high):
+        interval = f"{'(' if open_low else '['}{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
+        raise ConfigError(f"hyperparameter {key} must be in {interval}, got {value}")
+    return value
+
+
+def _schedule(key: str, value: Any, open_low: bool = True) -> Any:
+    # rl-zoo's schedule strings: lin_<initial value>, decaying linearly to 0.
+    if isinstance(value, str):
+        match = re.fullmatch(r"lin_([0-9.eE+-]+)", value)
+        if match is None:
+            raise ConfigError(f"hyperparameter {key} must be a number or 'lin_<number>', got {value!r}")
+        _as_float(key, float(match.group(1)), 0.0, None, open_low=open_low)
+        return value
+    return _as_float(key, value, 0.0, None, open_low=open_low)
+
+
+def _ent_coef(key: str, value: Any) -> Any:
+    if isinstance(value, str) and re.fullmatch(r"auto(_[0-9.eE+-]+)?", value):
+        return value
+    return _as_float(key, value, 0.0)
+
+
+def _train_freq(key: str, value: Any) -> Any:
+    if isinstance(value, list | tuple):
+        if len(value) != 2 or value[1] not in ("step", "episode"):
+            raise ConfigError(f"hyperparameter {key} must be an int or [n, 'step'|'episode'], got {value!r}")
+        return [_as_int(key, value[0], 1), value[1]]
+    return _as_int(key, value, 1)
+
+
+def _optional_positive(key: str, value: Any) -> Any:
+    return None if value is None else _as_float(key, value, 0.0, open_low=True)
+
+
+_RULES: dict[str, Any] = {
+    "learning_rate": lambda k, v: _schedule(k, v, open_low=False),
+    "clip_range": _schedule,
+    "clip_range_vf": lambda k, v: None if v is None else _schedule(k, v),
+    "gamma": lambda k, v: _as_float(k, v, 0.0, 1.0, open_low=True),
+    "gae_lambda": lambda k, v: _as_float(k, v, 0.0, 1.0),
+    "tau": lambda k, v: _as_float(k, v, 0.0, 1.0),
+    "ent_coef": _ent_coef,
+    "vf_coef": lambda k, v: _as_float(k, v, 0.0),
+    "max_grad_norm": lambda k, v: _as_float(k, v, 0.0, open_low=True),
+    "batch_size": lambda k, v: _as_int(k, v, 2),
+    "buffer_size": lambda k, v: _as_int(k, v, 1),
+    "n_steps": lambda k, v: _as_int(k, v, 1),
+    "n_epochs": lambda k, v: _as_int(k, v, 1),
+    "learning_starts": lambda k, v: _as_int(k, v, 0),
+    "gradient_steps": lambda k, v: _as_int(k, v, -1),
+    "train_freq": _train_freq,
+    "policy_delay": lambda k, v: _as_int(k, v, 1),
+    "target_policy_noise": lambda k, v: _as_float(k, v, 0.0),
+    "target_noise_clip": lambda k, v: _as_float(k, v, 0.0),
+    "target_kl": _optional_positive,
+    "n_critic_updates": lambda k, v: _as_int(k, v, 1),
+    "cg_max_steps": lambda k, v: _as_int(k, v, 1),
+    "cg_damping": lambda k, v: _as_float(k, v, 0.0),
+    "line_search_shrinking_factor": lambda k, v: _as_float(k, v, 0.0, 1.0, open_low=True),
+    "line_search_max_iter": lambda k, v: _as_int(k, v, 1),
+    "target_update_interval": lambda k, v: _as_int(k, v, 1),
+    "n_timesteps": lambda k, v: _as_int(k, v, 1),
+    "n_envs": lambda k, v: _as_int(k, v, 1),
+    "noise_std": lambda k, v: _as_float(k, v, 0.0),
+}
+
+
+def _generic(key: str, value: Any, default: Any) -> Any:
+    # Keys without a rule are checked against the type of the constructor's default.
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ConfigError(f"hyperparameter {key} must be true or false, got {value!r}")
+    elif isinstance(default, int):
+        return _as_int(key, value)
+    elif isinstance(default, float):
+        return _as_float(key, value)
+    elif isinstance(default, str) and not isinstance(value, str):
+        raise ConfigError(f"hyperparameter {key} must be a string, got {value!r}")
+    return value
+
+
+def constructor_defaults(algo_cls: type[BaseAlgorithm]) -> dict[str, Any]:
+    """The algorithm's constructor arguments that a hyperparameter file may set, with defaults."""
+    params = inspect.signature(algo_cls.__init__).parameters
+    return {
+        name: p.default
+        for name, p in params.items()
+        if name != "self" and name not in _CLI_OWNED and p.kind is not p.VAR_KEYWORD
+    }
+
+
+def _check_policy_kwargs(algo: str, algo_cls: type[BaseAlgorithm], policy: str, kwargs: Any) -> dict[str, Any]:
+    if not isinstance(kwargs, dict):
+        raise ConfigError(f"hyperparameter policy_kwargs must be a mapping, got {kwargs!r}")
+    policy_cls = algo_cls.policy_aliases[policy]
+    allowed = {
+        n for n in inspect.signature(policy_cls.__init__).parameters if n not in ("self", "observation_space", "action_space", "lr_schedule")
+    }
+    choices = {"activation_fn": ACTIVATIONS, "optimizer_class": OPTIMIZERS, "features_extractor_class": FEATURES_EXTRACTORS}
+    for key, value in kwargs.items():
+        if key not in allowed:
+            raise ConfigError(
+                f"unknown policy_kwargs key {key!r} for {algo} {policy}.{did_you_mean(key, allowed)} "
+                f"Allowed: {', '.join(sorted(allowed))}"
+            )
+        if key in choices:
+            name = str(value).rsplit(".", 1)[-1]
+            if name not in choices[key]:
+                raise ConfigError(
+                    f"policy_kwargs {key}={value!r} is not allowed; choose from {list(choices[key])}."
+                    f"{did_you_mean(name, choices[key])}"
+                )
+    return kwargs
+
+
+@dataclass
+class ResolvedHyperparams:
+    """A validated hyperparameter entry and where it came from.
+
+    :param algo: the ``--algo`` name.
+    :param task: the task.
+    :param protocol: ``default`` or ``paper`` (``custom`` for ``-conf`` files).
+    :param source: the file the entry was read from.
+    :param entry: the key of the entry used (the task, ``default_features`` or ``default``).
+    :param hyperparams: the merged, validated entry, plain YAML types only.
+    """
+
+    algo: str
+    task: TaskSpec
+    protocol: str
+    source: str
+    entry: str
+    hyperparams: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def env_kwargs(self) -> dict[str, Any]:
+        """The env keyword arguments of this entry."""
+        kwargs: dict[str, Any] = self.hyperparams.get("env_kwargs") or {}
+        return kwargs
+
+
+def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> dict[str, Any]:
+    """Check every key, type and range; return the entry with numbers normalised.
+
+    :raises ConfigError: for the first bad key, naming it, with a "did you mean" for typos.
+    """
+    algo_cls = get_algo(algo)
+    defaults = constructor_defaults(algo_cls)
+    allowed = set(defaults) | HARNESS_KEYS
+    out: dict[str, Any] = {}
+    for key, value in hyperparams.items():
+        if key in REJECTED_KEYS:
+            raise ConfigError(f"hyperparameter {key!r} is not supported here: {REJECTED_KEYS[key]}")
+        if key not in allowed:
+            raise ConfigError(f"unknown hyperparameter {key!r} for {algo}.{did_you_mean(key, allowed)}")
+        if key in _RULES:
+            out[key] = _RULES[key](key, value)
+        elif key in defaults:
+            out[key] = _generic(key, value, defaults[key])
+        else:
+            out[key] = value
+    if "n_timesteps" not in out:
+        raise ConfigError(f"hyperparameters for {algo} on {task.name} lack n_timesteps")
+    policy = out.get("policy")
+    if policy not in algo_cls.policy_aliases:
+        raise ConfigError(
+            f"hyperparameter policy must be one of {sorted(algo_cls.policy_aliases)} for {algo}, got {policy!r}"
+        )
+    if "policy_kwargs" in out:
+        out["policy_kwargs"] = _check_policy_kwargs(algo, algo_cls, policy, out["policy_kwargs"])
+    if "noise_type" in out and out["noise_type"] not in NOISE_TYPES:
+        raise ConfigError(f"noise_type must be one of {list(NOISE_TYPES)}, got {out['noise_type']!r}")
+    env_kwargs = out.get("env_kwargs") or {}
+    if not isinstance(env_kwargs, dict):
+        raise ConfigError(f"env_kwargs must be a mapping, got {env_kwargs!r}")
+    check_env_kwargs(task.name, env_kwargs)
+    return out
+
+
+def hyperparams_file(algo: str, protocol: str) -> Path:
+    """The bundled file for ``algo`` under ``protocol``.
+
+    :raises ConfigError: for an unknown protocol.
+    """
+    if protocol not in PROTOCOLS:
+        raise ConfigError(f"--protocol must be one of {list(PROTOCOLS)}, got {protocol!r}.{did_you_mean(protocol, PROTOCOLS)}")
+    return HYPERPARAMS_DIR / protocol / f"{algo}.yml"
+
+
+def _entry_key(entries: dict[str, Any], task: TaskSpec, source: Path) -> str:
+    fallbacks = [task.name]
+    if task.modality is Modality.FEATURES:
+        fallbacks.append("default_features")
+    else:
+        fallbacks.append("default")
+    for key in fallbacks:
+        if key in entries:
+            return key
+    raise ConfigError(f"{str(source)!r} has no entry for {task.name!r} (looked for {fallbacks})")
+
+
+def resolve_hyperparams(
+    algo: str,
+    task: TaskSpec,
+    protocol: str = "default",
+    conf_file: str | None = None,
+    overrides: dict[str, Any] | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+) -> ResolvedHyperparams:
+    """Load the entry for ``algo`` on ``task``, apply overrides, and validate the result.
+
+    Precedence, lowest first: the file's entry, ``overrides`` (``-params``, tuned trials), then
+    ``env_kwargs`` merged key by key over the entry's ``env_kwargs``.
+
+    :param conf_file: a custom YAML file (``-conf``); otherwise the protocol's bundled file.
+    :raises ConfigError: for anything invalid, before any env or folder is created.
+    """
+    get_algo(algo)
+    source = Path(conf_file) if conf_file else hyperparams_file(algo, protocol)
+    if source.suffix not in (".yml", ".yaml"):
+        raise ConfigError(f"-conf takes a .yml/.yaml file, got {str(source)!r}")
+    entries = load_yaml(source)
+    if not isinstance(entries, dict):
+        raise ConfigError(f"{str(source)!r} must map task names to hyperparameter entries")
+    key = _entry_key(entries, task, source)
+    entry = entries[key]
+    if not isinstance(entry, dict):
+        raise ConfigError(f"entry {key!r} of {str(source)!r} must be a mapping")
+    merged = {**entry, **(overrides or {})}
+    merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
+    hyperparams = validate_hyperparams(algo, task, merged)
+    return ResolvedHyperparams(algo, task, "custom" if conf_file else protocol, str(source), key, hyperparams)
