@@ -54,16 +54,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description="agent steps/s of the wrapped tasks")
     parser.add_argument("--seconds", type=float, default=20.0)
     args = parser.parse_args()
-    commit = subprocess.run(
-        ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-    ).stdout.strip()
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     print(
         f"# commit {commit or 'unknown'}, {platform.node()}, {os.cpu_count()} CPUs, "
         f"MUJOCO_GL={wrappers.select_gl_backend().backend}, {args.seconds:.0f} s per case"
     )
-    print(
-        f"{'task':22s} {'action_repeat':>13s} {'quality':>8s} {'agent steps/s':>14s} {'control steps/s':>16s}"
-    )
+    print(f"{'task':22s} {'action_repeat':>13s} {'quality':>8s} {'agent steps/s':>14s} {'control steps/s':>16s}")
     for task, kwargs in CASES:
         rate, _ = measure(task, kwargs, args.seconds)
         repeat = int(kwargs["action_repeat"])  # type: ignore[call-overload]

@@ -42,6 +42,7 @@ REJECTED_KEYS = {
     "vec_env_wrapper": "the wrapper stack is fixed by wrappers.make_env; set env_kwargs",
     "callback": "callbacks come from the CLI flags",
     "monitor_kwargs": "the monitor records every episode already",
+    "action_noise": "set noise_type (normal, ornstein-uhlenbeck) and noise_std",
 }
 
 #: Constructor arguments the harness sets from CLI flags, never from a hyperparameter file.
@@ -51,6 +52,8 @@ ACTIVATIONS = ("Tanh", "ReLU", "ELU", "GELU", "LeakyReLU", "SiLU")
 OPTIMIZERS = ("Adam", "AdamW", "RMSprop", "SGD")
 FEATURES_EXTRACTORS = ("NatureCNN", "FlattenExtractor", "CombinedExtractor")
 NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
+#: Replay buffers a file may name in ``replay_buffer_class``.
+REPLAY_BUFFERS = ("ReplayBuffer",)
 
 
 # --------------------------------------------------------------------------- parsing
@@ -84,7 +87,7 @@ def load_yaml(path: Path) -> Any:
     except OSError as exc:
         raise ConfigError(f"cannot read hyperparameter file {str(path)!r}: {exc.strerror}") from None
     try:
-        return yaml.load(text, Loader=_Loader)  # noqa: S506  (_Loader is a SafeLoader)
+        return yaml.load(text, Loader=_Loader)  # _Loader is a SafeLoader
     except yaml.YAMLError as exc:
         where = getattr(exc, "problem_mark", None)
         line = f" at line {where.line + 1}" if where is not None else ""
@@ -112,7 +115,9 @@ def _literal(node: ast.AST, text: str) -> Any:
         return node.attr
     if isinstance(node, ast.Name) and node.id in _SAFE_NAMES:
         return _SAFE_NAMES[node.id]
-    raise ConfigError(f"unsupported expression {ast.unparse(node)!r} in {text!r}: only literals, dict(...) and nn.<Name>")
+    raise ConfigError(
+        f"unsupported expression {ast.unparse(node)!r} in {text!r}: only literals, dict(...) and nn.<Name>"
+    )
 
 
 def parse_value(text: str) -> Any:
@@ -132,7 +137,7 @@ def parse_value(text: str) -> Any:
             raise ConfigError(f"cannot parse {text!r}") from None
         return _literal(tree.body, text)
     try:
-        return yaml.load(stripped, Loader=_Loader)  # noqa: S506
+        return yaml.load(stripped, Loader=_Loader)
     except yaml.YAMLError:
         return stripped
 
@@ -168,15 +173,18 @@ def _as_int(key: str, value: Any, minimum: int | None = None) -> int:
     return value
 
 
-def _as_float(key: str, value: Any, low: float | None = None, high: float | None = None, open_low: bool = False) -> float:
+def _as_float(
+    key: str, value: Any, low: float | None = None, high: float | None = None, open_low: bool = False
+) -> float:
     if not _is_number(value):
         raise ConfigError(f"hyperparameter {key} must be a number, got {value!r} ({type(value).__name__})")
-    value = float(value)
-    too_low = low is not None and (value <= low if open_low else value < low)
-    if too_low or (high is not None and value > high):
-        interval = f"{'(' if open_low else '['}{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
-        raise ConfigError(f"hyperparameter {key} must be in {interval}, got {value}")
-    return value
+    number = float(value)
+    too_low = low is not None and (number <= low if open_low else number < low)
+    if too_low or (high is not None and number > high):
+        left = "(" if open_low else "["
+        interval = f"{left}{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
+        raise ConfigError(f"hyperparameter {key} must be in {interval}, got {number}")
+    return number
 
 
 def _schedule(key: str, value: Any, open_low: bool = True) -> Any:
@@ -238,7 +246,23 @@ _RULES: dict[str, Any] = {
     "n_timesteps": lambda k, v: _as_int(k, v, 1),
     "n_envs": lambda k, v: _as_int(k, v, 1),
     "noise_std": lambda k, v: _as_float(k, v, 0.0),
+    "replay_buffer_class": lambda k, v: _choice(k, v, REPLAY_BUFFERS),
+    "replay_buffer_kwargs": lambda k, v: _mapping(k, v),
 }
+
+
+def _choice(key: str, value: Any, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise ConfigError(
+            f"hyperparameter {key} must be one of {list(choices)}, got {value!r}.{did_you_mean(str(value), choices)}"
+        )
+    return str(value)
+
+
+def _mapping(key: str, value: Any) -> dict[str, Any]:
+    if not isinstance(value, dict):
+        raise ConfigError(f"hyperparameter {key} must be a mapping, got {value!r}")
+    return value
 
 
 def _generic(key: str, value: Any, default: Any) -> Any:
@@ -270,9 +294,15 @@ def _check_policy_kwargs(algo: str, algo_cls: type[BaseAlgorithm], policy: str, 
         raise ConfigError(f"hyperparameter policy_kwargs must be a mapping, got {kwargs!r}")
     policy_cls = algo_cls.policy_aliases[policy]
     allowed = {
-        n for n in inspect.signature(policy_cls.__init__).parameters if n not in ("self", "observation_space", "action_space", "lr_schedule")
+        n
+        for n in inspect.signature(policy_cls.__init__).parameters
+        if n not in ("self", "observation_space", "action_space", "lr_schedule")
     }
-    choices = {"activation_fn": ACTIVATIONS, "optimizer_class": OPTIMIZERS, "features_extractor_class": FEATURES_EXTRACTORS}
+    choices = {
+        "activation_fn": ACTIVATIONS,
+        "optimizer_class": OPTIMIZERS,
+        "features_extractor_class": FEATURES_EXTRACTORS,
+    }
     for key, value in kwargs.items():
         if key not in allowed:
             raise ConfigError(
@@ -359,7 +389,9 @@ def hyperparams_file(algo: str, protocol: str) -> Path:
     :raises ConfigError: for an unknown protocol.
     """
     if protocol not in PROTOCOLS:
-        raise ConfigError(f"--protocol must be one of {list(PROTOCOLS)}, got {protocol!r}.{did_you_mean(protocol, PROTOCOLS)}")
+        raise ConfigError(
+            f"--protocol must be one of {list(PROTOCOLS)}, got {protocol!r}.{did_you_mean(protocol, PROTOCOLS)}"
+        )
     return HYPERPARAMS_DIR / protocol / f"{algo}.yml"
 
 
@@ -406,3 +438,31 @@ def resolve_hyperparams(
     merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
     hyperparams = validate_hyperparams(algo, task, merged)
     return ResolvedHyperparams(algo, task, "custom" if conf_file else protocol, str(source), key, hyperparams)
+
+
+def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
+    """Turn the validated names in an entry into the classes SB3 expects (a new dict).
+
+    ``policy_kwargs.activation_fn: ReLU`` becomes ``torch.nn.ReLU`` and so on; nothing is
+    imported by a user-given path, only looked up in the whitelists above.
+    """
+    import torch
+    from stable_baselines3.common import buffers, torch_layers
+
+    out = dict(hyperparams)
+    if "policy_kwargs" in out:
+        kwargs = dict(out["policy_kwargs"])
+        lookups = {
+            "activation_fn": torch.nn,
+            "optimizer_class": torch.optim,
+            "features_extractor_class": torch_layers,
+        }
+        for key, module in lookups.items():
+            if key in kwargs and isinstance(kwargs[key], str):
+                kwargs[key] = getattr(module, kwargs[key].rsplit(".", 1)[-1])
+        out["policy_kwargs"] = kwargs
+    if isinstance(out.get("replay_buffer_class"), str):
+        out["replay_buffer_class"] = getattr(buffers, out["replay_buffer_class"])
+    if isinstance(out.get("train_freq"), list):
+        out["train_freq"] = tuple(out["train_freq"])
+    return out

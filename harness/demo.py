@@ -32,8 +32,7 @@ def build_all() -> None:
         obs, _ = env.reset(seed=0)
         env.close()
         print(
-            f"  {name:42s} {spec.modality.value:8s} obs {tuple(obs.shape)!s:14s} "
-            f"{time.perf_counter() - start:5.2f} s"
+            f"  {name:42s} {spec.modality.value:8s} obs {tuple(obs.shape)!s:14s} {time.perf_counter() - start:5.2f} s"
         )
 
 

@@ -119,9 +119,7 @@ class TestBackendSelection:
         assert os.environ["MUJOCO_GL"] == "osmesa"
 
     def test_nothing_works_gives_one_clear_error(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(
-            rendering, "_PROBES", {"egl": lambda: "no libEGL", "osmesa": lambda: "no libOSMesa"}
-        )
+        monkeypatch.setattr(rendering, "_PROBES", {"egl": lambda: "no libEGL", "osmesa": lambda: "no libOSMesa"})
         with pytest.raises(RenderingUnavailableError) as info:
             rendering.require_rendering()
         message = str(info.value)

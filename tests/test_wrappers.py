@@ -75,9 +75,7 @@ def test_seeded_reset_rebuilds_the_dm_env_with_that_seed() -> None:
 
 
 @pytest.mark.parametrize(("final_discount", "terminated"), [(1.0, False), (0.0, True)])
-def test_time_limit_is_truncation_and_discount_zero_is_termination(
-    final_discount: float, terminated: bool
-) -> None:
+def test_time_limit_is_truncation_and_discount_zero_is_termination(final_discount: float, terminated: bool) -> None:
     env = DmEnvAdapter(Factory(length=3, final_discount=final_discount))
     env.reset(seed=0)
     flags = [env.step(np.zeros(2))[2:4] for _ in range(3)]

@@ -64,17 +64,13 @@ class PixelsProprioObservation(gym.ObservationWrapper[DictObs, np.ndarray, DictO
     :param proprio_keys: the entries to flatten into ``proprio``; default all but the camera.
     """
 
-    def __init__(
-        self, env: gym.Env[DictObs, np.ndarray], key: str, proprio_keys: Sequence[str] | None = None
-    ) -> None:
+    def __init__(self, env: gym.Env[DictObs, np.ndarray], key: str, proprio_keys: Sequence[str] | None = None) -> None:
         super().__init__(env)
         dict_space = _dict_space(env)
         self._key = key
         self._proprio_keys = list(proprio_keys or [k for k in dict_space if k != key])
         image = PixelObservation(env, key).observation_space
-        self.observation_space = spaces.Dict(
-            {"pixels": image, "proprio": _flat_box(dict_space, self._proprio_keys)}
-        )
+        self.observation_space = spaces.Dict({"pixels": image, "proprio": _flat_box(dict_space, self._proprio_keys)})
 
     def observation(self, observation: DictObs) -> DictObs:
         """Return ``{"pixels": image, "proprio": vector}``."""

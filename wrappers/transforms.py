@@ -122,9 +122,7 @@ class FrameStack(gym.ObservationWrapper[Any, Any, Any]):
             self.observation_space = spaces.Dict({**space.spaces, key: stacked})
         self._frames: deque[np.ndarray] = deque(maxlen=self.k)
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Any, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         """Reset and fill the stack with copies of the first observation."""
         obs, info = self.env.reset(seed=seed, options=options)
         frame = obs if self._key is None else obs[self._key]

@@ -1,0 +1,164 @@
+"""rl-zoo's experiment flow, with the small changes this benchmark needs.
+
+:class:`Experiment` subclasses ``rl_zoo3.exp_manager.ExperimentManager`` and overrides only:
+
+- ``read_hyperparameters``: the entry was already loaded and validated by ``harness.config``
+  (no ``eval``, unknown keys rejected before anything is built);
+- ``_preprocess_hyperparams``: whitelisted names become classes before rl-zoo sees them;
+- ``create_envs``: evaluation envs get their own seeds (rl-zoo reuses the training seed, so
+  evaluation episodes replayed the training env's first starts);
+- ``learn``: continuing with ``-i`` keeps the step counter (rl-zoo restarts it, and with it
+  every schedule);
+- ``_save_config``: plain-YAML ``config.yml``/``args.yml`` (rl-zoo writes Python-tagged YAML)
+  and ``run.yml`` with seed, protocol, budget, env settings, versions, commit and machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import yaml
+from huggingface_sb3 import EnvironmentName
+from rl_zoo3.exp_manager import ExperimentManager
+from rl_zoo3.utils import get_latest_run_id
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.vec_env import VecEnv
+
+from harness import run_record
+from harness.config import ResolvedHyperparams, materialize
+from wrappers.factory import check_env_kwargs
+from wrappers.registry import TaskSpec
+
+#: Added to the training seed for evaluation envs, so they never replay training starts.
+EVAL_SEED_OFFSET = 1_000_000
+
+
+class TaskName(EnvironmentName):  # type: ignore[misc]
+    """rl-zoo's env name, spelled as our short task name (``logs/sac/reach_site_1``)."""
+
+    def __new__(cls, task: TaskSpec) -> TaskName:  # noqa: D102
+        name = str.__new__(cls, task.name)
+        name._gym_id = task.gym_id
+        return name
+
+
+class Experiment(ExperimentManager):
+    """One training run in rl-zoo's layout (``<log folder>/<algo>/<task>_<N>/``).
+
+    :param args: the parsed CLI namespace (saved to ``args.yml``).
+    :param resolved: the validated hyperparameters.
+    :param eval_env_kwargs: env kwargs for evaluation envs (default: the training ones).
+    :param kwargs: the rest of ``ExperimentManager``'s arguments.
+    """
+
+    def __init__(
+        self,
+        args: argparse.Namespace,
+        resolved: ResolvedHyperparams,
+        eval_env_kwargs: dict[str, Any] | None,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(args, resolved.algo, resolved.task.gym_id, **kwargs)
+        self.resolved = resolved
+        self._eval_env_kwargs_override = eval_env_kwargs
+        # rl-zoo derives folder names from the gym id ("rmbench-reach_site-v0"); use the task name.
+        self.env_name = TaskName(resolved.task)
+        uuid_str = kwargs.get("uuid_str", "")
+        self.save_path = str(
+            Path(self.log_path) / f"{self.env_name}_{get_latest_run_id(self.log_path, self.env_name) + 1}{uuid_str}"
+        )
+        self.params_path = f"{self.save_path}/{self.env_name}"
+        if self.tensorboard_log is not None:
+            self.tensorboard_log = str(Path(kwargs["tensorboard_log"]) / self.env_name)
+        self.started = time.time()
+
+    def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
+        """Return the already-validated entry (and the copy that ``config.yml`` records)."""
+        hyperparams = dict(self.resolved.hyperparams)
+        env_kwargs = hyperparams.get("env_kwargs") or {}
+        self.eval_env_kwargs = {**env_kwargs, **(self._eval_env_kwargs_override or {})}
+        saved = {key: hyperparams[key] for key in sorted(hyperparams)}
+        if self.verbose > 0:
+            print(f"Hyperparameters: {self.resolved.source} [{self.resolved.entry}]")
+            print(yaml.safe_dump(saved, sort_keys=True, default_flow_style=None), end="")
+        return hyperparams, saved
+
+    def _preprocess_hyperparams(self, hyperparams: dict[str, Any]) -> Any:
+        return super()._preprocess_hyperparams(materialize(hyperparams))
+
+    def create_envs(self, n_envs: int, eval_env: bool = False, no_log: bool = False) -> VecEnv:
+        """Build the vec env; evaluation envs are seeded apart from the training ones."""
+        if not eval_env:
+            return super().create_envs(n_envs, eval_env=False, no_log=no_log)
+        train_seed = self.seed
+        self.seed = train_seed + EVAL_SEED_OFFSET
+        try:
+            env: VecEnv = super().create_envs(n_envs, eval_env=True, no_log=no_log)
+        finally:
+            self.seed = train_seed
+        return env
+
+    def learn(self, model: BaseAlgorithm) -> None:
+        """Train for ``n_timesteps`` more steps; a continued run keeps counting from its model."""
+        kwargs: dict[str, Any] = {"reset_num_timesteps": not self.continue_training}
+        if self.log_interval > -1:
+            kwargs["log_interval"] = self.log_interval
+        elif self.log_interval < -1:
+            kwargs["log_interval"] = None
+        if self.callbacks:
+            kwargs["callback"] = self.callbacks
+        try:
+            model.learn(self.n_timesteps, **kwargs)
+        except KeyboardInterrupt:
+            print("Interrupted: saving the model as it is", file=sys.stderr)
+        finally:
+            if self.callbacks:
+                self.callbacks[0].on_training_end()
+            if model.env is not None:
+                model.env.close()
+
+    def _save_config(self, saved_hyperparams: dict[str, Any]) -> None:
+        params = Path(self.params_path)
+        run_record.write_yaml(params / "config.yml", saved_hyperparams)
+        run_record.write_yaml(params / "args.yml", {k: v for k, v in sorted(vars(self.args).items())})
+        (params / "command.txt").write_text(" ".join(getattr(sys, "orig_argv", sys.argv)) + "\n")
+        self.write_run_record(status="running")
+        print(f"Log path: {self.save_path}")
+
+    def run_record(self, status: str, model: BaseAlgorithm | None = None) -> dict[str, Any]:
+        """The contents of ``run.yml``: everything needed to tell runs apart and redo one."""
+        env_settings = check_env_kwargs(self.resolved.task.name, self.env_kwargs).as_dict()
+        record: dict[str, Any] = {
+            "status": status,
+            "algo": self.algo,
+            "task": self.resolved.task.name,
+            "gym_id": self.resolved.task.gym_id,
+            "protocol": self.resolved.protocol,
+            "hyperparams_file": self.resolved.source,
+            "hyperparams_entry": self.resolved.entry,
+            "seed": self.seed,
+            "eval_seed": self.seed + EVAL_SEED_OFFSET,
+            "n_timesteps": self.n_timesteps,
+            "continued_from": self.trained_agent or None,
+            "env": env_settings,
+            "render_quality": env_settings["render_quality"],
+            "device": str(self.device),
+            "git": run_record.git_state(),
+            "machine": run_record.machine(),
+            "versions": run_record.package_versions(),
+            "started_at": dt.datetime.fromtimestamp(self.started, dt.timezone.utc).isoformat(timespec="seconds"),
+        }
+        if model is not None:
+            record["num_timesteps"] = int(model.num_timesteps)
+            record["finished_at"] = run_record.now()
+            record["wall_time_s"] = round(time.time() - self.started, 1)
+        return record
+
+    def write_run_record(self, status: str, model: BaseAlgorithm | None = None) -> None:
+        """Write (or update) ``run.yml`` in the run folder."""
+        run_record.write_yaml(Path(self.params_path) / "run.yml", self.run_record(status, model))

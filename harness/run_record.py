@@ -1,0 +1,85 @@
+"""What every run folder records about itself: seed, protocol, budget, versions, commit, machine."""
+
+from __future__ import annotations
+
+import datetime as dt
+import importlib.metadata
+import os
+import platform
+import socket
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+#: Distributions whose versions decide a result.
+VERSIONED = (
+    "rmbench-sb3",
+    "torch",
+    "stable-baselines3",
+    "sb3-contrib",
+    "rl-zoo3",
+    "gymnasium",
+    "dm-control",
+    "mujoco",
+    "numpy",
+    "optuna",
+)
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+def package_versions() -> dict[str, str]:
+    """Installed versions of :data:`VERSIONED` (``"not installed"`` for missing ones)."""
+    out = {}
+    for name in VERSIONED:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def git_state() -> dict[str, Any]:
+    """The checkout's commit and whether it had uncommitted changes (``None`` outside git)."""
+
+    def run(*args: str) -> str | None:
+        try:
+            result = subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True, text=True, check=True)
+        except (OSError, subprocess.CalledProcessError):
+            return None
+        return result.stdout.strip()
+
+    commit = run("rev-parse", "HEAD")
+    status = run("status", "--porcelain", "--untracked-files=no")
+    return {"commit": commit, "dirty": None if status is None else bool(status)}
+
+
+def machine() -> dict[str, Any]:
+    """Host, CPU count, Python and the accelerator torch sees."""
+    import torch
+
+    info: dict[str, Any] = {
+        "hostname": socket.gethostname(),
+        "platform": platform.platform(),
+        "cpus": os.cpu_count(),
+        "python": sys.version.split()[0],
+        "torch_threads": torch.get_num_threads(),
+        "cuda": torch.cuda.get_device_name(0) if torch.cuda.is_available() else None,
+        "mujoco_gl": os.environ.get("MUJOCO_GL"),
+    }
+    return info
+
+
+def now() -> str:
+    """The current UTC time, ISO 8601."""
+    return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def write_yaml(path: Path, data: Any) -> None:
+    """Write plain YAML (no Python tags), atomically: a crash leaves the old file or none."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=False))
+    os.replace(tmp, path)

@@ -1,0 +1,142 @@
+"""Train an agent: ``python -m harness.train --algo sac --env reach_site``.
+
+The flags are rl-baselines3-zoo's, with the same meaning, plus ``--protocol`` (``default`` or
+``paper``: which bundled hyperparameter set to use). Runs go to ``<log folder>/<algo>/<task>_<N>``
+in rl-zoo's layout, with ``run.yml`` recording seed, protocol, versions, commit and machine.
+Invalid input stops before anything is built, with one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
+from harness.algos import ALGOS, get_algo, register_with_rl_zoo
+from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
+from harness.errors import ConfigError, HarnessError
+from wrappers.factory import check_env_kwargs
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI, flag for flag as ``rl_zoo3.train`` where they overlap."""
+    p = argparse.ArgumentParser(prog="python -m harness.train", description=__doc__.splitlines()[0])
+    p.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
+    p.add_argument("--env", required=True, help="task name (reach_site, reach_site_features, ...) or gym id")
+    p.add_argument("--protocol", default="default", help=f"bundled hyperparameter set: {', '.join(PROTOCOLS)}")
+    p.add_argument("-tb", "--tensorboard-log", default="", help="TensorBoard log dir")
+    p.add_argument("-i", "--trained-agent", default="", help="continue training from this .zip")
+    p.add_argument("-n", "--n-timesteps", type=int, default=-1, help="override the budget (agent steps)")
+    p.add_argument("--num-threads", type=int, default=-1, help="torch threads (-1: torch's default)")
+    p.add_argument("--log-interval", type=int, default=-1, help="-1: algorithm default, -2: none")
+    p.add_argument("--eval-freq", type=int, default=25000, help="evaluate every N steps (<= 0: never)")
+    p.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation")
+    p.add_argument("--n-eval-envs", type=int, default=1, help="number of evaluation envs")
+    p.add_argument("--save-freq", type=int, default=-1, help="checkpoint every N steps (<= 0: never)")
+    p.add_argument("--save-replay-buffer", action="store_true", help="save the replay buffer at the end")
+    p.add_argument("-f", "--log-folder", default="logs", help="root of the run folders")
+    p.add_argument("--seed", type=int, default=-1, help="random seed (< 0: draw one and record it)")
+    p.add_argument("--vec-env", default="dummy", choices=["dummy", "subproc"], help="VecEnv type")
+    p.add_argument("--device", default="auto", help="torch device: auto, cpu, cuda, cuda:1")
+    p.add_argument("--verbose", type=int, default=1, help="0, 1 or 2")
+    p.add_argument("--env-kwargs", nargs="+", help="env options, key:value (merged over the YAML's)")
+    p.add_argument("--eval-env-kwargs", nargs="+", help="options for the evaluation env only, key:value")
+    p.add_argument("-params", "--hyperparams", nargs="+", help="override hyperparameters, key:value")
+    p.add_argument("-conf", "--conf-file", default=None, help="custom hyperparameter YAML file")
+    p.add_argument("-uuid", "--uuid", action="store_true", help="append a uuid to the run folder name")
+    p.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
+    return p
+
+
+def _validate_counts(args: argparse.Namespace) -> None:
+    for flag, value, minimum in (
+        ("--eval-episodes", args.eval_episodes, 1),
+        ("--n-eval-envs", args.n_eval_envs, 1),
+    ):
+        if value < minimum:
+            raise ConfigError(f"{flag} must be >= {minimum}, got {value}")
+    if args.n_timesteps == 0 or args.n_timesteps < -1:
+        raise ConfigError(f"--n-timesteps must be a positive number of steps, got {args.n_timesteps}")
+    if args.trained_agent:
+        path = Path(args.trained_agent)
+        if path.suffix != ".zip" or not path.is_file():
+            raise ConfigError(f"-i/--trained-agent must be an existing .zip model, got {args.trained_agent!r}")
+
+
+def prepare(args: argparse.Namespace) -> dict[str, Any]:
+    """Validate everything and return the keyword arguments of :class:`Experiment`.
+
+    Nothing is built or written here, so invalid input never touches a run folder.
+    """
+    import numpy as np
+
+    get_algo(args.algo)
+    task = wrappers.resolve_task(args.env)
+    _validate_counts(args)
+    overrides = parse_key_values(args.hyperparams, "-params")
+    env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
+    eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
+    resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
+    check_env_kwargs(task.name, {**resolved.env_kwargs, **eval_env_kwargs})
+    if args.seed < 0:
+        args.seed = int(np.random.default_rng().integers(2**31 - 1))
+    return {
+        "resolved": resolved,
+        "eval_env_kwargs": eval_env_kwargs or None,
+        "log_folder": args.log_folder,
+        "tensorboard_log": args.tensorboard_log,
+        "n_timesteps": args.n_timesteps,
+        "eval_freq": args.eval_freq,
+        "n_eval_episodes": args.eval_episodes,
+        "save_freq": args.save_freq,
+        "trained_agent": args.trained_agent,
+        "seed": args.seed,
+        "log_interval": args.log_interval,
+        "save_replay_buffer": args.save_replay_buffer,
+        "verbose": args.verbose,
+        "vec_env_type": args.vec_env,
+        "n_eval_envs": args.n_eval_envs,
+        "device": args.device,
+        "show_progress": args.progress,
+        "uuid_str": f"_{__import__('uuid').uuid4()}" if args.uuid else "",
+    }
+
+
+def train(args: argparse.Namespace) -> str:
+    """Run one training job described by parsed CLI ``args``; return its run folder."""
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
+
+    from harness.experiment import Experiment
+
+    kwargs = prepare(args)
+    register_with_rl_zoo()
+    if args.num_threads > 0:
+        torch.set_num_threads(args.num_threads)
+    set_random_seed(args.seed)
+    experiment = Experiment(args, **kwargs)
+    setup = experiment.setup_experiment()
+    if setup is None:  # only when optimising, which this entry point does not do
+        raise ConfigError("internal: no model was built")
+    model, _ = setup
+    experiment.learn(model)
+    experiment.save_trained_model(model)
+    experiment.write_run_record(status="finished", model=model)
+    return str(experiment.save_path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: parse, validate, train; exit code 2 with one line on bad input."""
+    args = build_parser().parse_args(argv)
+    try:
+        train(args)
+    except HarnessError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,170 @@
+"""Hyperparameter files: safe parsing, both protocols for every paper task, model construction."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+from harness.algos import ALGOS
+from harness.config import PROTOCOLS, materialize, parse_value, resolve_hyperparams
+from harness.errors import ConfigError
+from wrappers import PAPER_TASKS, resolve_task
+from wrappers.factory import check_env_kwargs
+
+
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [
+        ("1e-3", 1e-3),
+        ("4e5", 4e5),
+        ("256", 256),
+        ("true", True),
+        ("lin_3e-4", "lin_3e-4"),
+        ("[1, episode]", [1, "episode"]),
+        ("{net_arch: [64, 64]}", {"net_arch": [64, 64]}),
+        ("dict(net_arch=[64, 64], activation_fn=nn.ReLU)", {"net_arch": [64, 64], "activation_fn": "ReLU"}),
+        (
+            "dict(net_arch=dict(pi=[8], vf=[8]), log_std_init=-0.5)",
+            {"net_arch": {"pi": [8], "vf": [8]}, "log_std_init": -0.5},
+        ),
+    ],
+)
+def test_parse_value(text: str, value: Any) -> None:
+    assert parse_value(text) == value
+
+
+@pytest.mark.parametrize(
+    "text", ["dict(x=open('f'))", "dict(x=__import__('os'))", "dict(x=[i for i in 'ab'])", "dict(1)"]
+)
+def test_parse_value_refuses_code(text: str) -> None:
+    with pytest.raises(ConfigError, match=r"unsupported expression|cannot parse"):
+        parse_value(text)
+
+
+def test_materialize_resolves_whitelisted_names_only() -> None:
+    import torch
+
+    out = materialize(
+        {"policy_kwargs": {"activation_fn": "ReLU", "optimizer_class": "AdamW"}, "train_freq": [2, "step"]}
+    )
+    assert out["policy_kwargs"]["activation_fn"] is torch.nn.ReLU
+    assert out["policy_kwargs"]["optimizer_class"] is torch.optim.AdamW
+    assert out["train_freq"] == (2, "step")
+
+
+class SpacesEnv(gym.Env[Any, Any]):
+    """An env with given spaces, for building models without dm_control."""
+
+    def __init__(self, observation_space: spaces.Space[Any], action_space: spaces.Space[Any]) -> None:
+        self.observation_space = observation_space
+        self.action_space = action_space
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+        super().reset(seed=seed)
+        return self.observation_space.sample(), {}
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        return self.observation_space.sample(), 0.0, False, False, {}
+
+
+def _spaces_for(task: str, env_kwargs: dict[str, Any]) -> spaces.Space[Any]:
+    settings = check_env_kwargs(task, env_kwargs)
+    if task.endswith("_features"):
+        # Feature sizes differ per task; any flat vector checks the configuration.
+        return spaces.Box(-np.inf, np.inf, (45,), np.float32)
+    return spaces.Box(0, 255, (84, 84, 3 * settings.frame_stack), np.uint8)
+
+
+CASES = [(p, a) for p in PROTOCOLS for a in sorted(ALGOS)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("protocol", "algo"), CASES)
+def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str, algo: str) -> None:
+    from rl_zoo3.exp_manager import ExperimentManager  # noqa: F401  (rl-zoo import side effects)
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    built: dict[str, Any] = {}
+    for base in PAPER_TASKS:
+        for task in (base, f"{base}_features"):
+            resolved = resolve_hyperparams(algo, resolve_task(task), protocol)
+            assert resolved.hyperparams["n_timesteps"] > 0
+            key = f"{resolved.entry}"
+            if key in built:
+                assert built[key] == resolved.hyperparams, "same entry, same settings"
+                continue
+            built[key] = resolved.hyperparams
+            kwargs = materialize(resolved.hyperparams)
+            for harness_key in ("n_timesteps", "n_envs", "env_kwargs", "noise_std", "noise_type"):
+                kwargs.pop(harness_key, None)
+            if "noise_type" in resolved.hyperparams:
+                kwargs["action_noise"] = NormalActionNoise(np.zeros(9), resolved.hyperparams["noise_std"] * np.ones(9))
+            if "buffer_size" in kwargs:
+                kwargs["buffer_size"] = 1000  # the real sizes are GBs; allocation is not the point here
+            env = SpacesEnv(_spaces_for(task, resolved.env_kwargs), spaces.Box(-1, 1, (9,), np.float32))
+            model = ALGOS[algo](env=env, device="cpu", **kwargs)
+            assert model.policy is not None
+            if protocol == "paper" and not task.endswith("_features"):
+                widths = [
+                    m.out_features for m in model.policy.modules() if isinstance(m, __import__("torch").nn.Linear)
+                ]
+                assert widths[:3] == [512, 256, 128], "the paper's MLP on the flattened frame"
+    assert set(built) <= {"default", "default_features", *PAPER_TASKS}
+
+
+def test_paper_protocol_settings() -> None:
+    # The settings PROTOCOL.md lists; a change to the YAML that breaks one must fail here.
+    sac = resolve_hyperparams("sac", resolve_task("reach_site"), "paper").hyperparams
+    assert sac["learning_rate"] == 1e-3 and sac["ent_coef"] == 0.2 and sac["batch_size"] == 100
+    assert (sac["learning_starts"], sac["train_freq"], sac["gradient_steps"], sac["tau"]) == (
+        10000,
+        50,
+        50,
+        0.005,
+    )
+    assert sac["env_kwargs"] == {"frame_stack": 1, "action_repeat": 1} and sac["n_timesteps"] == 400000
+    td3 = resolve_hyperparams("td3", resolve_task("lift_brick"), "paper").hyperparams
+    assert (td3["policy_delay"], td3["target_policy_noise"], td3["target_noise_clip"], td3["noise_std"]) == (
+        2,
+        0.2,
+        0.5,
+        0.1,
+    )
+    ppo = resolve_hyperparams("ppo", resolve_task("place_brick"), "paper").hyperparams
+    assert (ppo["n_steps"], ppo["batch_size"], ppo["n_epochs"], ppo["target_kl"], ppo["clip_range"]) == (
+        2000,
+        2000,
+        80,
+        0.01,
+        0.2,
+    )
+    trpo = resolve_hyperparams("trpo", resolve_task("place_brick"), "paper").hyperparams
+    assert (trpo["target_kl"], trpo["cg_damping"], trpo["cg_max_steps"], trpo["line_search_max_iter"]) == (
+        0.01,
+        0.1,
+        10,
+        10,
+    )
+    vpg = resolve_hyperparams("vpg", resolve_task("reach_duplo"), "paper").hyperparams
+    assert vpg["n_steps"] == 2000 and vpg["use_rms_prop"] is False and vpg["gae_lambda"] == 0.95
+    assert vpg["policy_kwargs"]["activation_fn"] == "Tanh" and vpg["policy_kwargs"]["log_std_init"] == -0.5
+
+
+def test_default_protocol_pixel_settings() -> None:
+    for algo in ALGOS:
+        hp = resolve_hyperparams(algo, resolve_task("reach_site"), "default").hyperparams
+        assert hp["policy"] == "CnnPolicy"
+        assert hp["env_kwargs"] == {"frame_stack": 3, "action_repeat": 2}
+        assert (
+            resolve_hyperparams(algo, resolve_task("reach_site_features"), "default").hyperparams["policy"]
+            == "MlpPolicy"
+        )
+
+
+def test_overrides_merge_env_kwargs_key_by_key() -> None:
+    resolved = resolve_hyperparams("sac", resolve_task("reach_site"), env_kwargs={"render_quality": "fast"})
+    assert resolved.env_kwargs == {"frame_stack": 3, "action_repeat": 2, "render_quality": "fast"}

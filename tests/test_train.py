@@ -1,0 +1,194 @@
+"""The training CLI: every algorithm on a pixel and a state task, run folders, resume, bad input."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import torch
+import yaml
+
+from harness.algos import ALGOS
+from harness.train import main
+
+# Tiny settings per algorithm so a CLI run takes seconds on CPU.
+TINY: dict[str, list[str]] = {
+    "vpg": ["n_steps:50", "n_envs:1"],
+    "trpo": ["n_steps:50", "batch_size:25", "n_critic_updates:1", "n_envs:1"],
+    "ppo": ["n_steps:50", "batch_size:25", "n_epochs:1", "n_envs:1"],
+    "ddpg": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
+    "td3": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
+    "sac": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
+}
+
+
+def tiny_args(
+    algo: str, task: str, folder: Path, steps: int = 200, seed: int = 1, extra: list[str] | None = None
+) -> list[str]:
+    """CLI arguments for a short run with tiny networks (MLPs on pixels are cheapest).
+
+    Pixel runs use the fast render profile and action repeat 4 (63-step episodes): rendering is
+    nearly all their cost on CPU.
+    """
+    params = [*TINY[algo], "policy:MlpPolicy", "policy_kwargs:{net_arch: [8]}"]
+    args = ["--algo", algo, "--env", task, "-n", str(steps), "-f", str(folder), "--seed", str(seed)]
+    args += ["--eval-freq", str(steps), "--eval-episodes", "1", "--verbose", "0", "-params", *params]
+    if task.endswith("_features"):
+        return args + (extra or [])
+    return [*args, "--env-kwargs", "render_quality:fast", "action_repeat:4", *(extra or [])]
+
+
+def run_folder(folder: Path, algo: str, task: str, n: int = 1) -> Path:
+    return folder / algo / f"{task}_{n}"
+
+
+@pytest.mark.parametrize("task", ["reach_site", "reach_site_features"])
+@pytest.mark.parametrize("algo", sorted(ALGOS))
+def test_cli_trains_and_writes_the_run_folder(algo: str, task: str, tmp_path: Path) -> None:
+    steps = 200 if task.endswith("_features") else 100
+    assert main(tiny_args(algo, task, tmp_path, steps=steps)) == 0
+    run = run_folder(tmp_path, algo, task)
+    for name in (f"{task}.zip", "best_model.zip", "evaluations.npz", "0.monitor.csv"):
+        assert (run / name).is_file(), name
+    for name in ("config.yml", "args.yml", "command.txt", "run.yml"):
+        assert (run / task / name).is_file(), name
+    record = yaml.safe_load((run / task / "run.yml").read_text())
+    assert record["status"] == "finished"
+    assert record["seed"] == 1 and record["protocol"] == "default"
+    assert record["num_timesteps"] >= steps
+    assert record["render_quality"] == ("default" if task.endswith("_features") else "fast")
+    assert record["versions"]["stable-baselines3"].startswith("2.")
+    assert len(record["git"]["commit"] or "x" * 40) == 40
+    config = yaml.safe_load((run / task / "config.yml").read_text())
+    assert config["policy_kwargs"] == {"net_arch": [8]}
+    episodes = (run / "0.monitor.csv").read_text().splitlines()[2:]
+    assert len(episodes) >= 1, "one row per finished training episode"
+    assert np.load(run / "evaluations.npz")["results"].shape[1] == 1
+
+
+@pytest.mark.parametrize("algo", sorted(ALGOS))
+def test_saved_model_round_trip(algo: str, tmp_path: Path) -> None:
+    import wrappers
+
+    task = "reach_site_features"
+    assert main(tiny_args(algo, task, tmp_path)) == 0
+    cls = ALGOS[algo]
+    first = cls.load(run_folder(tmp_path, algo, task) / f"{task}.zip", device="cpu")
+    first.save(tmp_path / "again.zip")
+    second = cls.load(tmp_path / "again.zip", device="cpu")
+    for (name, a), (_, b) in zip(first.policy.state_dict().items(), second.policy.state_dict().items(), strict=True):
+        assert torch.equal(a, b), name
+    env = wrappers.make_env(task, action_repeat=2)
+    obs = np.stack([env.reset(seed=s)[0] for s in range(5)])
+    np.testing.assert_array_equal(first.predict(obs, deterministic=True)[0], second.predict(obs, deterministic=True)[0])
+
+
+def test_same_seed_same_result(tmp_path: Path) -> None:
+    for _ in range(2):
+        assert main(tiny_args("sac", "reach_site_features", tmp_path, steps=300, seed=7)) == 0
+    a = ALGOS["sac"].load(run_folder(tmp_path, "sac", "reach_site_features", 1) / "reach_site_features.zip")
+    b = ALGOS["sac"].load(run_folder(tmp_path, "sac", "reach_site_features", 2) / "reach_site_features.zip")
+    for (name, x), (_, y) in zip(a.policy.state_dict().items(), b.policy.state_dict().items(), strict=True):
+        assert torch.equal(x, y), name
+
+
+def test_drawn_seed_is_recorded(tmp_path: Path) -> None:
+    args = tiny_args("ppo", "reach_site_features", tmp_path)
+    args[args.index("--seed") + 1] = "-1"
+    assert main(args) == 0
+    run = run_folder(tmp_path, "ppo", "reach_site_features")
+    seed = yaml.safe_load((run / "reach_site_features" / "run.yml").read_text())["seed"]
+    assert isinstance(seed, int) and seed >= 0
+    assert yaml.safe_load((run / "reach_site_features" / "args.yml").read_text())["seed"] == seed
+
+
+def test_continue_training_keeps_counting_and_the_replay_buffer(tmp_path: Path) -> None:
+    task = "reach_site_features"
+    assert main(tiny_args("sac", task, tmp_path, extra=["--save-replay-buffer"])) == 0
+    first = run_folder(tmp_path, "sac", task, 1)
+    assert (first / "replay_buffer.pkl").is_file()
+    args = tiny_args("sac", task, tmp_path, extra=["--save-replay-buffer", "-i", str(first / f"{task}.zip")])
+    assert main(args) == 0
+    second = run_folder(tmp_path, "sac", task, 2)
+    model = ALGOS["sac"].load(second / f"{task}.zip")
+    assert model.num_timesteps == 400
+    model.load_replay_buffer(second / "replay_buffer.pkl")
+    assert model.replay_buffer is not None and model.replay_buffer.size() == 400
+    record = yaml.safe_load((second / task / "run.yml").read_text())
+    assert record["continued_from"].endswith(f"{task}_1/{task}.zip")
+
+
+BAD_INPUT = [
+    (["--algo", "sacc"], "unknown algorithm 'sacc'. Did you mean: 'sac'?"),
+    (["--env", "reach_sight"], "unknown task 'reach_sight'. Did you mean: 'reach_site'"),
+    (
+        ["-params", "learning_rat:1e-3"],
+        "unknown hyperparameter 'learning_rat' for sac. Did you mean: 'learning_rate'",
+    ),
+    (["-params", "batch_size:many"], "hyperparameter batch_size must be an integer, got 'many' (str)"),
+    (["-params", "gamma:1.5"], "hyperparameter gamma must be in (0.0, 1.0], got 1.5"),
+    (["-params", "tau:-0.1"], "hyperparameter tau must be in [0.0, 1.0], got -0.1"),
+    (
+        ["-params", "policy_kwargs:{net_arc: [8]}"],
+        "unknown policy_kwargs key 'net_arc' for sac MlpPolicy. Did you mean: 'net_arch'?",
+    ),
+    (["-params", "policy_kwargs:dict(net_arch=__import__('os').getcwd())"], "unsupported expression"),
+    (
+        ["-params", "policy_kwargs:{activation_fn: Sigmoidd}"],
+        "policy_kwargs activation_fn='Sigmoidd' is not allowed",
+    ),
+    (
+        ["-params", "frame_stack:3"],
+        "hyperparameter 'frame_stack' is not supported here: set env_kwargs: {frame_stack: k}",
+    ),
+    (["--env-kwargs", "frame_stack:0"], "frame_stack must be an integer >= 1, got 0"),
+    (["--env-kwargs", "framestack:2"], "unknown env kwarg 'framestack'. Did you mean: 'frame_stack'?"),
+    (
+        ["--protocol", "papers"],
+        "--protocol must be one of ['default', 'paper'], got 'papers'. Did you mean: 'paper'?",
+    ),
+    (["-i", "missing.zip"], "-i/--trained-agent must be an existing .zip model, got 'missing.zip'"),
+    (["-conf", "missing.yml"], "cannot read hyperparameter file 'missing.yml'"),
+]
+
+
+@pytest.mark.parametrize(("extra", "message"), BAD_INPUT)
+def test_bad_input_fails_before_training(extra: list[str], message: str, tmp_path: Path, capsys: Any) -> None:
+    args = ["--algo", "sac", "--env", "reach_site_features", "-f", str(tmp_path / "logs"), *extra]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ")
+    assert message in err[0]
+    assert not (tmp_path / "logs").exists(), "nothing may be written for bad input"
+
+
+def test_bad_yaml_type_in_conf_file(tmp_path: Path, capsys: Any) -> None:
+    conf = tmp_path / "sac.yml"
+    conf.write_text('reach_site_features:\n  n_timesteps: 100\n  policy: MlpPolicy\n  batch_size: "256"\n')
+    assert main(["--algo", "sac", "--env", "reach_site_features", "-conf", str(conf), "-f", str(tmp_path)]) == 2
+    assert "hyperparameter batch_size must be an integer, got '256' (str)" in capsys.readouterr().err
+
+
+def test_bad_input_leaves_existing_run_untouched(tmp_path: Path) -> None:
+    assert main(tiny_args("ppo", "reach_site_features", tmp_path)) == 0
+    before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+    args = tiny_args("ppo", "reach_site_features", tmp_path, extra=["--env-kwargs", "action_repeat:0"])
+    assert main(args) == 2
+    after = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+    assert before == after
+
+
+def test_cli_error_has_no_traceback_and_exits_nonzero(tmp_path: Path) -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "harness.train", "--algo", "sac", "--env", "reach_sight", "-f", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    assert "error: unknown task 'reach_sight'" in result.stderr
