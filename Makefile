@@ -32,8 +32,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
+# A small real example: one random pixel episode, then a short SAC run on a state task
+# (about 2-3 minutes on 2 CPU cores) written to logs/demo/sac/reach_site_features_<N>/.
 demo: setup
-	$(PY) -m harness.demo
+	$(PY) -m harness.demo --skip-build-all
+	$(PY) -m harness.train --algo sac --env reach_site_features -n 3000 --eval-freq 3000 --eval-episodes 3 \
+	  -f logs/demo --seed 0 -P --verbose 0
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -124,7 +125,21 @@ def train(args: argparse.Namespace) -> str:
     experiment.learn(model)
     experiment.save_trained_model(model)
     experiment.write_run_record(status="finished", model=model)
+    _print_summary(Path(experiment.save_path), model.num_timesteps, time.time() - experiment.started)
     return str(experiment.save_path)
+
+
+def _print_summary(run: Path, steps: int, seconds: float) -> None:
+    import numpy as np
+
+    line = f"Finished {steps} steps in {seconds:.0f} s -> {run}"
+    evaluations = run / "evaluations.npz"
+    if evaluations.is_file():
+        results = np.load(evaluations)["results"]
+        if len(results):
+            last = results[-1]
+            line += f"; last evaluation: {last.mean():.2f} +/- {last.std():.2f} over {len(last)} episodes"
+    print(line)
 
 
 def main(argv: list[str] | None = None) -> int:
