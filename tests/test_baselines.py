@@ -1,0 +1,23 @@
+"""The random and zero-action reference policies."""
+
+from __future__ import annotations
+
+import pytest
+
+from harness.baselines import run_baseline
+from harness.errors import ConfigError
+
+
+def test_baselines_are_reproducible_and_differ() -> None:
+    a = run_baseline("random", "reach_site_features", 2, seed=5, env_kwargs={"action_repeat": 5})
+    b = run_baseline("random", "reach_site_features", 2, seed=5, env_kwargs={"action_repeat": 5})
+    zero = run_baseline("zero", "reach_site_features", 2, seed=5, env_kwargs={"action_repeat": 5})
+    assert a == b
+    assert a.lengths == (50, 50)
+    assert a.returns != zero.returns
+    assert all(0 <= r <= 250 for r in a.returns + zero.returns)
+
+
+def test_unknown_baseline() -> None:
+    with pytest.raises(ConfigError, match=r"unknown baseline 'randm'.*Did you mean: 'random'"):
+        run_baseline("randm", "reach_site_features", 1, seed=0)
