@@ -54,15 +54,13 @@ def run_baseline(
         )
     env = wrappers.make_env(task, **(env_kwargs or {}))
     env.action_space.seed(seed)
+    zero = np.zeros_like(env.action_space.sample())
     returns, lengths = [], []
     for episode in range(n_episodes):
         env.reset(seed=seed + episode)
         total, steps, done = 0.0, 0, False
         while not done:
-            if policy == "random":
-                action = env.action_space.sample()
-            else:
-                action = np.zeros(env.action_space.shape, dtype=np.float32)
+            action = env.action_space.sample() if policy == "random" else zero
             _, reward, terminated, truncated, _ = env.step(action)
             total += float(reward)
             steps += 1
