@@ -2,19 +2,31 @@
 # One real run per algorithm on reach_site_features (default protocol), then a summary table
 # with the random and zero-action baselines. Exact commands; nothing else is run.
 #   BUDGET=20000 SEED=0 bash benchmarks/features_runs.sh
-# On this project's 2-core CPU machine the six runs take about 20-30 minutes at BUDGET=20000.
+# Each run uses one torch thread (small MLPs gain nothing from more) and two runs go side by
+# side, one per core of this project's 2-core machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
-BUDGET=${BUDGET:-20000}
+BUDGET=${BUDGET:-30000}
 SEED=${SEED:-0}
 TASK=${TASK:-reach_site_features}
 LOGS=${LOGS:-logs/features_runs}
 OUT=${OUT:-results/features_runs}
 
-for algo in vpg trpo ppo ddpg td3 sac; do
-  "$PY" -m harness.train --algo "$algo" --env "$TASK" -n "$BUDGET" --seed "$SEED" \
-    --eval-freq "$BUDGET" --eval-episodes 10 -f "$LOGS" --verbose 0
+run() {
+  "$PY" -m harness.train --algo "$1" --env "$TASK" -n "$BUDGET" --seed "$SEED" --num-threads 1 \
+    --eval-freq "$BUDGET" --eval-episodes 20 -f "$LOGS" --verbose 0 > "$LOGS/$1.log" 2>&1
+}
+mkdir -p "$LOGS"
+for pair in "sac vpg" "td3 trpo" "ddpg ppo"; do
+  set -- $pair
+  run "$1" & run "$2" & wait
 done
 mkdir -p "$OUT"
-"$PY" benchmarks/summarize_runs.py "$LOGS" --baseline-episodes 10 | tee "$OUT/summary.md"
+{
+  echo "# One run per algorithm on $TASK, default protocol, seed $SEED, $BUDGET agent steps"
+  echo
+  echo "Command: BUDGET=$BUDGET SEED=$SEED TASK=$TASK bash benchmarks/features_runs.sh"
+  echo
+  "$PY" benchmarks/summarize_runs.py "$LOGS" --baseline-episodes 100
+} | tee "$OUT/summary.md"

@@ -5,6 +5,8 @@ one gradient step per long rollout (A2C always takes exactly one), Adam instead 
 GAE lambda 0.95, normalised advantages, no entropy bonus and no gradient clipping. What A2C
 cannot express: the original trains the value net with its own optimizer for 80 steps per
 rollout; here policy and value share one Adam step (``vf_coef`` weights the value loss).
+
+``drqv2`` is this project's DrQ-v2 (``drqv2/``), pixel tasks only.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
+from drqv2 import DrQV2
 from harness.errors import ConfigError, did_you_mean
 
 ALGOS: dict[str, type[BaseAlgorithm]] = {
@@ -23,6 +26,7 @@ ALGOS: dict[str, type[BaseAlgorithm]] = {
     "ddpg": DDPG,
     "td3": TD3,
     "sac": SAC,
+    "drqv2": DrQV2,
 }
 
 

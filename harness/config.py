@@ -23,6 +23,9 @@ from typing import Any
 import yaml
 from stable_baselines3.common.base_class import BaseAlgorithm
 
+from drqv2.augmentation import AUGMENTATION_MODES, check_pad
+from drqv2.policies import COMPUTE_DTYPES
+from drqv2.schedules import parse_schedule
 from harness.algos import get_algo
 from harness.errors import ConfigError, did_you_mean
 from wrappers.factory import check_env_kwargs
@@ -53,7 +56,7 @@ OPTIMIZERS = ("Adam", "AdamW", "RMSprop", "SGD")
 FEATURES_EXTRACTORS = ("NatureCNN", "FlattenExtractor", "CombinedExtractor")
 NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
 #: Replay buffers a file may name in ``replay_buffer_class``.
-REPLAY_BUFFERS = ("ReplayBuffer",)
+REPLAY_BUFFERS = ("ReplayBuffer", "FrameStackReplayBuffer")
 
 
 # --------------------------------------------------------------------------- parsing
@@ -212,6 +215,12 @@ def _train_freq(key: str, value: Any) -> Any:
     return _as_int(key, value, 1)
 
 
+def _std_schedule(value: Any) -> Any:
+    # DrQ-v2's "linear(init,final,duration)" or a number; kept as written, for config.yml.
+    parse_schedule(value)
+    return value
+
+
 def _optional_positive(key: str, value: Any) -> Any:
     return None if value is None else _as_float(key, value, 0.0, open_low=True)
 
@@ -248,6 +257,12 @@ _RULES: dict[str, Any] = {
     "noise_std": lambda k, v: _as_float(k, v, 0.0),
     "replay_buffer_class": lambda k, v: _choice(k, v, REPLAY_BUFFERS),
     "replay_buffer_kwargs": lambda k, v: _mapping(k, v),
+    # DrQ-v2's own keys: checked here too, so a bad value stops before a run folder exists.
+    "stddev_schedule": lambda k, v: _std_schedule(v),
+    "stddev_clip": lambda k, v: _as_float(k, v, 0.0),
+    "augmentation_pad": lambda k, v: check_pad(v),
+    "augmentation_mode": lambda k, v: _choice(k, v, AUGMENTATION_MODES),
+    "compute_dtype": lambda k, v: _choice(k, v, COMPUTE_DTYPES),
 }
 
 
@@ -404,7 +419,11 @@ def _entry_key(entries: dict[str, Any], task: TaskSpec, source: Path) -> str:
     for key in fallbacks:
         if key in entries:
             return key
-    raise ConfigError(f"{str(source)!r} has no entry for {task.name!r} (looked for {fallbacks})")
+    pixels_only = task.modality is Modality.FEATURES and "default" in entries
+    hint = (
+        f"; its entries are for pixel tasks only (e.g. {task.name.removesuffix('_features')!r})" if pixels_only else ""
+    )
+    raise ConfigError(f"{str(source)!r} has no entry for {task.name!r} (looked for {fallbacks}){hint}")
 
 
 def resolve_hyperparams(
@@ -462,7 +481,10 @@ def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
                 kwargs[key] = getattr(module, kwargs[key].rsplit(".", 1)[-1])
         out["policy_kwargs"] = kwargs
     if isinstance(out.get("replay_buffer_class"), str):
-        out["replay_buffer_class"] = getattr(buffers, out["replay_buffer_class"])
+        from drqv2.buffers import FrameStackReplayBuffer
+
+        replay_buffers = {"ReplayBuffer": buffers.ReplayBuffer, "FrameStackReplayBuffer": FrameStackReplayBuffer}
+        out["replay_buffer_class"] = replay_buffers[out["replay_buffer_class"]]
     if isinstance(out.get("train_freq"), list):
         out["train_freq"] = tuple(out["train_freq"])
     return out

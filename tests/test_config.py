@@ -80,6 +80,8 @@ def _spaces_for(task: str, env_kwargs: dict[str, Any]) -> spaces.Space[Any]:
 
 
 CASES = [(p, a) for p in PROTOCOLS for a in sorted(ALGOS)]
+#: Algorithms without _features entries.
+PIXEL_ONLY = {"drqv2"}
 
 
 @pytest.mark.slow
@@ -91,6 +93,10 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
     built: dict[str, Any] = {}
     for base in PAPER_TASKS:
         for task in (base, f"{base}_features"):
+            if algo in PIXEL_ONLY and task.endswith("_features"):
+                with pytest.raises(ConfigError, match="pixel tasks only"):
+                    resolve_hyperparams(algo, resolve_task(task), protocol)
+                continue
             resolved = resolve_hyperparams(algo, resolve_task(task), protocol)
             assert resolved.hyperparams["n_timesteps"] > 0
             key = f"{resolved.entry}"
@@ -108,7 +114,7 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
             env = SpacesEnv(_spaces_for(task, resolved.env_kwargs), spaces.Box(-1, 1, (9,), np.float32))
             model = ALGOS[algo](env=env, device="cpu", **kwargs)
             assert model.policy is not None
-            if protocol == "paper" and not task.endswith("_features"):
+            if protocol == "paper" and not task.endswith("_features") and algo not in PIXEL_ONLY:
                 widths = [
                     m.out_features for m in model.policy.modules() if isinstance(m, __import__("torch").nn.Linear)
                 ]
@@ -159,6 +165,8 @@ def test_default_protocol_pixel_settings() -> None:
         hp = resolve_hyperparams(algo, resolve_task("reach_site"), "default").hyperparams
         assert hp["policy"] == "CnnPolicy"
         assert hp["env_kwargs"] == {"frame_stack": 3, "action_repeat": 2}
+        if algo in PIXEL_ONLY:
+            continue
         assert (
             resolve_hyperparams(algo, resolve_task("reach_site_features"), "default").hyperparams["policy"]
             == "MlpPolicy"

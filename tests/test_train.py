@@ -23,7 +23,20 @@ TINY: dict[str, list[str]] = {
     "ddpg": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
     "td3": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
     "sac": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
+    "drqv2": ["learning_starts:50", "buffer_size:1000", "batch_size:8", "compute_dtype:float32"],
 }
+#: Tiny networks: an MLP on pixels for SB3's algorithms; DrQ-v2 has only its CNN policy.
+TINY_POLICY: dict[str, list[str]] = {
+    "drqv2": ["policy_kwargs:{feature_dim: 8, net_arch: [16], features_extractor_kwargs: {n_filters: 4, n_layers: 2}}"],
+}
+DEFAULT_TINY_POLICY = ["policy:MlpPolicy", "policy_kwargs:{net_arch: [8]}"]
+PIXEL_ONLY = {"drqv2"}
+CASES = [
+    (algo, task)
+    for algo in sorted(ALGOS)
+    for task in ("reach_site", "reach_site_features")
+    if not (algo in PIXEL_ONLY and task.endswith("_features"))
+]
 
 
 def tiny_args(
@@ -34,7 +47,7 @@ def tiny_args(
     Pixel runs use the fast render profile and action repeat 4 (63-step episodes): rendering is
     nearly all their cost on CPU.
     """
-    params = [*TINY[algo], "policy:MlpPolicy", "policy_kwargs:{net_arch: [8]}"]
+    params = [*TINY[algo], *TINY_POLICY.get(algo, DEFAULT_TINY_POLICY)]
     args = ["--algo", algo, "--env", task, "-n", str(steps), "-f", str(folder), "--seed", str(seed)]
     args += ["--eval-freq", str(steps), "--eval-episodes", "1", "--verbose", "0", "-params", *params]
     if task.endswith("_features"):
@@ -46,8 +59,7 @@ def run_folder(folder: Path, algo: str, task: str, n: int = 1) -> Path:
     return folder / algo / f"{task}_{n}"
 
 
-@pytest.mark.parametrize("task", ["reach_site", "reach_site_features"])
-@pytest.mark.parametrize("algo", sorted(ALGOS))
+@pytest.mark.parametrize(("algo", "task"), CASES)
 def test_cli_trains_and_writes_the_run_folder(algo: str, task: str, tmp_path: Path) -> None:
     steps = 200 if task.endswith("_features") else 100
     assert main(tiny_args(algo, task, tmp_path, steps=steps)) == 0
@@ -64,13 +76,13 @@ def test_cli_trains_and_writes_the_run_folder(algo: str, task: str, tmp_path: Pa
     assert record["versions"]["stable-baselines3"].startswith("2.")
     assert len(record["git"]["commit"] or "x" * 40) == 40
     config = yaml.safe_load((run / task / "config.yml").read_text())
-    assert config["policy_kwargs"] == {"net_arch": [8]}
+    assert config["policy_kwargs"]["net_arch"] == ([16] if algo in PIXEL_ONLY else [8])
     episodes = (run / "0.monitor.csv").read_text().splitlines()[2:]
     assert len(episodes) >= 1, "one row per finished training episode"
     assert np.load(run / "evaluations.npz")["results"].shape[1] == 1
 
 
-@pytest.mark.parametrize("algo", sorted(ALGOS))
+@pytest.mark.parametrize("algo", sorted(set(ALGOS) - PIXEL_ONLY))  # drqv2: tests/test_drqv2.py
 def test_saved_model_round_trip(algo: str, tmp_path: Path) -> None:
     import wrappers
 

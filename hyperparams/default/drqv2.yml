@@ -1,0 +1,44 @@
+# "default" protocol, DrQ-v2: the reference configuration (facebookresearch/drqv2 @ c0c650b;
+# PROTOCOL.md "DrQ-v2 reference") on this project's pixel tasks, frame stack 3, action repeat 2.
+# n_timesteps counts agent steps (500k agent steps = 1M control steps), like the other defaults.
+#
+# Replay: FrameStackReplayBuffer stores each 3x84x84 frame once (about 21.9 KB per transition
+# with its bookkeeping; SB3's buffer stores obs and next_obs, 127 KB), so 800k transitions take
+# about 17.5 GB: what fits a 24 GB machine beside the learner and the renderer. The reference
+# keeps 1e6 (21.9 GB here).
+#
+# Speed (benchmarks/drqv2_speed.py), each changing numerics only, not the maths:
+# - bfloat16 autocast and channels_last for the convolutions (nearly all the FLOPs);
+# - augmentation_mode crop: the random shift as an exact integer crop on uint8 instead of
+#   bilinear grid_sample (equal up to grid_sample's rounding, < 0.004 on the 0-255 scale).
+# Together an update at batch 256 ran 2.6x faster than fp32 (2.2 s -> 0.86 s, 1 torch thread,
+# 2-core CPU with AMX). On a shared 2-core machine run with --num-threads 1: two threads were
+# about 2x slower there.
+# compute_dtype: float32, channels_last: false and augmentation_mode: grid_sample give the
+# reference's arithmetic (the paper protocol uses them).
+#
+# Pixels only: DrQ-v2 has no entry for the _features tasks.
+default:
+  n_timesteps: 500000
+  policy: CnnPolicy
+  buffer_size: 800000
+  replay_buffer_class: FrameStackReplayBuffer
+  replay_buffer_kwargs: {frame_stack: 3}  # must equal env_kwargs frame_stack (checked on every add)
+  learning_starts: 2000
+  batch_size: 256
+  learning_rate: 1.0e-4
+  tau: 0.01
+  gamma: 0.99
+  n_steps: 3
+  train_freq: 2
+  gradient_steps: 1
+  stddev_schedule: linear(1.0,0.1,500000)
+  stddev_clip: 0.3
+  augmentation_pad: 4
+  augmentation_mode: crop  # the same shifts as grid_sample, exact, on uint8, 7-10x faster
+  compute_dtype: bfloat16
+  channels_last: true
+  policy_kwargs:
+    feature_dim: 50
+    net_arch: [1024, 1024]
+  env_kwargs: {frame_stack: 3, action_repeat: 2}
