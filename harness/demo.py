@@ -11,7 +11,7 @@ import sys
 import time
 
 import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
-from harness.errors import HarnessError
+from harness.errors import run_cli
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -58,16 +58,15 @@ def play_episode(task: str, seed: int, render_quality: str) -> float:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
     args = parse_args(argv)
-    try:
+
+    def body() -> None:
         print(f"MUJOCO_GL={wrappers.select_gl_backend().backend}")
         if not args.skip_build_all:
             print(f"Building all {len(wrappers.TASKS)} tasks:")
             build_all()
         play_episode(args.task, args.seed, args.render_quality)
-    except HarnessError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+
+    return run_cli(body)
 
 
 if __name__ == "__main__":

@@ -7,7 +7,8 @@ the closest allowed value ("did you mean"). CLIs print ``str(error)`` and exit n
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+import sys
+from collections.abc import Callable, Iterable
 
 
 def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
@@ -43,3 +44,17 @@ class UnknownTaskError(HarnessError, ValueError):
 
 class RenderingUnavailableError(HarnessError, RuntimeError):
     """No headless OpenGL backend works, so pixel observations cannot be rendered."""
+
+
+def run_cli(body: Callable[[], object]) -> int:
+    """Run a command-line entry point's body and return its exit code.
+
+    A :class:`HarnessError` (bad input the user can fix) becomes one ``error: ...`` line on
+    stderr and exit code 2, with no traceback; anything else is a bug and propagates.
+    """
+    try:
+        body()
+    except HarnessError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0

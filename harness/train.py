@@ -17,7 +17,7 @@ from typing import Any
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
-from harness.errors import ConfigError, HarnessError
+from harness.errors import ConfigError, run_cli
 from wrappers.factory import check_env_kwargs
 
 
@@ -145,12 +145,7 @@ def _print_summary(run: Path, steps: int, seconds: float) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, validate, train; exit code 2 with one line on bad input."""
     args = build_parser().parse_args(argv)
-    try:
-        train(args)
-    except HarnessError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    return run_cli(lambda: train(args))
 
 
 if __name__ == "__main__":

@@ -21,3 +21,12 @@ def test_baselines_are_reproducible_and_differ() -> None:
 def test_unknown_baseline() -> None:
     with pytest.raises(ConfigError, match=r"unknown baseline 'randm'.*Did you mean: 'random'"):
         run_baseline("randm", "reach_site_features", 1, seed=0)
+
+
+def test_demo_plays_an_episode(capsys: pytest.CaptureFixture[str]) -> None:
+    from harness.demo import main
+
+    assert main(["--skip-build-all", "--task", "reach_site_features"]) == 0
+    assert "reach_site_features: random policy, seed 0: return" in capsys.readouterr().out
+    assert main(["--skip-build-all", "--task", "reach_sit"]) == 2
+    assert "Did you mean: 'reach_site'" in capsys.readouterr().err
