@@ -76,6 +76,13 @@ class Experiment(ExperimentManager):
         if self.tensorboard_log is not None:
             self.tensorboard_log = str(Path(kwargs["tensorboard_log"]) / self.env_name)
         self.started = time.time()
+        # Captured once, at the start: the code that runs is the code checked out now, even if
+        # the checkout changes before the run ends.
+        self._provenance: dict[str, Any] = {
+            "git": run_record.git_state(),
+            "machine": run_record.machine(),
+            "versions": run_record.package_versions(),
+        }
 
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
         """Return the already-validated entry (and the copy that ``config.yml`` records)."""
@@ -148,9 +155,7 @@ class Experiment(ExperimentManager):
             "env": env_settings,
             "render_quality": env_settings["render_quality"],
             "device": str(self.device),
-            "git": run_record.git_state(),
-            "machine": run_record.machine(),
-            "versions": run_record.package_versions(),
+            **self._provenance,
             "started_at": dt.datetime.fromtimestamp(self.started, dt.timezone.utc).isoformat(timespec="seconds"),
         }
         if model is not None:

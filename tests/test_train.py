@@ -204,3 +204,15 @@ def test_cli_error_has_no_traceback_and_exits_nonzero(tmp_path: Path) -> None:
     assert result.returncode == 2
     assert "Traceback" not in result.stderr
     assert "error: unknown task 'reach_sight'" in result.stderr
+
+
+def test_run_record_keeps_the_commit_the_run_started_from(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from harness import run_record
+
+    states = iter([{"commit": "a" * 40, "dirty": False}, {"commit": "b" * 40, "dirty": True}])
+    monkeypatch.setattr(run_record, "git_state", lambda: next(states))
+    assert main(tiny_args("ppo", "reach_site_features", tmp_path)) == 0
+    record = yaml.safe_load(
+        (run_folder(tmp_path, "ppo", "reach_site_features") / "reach_site_features" / "run.yml").read_text()
+    )
+    assert record["git"] == {"commit": "a" * 40, "dirty": False}
