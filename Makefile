@@ -32,12 +32,14 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
-# A small real example: one random pixel episode, then a short SAC run on a state task
-# (about 2-3 minutes on 2 CPU cores) written to logs/demo/sac/reach_site_features_<N>/.
+# A small real example: one random pixel episode of reach_site, then a short TD3 run on
+# reach_site_features (5000 updates, about a minute on 2 CPU cores) written to
+# logs/demo/td3/reach_site_features_<N>/. Learning this task takes ~60k steps (tests/test_learning.py).
 demo: setup
 	$(PY) -m harness.demo --skip-build-all
-	$(PY) -m harness.train --algo sac --env reach_site_features -n 3000 --eval-freq 3000 --eval-episodes 3 \
-	  -f logs/demo --seed 0 -P --verbose 0
+	$(PY) -m harness.train --algo td3 --env reach_site_features -n 6000 --eval-freq 6000 --eval-episodes 5 \
+	  -f logs/demo --seed 0 -P --verbose 0 --num-threads 1 \
+	  -params learning_starts:1000 batch_size:128 "policy_kwargs:{net_arch: [128, 128]}"
 
 lint: setup
 	$(VENV)/bin/ruff check .
