@@ -22,8 +22,10 @@ from typing import Any
 
 import yaml
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.buffers import ReplayBuffer
 
 from drqv2.augmentation import AUGMENTATION_MODES, check_pad
+from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.policies import COMPUTE_DTYPES
 from drqv2.schedules import parse_schedule
 from harness.algos import get_algo
@@ -56,7 +58,11 @@ OPTIMIZERS = ("Adam", "AdamW", "RMSprop", "SGD")
 FEATURES_EXTRACTORS = ("NatureCNN", "FlattenExtractor", "CombinedExtractor")
 NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
 #: Replay buffers a file may name in ``replay_buffer_class``.
-REPLAY_BUFFERS = ("ReplayBuffer", "FrameStackReplayBuffer")
+REPLAY_BUFFER_CLASSES: dict[str, type[ReplayBuffer]] = {
+    "ReplayBuffer": ReplayBuffer,
+    "FrameStackReplayBuffer": FrameStackReplayBuffer,
+}
+REPLAY_BUFFERS = tuple(REPLAY_BUFFER_CLASSES)
 
 
 # --------------------------------------------------------------------------- parsing
@@ -466,7 +472,7 @@ def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
     imported by a user-given path, only looked up in the whitelists above.
     """
     import torch
-    from stable_baselines3.common import buffers, torch_layers
+    from stable_baselines3.common import torch_layers
 
     out = dict(hyperparams)
     if "policy_kwargs" in out:
@@ -481,10 +487,7 @@ def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
                 kwargs[key] = getattr(module, kwargs[key].rsplit(".", 1)[-1])
         out["policy_kwargs"] = kwargs
     if isinstance(out.get("replay_buffer_class"), str):
-        from drqv2.buffers import FrameStackReplayBuffer
-
-        replay_buffers = {"ReplayBuffer": buffers.ReplayBuffer, "FrameStackReplayBuffer": FrameStackReplayBuffer}
-        out["replay_buffer_class"] = replay_buffers[out["replay_buffer_class"]]
+        out["replay_buffer_class"] = REPLAY_BUFFER_CLASSES[out["replay_buffer_class"]]
     if isinstance(out.get("train_freq"), list):
         out["train_freq"] = tuple(out["train_freq"])
     return out

@@ -11,6 +11,7 @@ import sys
 import time
 
 import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
+from harness.baselines import run_baseline
 from harness.errors import run_cli
 
 
@@ -38,19 +39,10 @@ def build_all() -> None:
 
 def play_episode(task: str, seed: int, render_quality: str) -> float:
     """Run one episode with uniform random actions and return its undiscounted return."""
-    env = wrappers.make_env(task, render_quality=render_quality)
-    env.action_space.seed(seed)
-    env.reset(seed=seed)
-    total, steps, done = 0.0, 0, False
     start = time.perf_counter()
-    while not done:
-        _, reward, terminated, truncated, _ = env.step(env.action_space.sample())
-        total += float(reward)
-        steps += 1
-        done = terminated or truncated
-    elapsed = time.perf_counter() - start
-    env.close()
-    rate = steps / elapsed
+    stats = run_baseline("random", task, 1, seed, {"render_quality": render_quality})
+    total, steps = stats.returns[0], stats.lengths[0]
+    rate = steps / (time.perf_counter() - start)  # includes building the env
     print(f"{task}: random policy, seed {seed}: return {total:.3f} over {steps} steps ({rate:.1f} steps/s)")
     return total
 

@@ -111,6 +111,11 @@ def resolve_settings(
     )
 
 
+def _check_render_mode(render_mode: object) -> None:
+    if render_mode not in (None, "rgb_array"):
+        raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+
+
 def check_env_kwargs(task: str, env_kwargs: dict[str, Any]) -> EnvSettings:
     """Validate a dict of env kwargs (from YAML or ``--env-kwargs``) for ``task``.
 
@@ -122,8 +127,7 @@ def check_env_kwargs(task: str, env_kwargs: dict[str, Any]) -> EnvSettings:
                 f"unknown env kwarg {key!r}.{did_you_mean(key, ENV_KWARGS)} Allowed: {', '.join(ENV_KWARGS)}"
             )
     render_mode = env_kwargs.get("render_mode")
-    if render_mode not in (None, "rgb_array"):
-        raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+    _check_render_mode(render_mode)
     return resolve_settings(task, **{k: v for k, v in env_kwargs.items() if k != "render_mode"})
 
 
@@ -183,8 +187,7 @@ def make_env(
         render_quality=render_quality,
         render_size=render_size,
     )
-    if render_mode not in (None, "rgb_array"):
-        raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+    _check_render_mode(render_mode)
     spec = resolve_task(settings.task)
     mode, quality = settings.observation, settings.render_quality
     height, width = settings.render_size

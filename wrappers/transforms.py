@@ -102,12 +102,9 @@ class FrameStack(gym.ObservationWrapper[Any, Any, Any]):
         super().__init__(env)
         self.k = check_positive_int("frame_stack", k)
         space = env.observation_space
-        self._key: str | None = None
-        if isinstance(space, spaces.Dict):
-            self._key = key
-            inner = space[key]
-        else:
-            inner = space
+        dict_space = space if isinstance(space, spaces.Dict) else None
+        self._key: str | None = None if dict_space is None else key
+        inner = space if dict_space is None else dict_space[key]
         if not isinstance(inner, spaces.Box):
             raise TypeError(f"FrameStack needs Box observations, got {inner}")
         stacked = spaces.Box(
@@ -115,11 +112,10 @@ class FrameStack(gym.ObservationWrapper[Any, Any, Any]):
             high=np.concatenate([inner.high] * self.k, axis=-1),
             dtype=inner.dtype,
         )
-        if self._key is None:
+        if dict_space is None:
             self.observation_space = stacked
         else:
-            assert isinstance(space, spaces.Dict)  # narrowed above; for mypy
-            self.observation_space = spaces.Dict({**space.spaces, key: stacked})
+            self.observation_space = spaces.Dict({**dict_space.spaces, key: stacked})
         self._frames: deque[np.ndarray] = deque(maxlen=self.k)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
