@@ -1,0 +1,228 @@
+"""Write a run's Hugging Face hub folder (rl-zoo's layout) and upload it when online.
+
+    python -m harness.push_to_hub --algo sac --env reach_site_features -f logs --exp-id 1 \
+        --repo-id ORG/sac-reach_site_features [--output-dir DIR] [--offline]
+
+The folder holds ``<algo>-<task>.zip``, ``config.yml``, ``args.yml``, ``env_kwargs.yml``,
+``run.yml`` (seed, budget, commit, machine), ``results.json`` (a fresh evaluation),
+``train_eval_metrics.zip`` (monitor and evaluation logs), ``replay.mp4`` and ``README.md`` (the
+model card). ``python -m harness.evaluate --repo-id ORG/NAME --trust-pickles`` loads it back.
+With ``--offline`` (or ``HF_HUB_OFFLINE=1``) only the folder is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import sys
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from harness import run_record
+from harness.errors import ConfigError, HarnessError, run_cli
+from harness.evaluate import DEFAULT_SEED, AgentSource, check_repo_id, evaluate, from_run_folder
+
+#: The files this command writes; earlier copies are removed first so nothing stale remains.
+HUB_FILES = (
+    "config.yml",
+    "args.yml",
+    "env_kwargs.yml",
+    "run.yml",
+    "command.txt",
+    "results.json",
+    "train_eval_metrics.zip",
+    "replay.mp4",
+    "README.md",
+)
+
+
+class UploadError(HarnessError):
+    """The folder was written but could not be uploaded."""
+
+
+def model_card(source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any]) -> str:
+    """The ``README.md`` of the repository, with the metadata block the hub indexes."""
+    record = source.record
+    mean, std = results["mean_return"], results["std_return"]
+    metadata = {
+        "library_name": "stable-baselines3",
+        "tags": ["reinforcement-learning", "stable-baselines3", "deep-reinforcement-learning", "rmbench", source.task],
+        "model-index": [
+            {
+                "name": source.algo.upper(),
+                "results": [
+                    {
+                        "task": {"type": "reinforcement-learning", "name": "reinforcement-learning"},
+                        "dataset": {"name": source.task, "type": source.task},
+                        "metrics": [
+                            {
+                                "type": "mean_reward",
+                                "value": f"{mean:.2f} +/- {std:.2f}",
+                                "name": "mean_reward",
+                                "verified": False,
+                            }
+                        ],
+                    }
+                ],
+            }
+        ],
+    }
+    git = record.get("git") or {}
+    machine = record.get("machine") or {}
+    body = f"""
+# {source.algo.upper()} on RMBench `{source.task}`
+
+A {source.algo} agent trained with rmbench-sb3 (Stable-Baselines3 on the
+dm_control Jaco manipulation tasks) on `{source.task}`: {record.get("num_timesteps")} agent steps,
+seed {record.get("seed")}, protocol `{record.get("protocol")}` (entry `{record.get("hyperparams_entry")}`).
+
+Evaluation ({results["n_episodes"]} episodes, {"deterministic" if results["deterministic"] else "stochastic"},
+first seed {results["seed"]}): **{mean:.2f} +/- {std:.2f}**.
+
+## Use
+
+```bash
+python -m harness.evaluate --repo-id {repo_id} --trust-pickles -n 10
+```
+
+Loading unpickles objects saved in the zip: only pass `--trust-pickles` for authors you trust.
+
+## Environment
+
+```yaml
+{yaml.safe_dump(source.env_kwargs, sort_keys=True).strip()}
+```
+
+## Hyperparameters
+
+```yaml
+{yaml.safe_dump(hyperparams, sort_keys=True).strip()}
+```
+
+## Provenance
+
+Commit `{git.get("commit")}`{" (uncommitted changes)" if git.get("dirty") else ""}; machine
+{machine.get("hostname")}, {machine.get("cpus")} CPUs, CUDA {machine.get("cuda")}; trained
+{record.get("started_at")} to {record.get("finished_at")} ({record.get("wall_time_s")} s).
+"""
+    return "---\n" + yaml.safe_dump(metadata, sort_keys=False) + "---\n" + body
+
+
+def write_hub_folder(
+    source: AgentSource,
+    repo_id: str,
+    output_dir: str | Path,
+    *,
+    n_eval_episodes: int = 10,
+    seed: int = DEFAULT_SEED,
+    video_length: int = 250,
+    device: str = "auto",
+) -> Path:
+    """Write the hub folder of the run behind ``source``; return the folder."""
+    if source.model_path is None or source.folder is None:
+        raise ConfigError(f"{source.origin} is not a run with a model and a config folder")
+    if n_eval_episodes < 1 or video_length < 0:
+        raise ConfigError(
+            f"--n-eval-episodes must be >= 1 and --video-length >= 0, got {n_eval_episodes} and {video_length}"
+        )
+    out = Path(output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for stale in [*HUB_FILES, *(p.name for p in out.glob("*.zip"))]:
+        (out / stale).unlink(missing_ok=True)
+    shutil.copy(source.model_path, out / f"{source.algo}-{source.task}.zip")
+    for name in ("config.yml", "args.yml", "run.yml", "command.txt"):
+        if (source.folder / name).is_file():
+            shutil.copy(source.folder / name, out / name)
+    run_record.write_yaml(out / "env_kwargs.yml", source.env_kwargs)
+    run = source.model_path.parent
+    with zipfile.ZipFile(out / "train_eval_metrics.zip", "w", zipfile.ZIP_DEFLATED) as metrics:
+        for log in sorted([*run.glob("*.monitor.csv"), *run.glob("evaluations.npz")]):
+            metrics.write(log, log.name)
+    result = evaluate(
+        source,
+        n_eval_episodes,
+        seed=seed,
+        video=out / "replay.mp4" if video_length else None,
+        video_max_frames=video_length or None,
+        device=device,
+    )
+    results = {**result.as_dict(), "model": f"{source.algo}-{source.task}.zip", "eval_datetime": run_record.now()}
+    results["video"] = "replay.mp4" if video_length else None
+    (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+    hyperparams = yaml.safe_load((out / "config.yml").read_text()) if (out / "config.yml").is_file() else {}
+    (out / "README.md").write_text(model_card(source, repo_id, results, hyperparams or {}))
+    return out
+
+
+def upload(folder: Path, repo_id: str, commit_message: str) -> str:
+    """Create (if needed) and upload to the hub repository; return its URL."""
+    from huggingface_hub import HfApi
+    from huggingface_hub.errors import HfHubHTTPError
+
+    api = HfApi()
+    try:
+        api.create_repo(repo_id, exist_ok=True)
+        api.upload_folder(folder_path=str(folder), repo_id=repo_id, commit_message=commit_message)
+    except (HfHubHTTPError, OSError, ValueError) as exc:
+        reason = " ".join(str(exc).split())[:300]
+        raise UploadError(f"wrote {folder}, but the upload to {repo_id!r} failed: {reason}") from None
+    return f"https://huggingface.co/{repo_id}"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI flags (rl-zoo's ``push_to_hub`` names where they exist)."""
+    p = argparse.ArgumentParser(prog="python -m harness.push_to_hub", description=__doc__.splitlines()[0])
+    p.add_argument("--algo", required=True, help="algorithm of the run")
+    p.add_argument("--env", required=True, help="task of the run")
+    p.add_argument("-f", "--folder", required=True, help="log folder of runs (rl-zoo layout)")
+    p.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
+    p.add_argument("--load-best", action="store_true", help="publish best_model.zip instead of the final model")
+    p.add_argument("--repo-id", required=True, help="hub repository ORG/NAME")
+    p.add_argument("--output-dir", default=None, help="where to write the folder (default: <run>/hub)")
+    p.add_argument("--offline", action="store_true", help="only write the folder")
+    p.add_argument("--n-eval-episodes", type=int, default=10, help="episodes of the evaluation in results.json")
+    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first evaluation episode")
+    p.add_argument("--video-length", type=int, default=250, help="frames of replay.mp4 (0: no video)")
+    p.add_argument("--device", default="auto", help="torch device")
+    p.add_argument("--num-threads", type=int, default=-1, help="torch threads (-1: torch's default)")
+    p.add_argument("-m", "--commit-message", default="Upload rmbench-sb3 agent", help="hub commit message")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: exit code 2 with one line on bad input or a failed upload."""
+    args = build_parser().parse_args(argv)
+
+    def body() -> None:
+        import torch
+
+        if args.num_threads > 0:
+            torch.set_num_threads(args.num_threads)
+        check_repo_id(args.repo_id)
+        source = from_run_folder(args.algo, args.env, args.folder, args.exp_id, load_best=args.load_best)
+        output = args.output_dir or Path(str(source.model_path)).parent / "hub"
+        folder = write_hub_folder(
+            source,
+            args.repo_id,
+            output,
+            n_eval_episodes=args.n_eval_episodes,
+            seed=args.seed,
+            video_length=args.video_length,
+            device=args.device,
+        )
+        print(f"wrote {folder}")
+        if args.offline or os.environ.get("HF_HUB_OFFLINE", "0").lower() in ("1", "true", "yes"):
+            print("offline: not uploaded")
+            return
+        print(f"uploaded: {upload(folder, args.repo_id, args.commit_message)}")
+
+    return run_cli(body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
