@@ -18,6 +18,7 @@ import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, run_cli
+from harness.tuning import add_arguments as add_tuning_arguments
 from wrappers.factory import check_env_kwargs
 
 
@@ -48,6 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-conf", "--conf-file", default=None, help="custom hyperparameter YAML file")
     p.add_argument("-uuid", "--uuid", action="store_true", help="append a uuid to the run folder name")
     p.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
+    add_tuning_arguments(p)
     return p
 
 
@@ -73,10 +75,16 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
     """
     import numpy as np
 
+    from harness import tuning
+
     get_algo(args.algo)
     task = wrappers.resolve_task(args.env)
     _validate_counts(args)
+    tuning.check_arguments(args)
     overrides = parse_key_values(args.hyperparams, "-params")
+    if args.trial_id is not None:
+        # A tuned trial's entry, with -params still on top (rl-zoo's order).
+        overrides = {**tuning.trial_hyperparams(args, task.name), **overrides}
     env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
     eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
     resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
@@ -106,12 +114,19 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def train(args: argparse.Namespace) -> str:
-    """Run one training job described by parsed CLI ``args``; return its run folder."""
+    """Run one training job (or, with ``-optimize``, a tuning study) described by ``args``.
+
+    :return: the run folder (with ``-optimize``: the exported best-trial YAML).
+    """
     import torch
     from stable_baselines3.common.utils import set_random_seed
 
     from harness.experiment import Experiment
 
+    if args.optimize_hyperparameters:
+        from harness.tuning import optimize
+
+        return optimize(args, prepare)
     kwargs = prepare(args)
     register_with_rl_zoo()
     if args.num_threads > 0:
@@ -119,7 +134,7 @@ def train(args: argparse.Namespace) -> str:
     set_random_seed(args.seed)
     experiment = Experiment(args, **kwargs)
     setup = experiment.setup_experiment()
-    if setup is None:  # only when optimising, which this entry point does not do
+    if setup is None:  # only when optimising, which returned above
         raise ConfigError("internal: no model was built")
     model, _ = setup
     experiment.learn(model)

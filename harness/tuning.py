@@ -1,0 +1,621 @@
+"""Hyperparameter tuning with Optuna: ``python -m harness.train --algo sac --env TASK -optimize``.
+
+rl-zoo's flags and flow (``ExperimentManager.hyperparameters_optimization``), with these changes:
+
+- each trial trains ``--n-seeds`` seeds in lockstep; after every one of ``--n-evaluations``
+  evaluations the *seed mean* is reported to the pruner, and the objective is the seed mean of
+  the final evaluation (rl-zoo: one unseeded run). Mean, std and per-seed returns are trial
+  user attributes; trial ``k`` trains on seeds ``k * n_seeds ... k * n_seeds + n_seeds - 1``
+  whichever worker runs it (``--seed`` seeds the sampler only);
+- a trial whose losses, weights or returns turn non-finite is pruned with the reason recorded
+  (rl-zoo turns every ``ValueError``/``AssertionError`` into a prune, bugs included);
+- storage: an SQLite file ``<log folder>/<algo>/<study>.db`` by default (rl-zoo: in memory,
+  lost on a crash), any Optuna RDB URL or a ``.log`` journal file otherwise; bad or unreachable
+  URLs are one-line errors. ``--max-total-trials`` is exact across workers: trials are numbered
+  in creation order by the storage, and a trial numbered past the budget is not run;
+- the best trial is exported as a YAML entry in this project's format (``--export-best``,
+  default ``<log folder>/<algo>/<study>_best.yml``) that ``-conf`` loads and trains; every trial
+  stores its full validated entry, which ``--trial-id N`` replays;
+- a study remembers its setup (algorithm, task, budget, seeds, evaluations, pinned keys) and
+  refuses workers with another one, so one study never mixes budgets.
+
+Watch a study live with optuna-dashboard (not a dependency): ``optuna-dashboard sqlite:///PATH``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, cast
+
+import numpy as np
+import optuna
+import yaml
+from optuna.pruners import BasePruner, MedianPruner, NopPruner, SuccessiveHalvingPruner
+from optuna.samplers import BaseSampler, RandomSampler, TPESampler
+from optuna.storages import BaseStorage
+from optuna.storages.journal import JournalFileBackend
+from optuna.trial import FrozenTrial, TrialState
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.vec_env import VecEnv
+
+from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
+from harness.errors import ConfigError, did_you_mean
+from harness.samplers import Space, sample
+
+SAMPLERS = ("tpe", "random")
+PRUNERS = ("median", "halving", "none")
+#: User attribute of a trial that was created after ``--max-total-trials`` was reached.
+OVER_BUDGET = "over_max_total_trials"
+#: The study's setup, compared when another worker joins.
+SETUP_ATTR = "setup"
+
+
+# --------------------------------------------------------------------------- CLI and validation
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the tuning flags (rl-zoo's, plus ``--n-seeds`` and ``--export-best``) to ``parser``."""
+    g = parser.add_argument_group("hyperparameter tuning (-optimize)")
+    g.add_argument("-optimize", "--optimize-hyperparameters", action="store_true", help="tune with Optuna")
+    g.add_argument("--n-trials", type=int, default=500, help="trials of this process (default 500)")
+    g.add_argument(
+        "--max-total-trials", type=int, default=None, help="trials of the study, all workers (replaces --n-trials)"
+    )
+    g.add_argument("--n-jobs", type=int, default=1, help="trials run in parallel threads of this process")
+    g.add_argument("--sampler", default="tpe", help=f"one of: {', '.join(SAMPLERS)}")
+    g.add_argument("--pruner", default="median", help=f"one of: {', '.join(PRUNERS)}")
+    g.add_argument("--n-startup-trials", type=int, default=10, help="trials before TPE and the median pruner act")
+    g.add_argument("--n-evaluations", type=int, default=None, help="evaluations per trial (default: 1 per 100k steps)")
+    g.add_argument("--n-seeds", type=int, default=1, help="seeds per trial; the objective is their mean")
+    g.add_argument("--storage", default=None, help="Optuna RDB URL or .log journal (default: SQLite in the log folder)")
+    g.add_argument("--study-name", default=None, help="study name (default: <algo>-<task>)")
+    g.add_argument("--trial-id", type=int, default=None, help="train with the hyperparameters of this trial")
+    g.add_argument("--export-best", default=None, help="where to write the best trial's YAML entry")
+
+
+def _check_choice(flag: str, value: str, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise ConfigError(f"{flag} must be one of {list(choices)}, got {value!r}.{did_you_mean(value, choices)}")
+
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Validate the tuning flags (cheap checks only; nothing is opened or written).
+
+    :raises ConfigError: naming the first bad flag.
+    """
+    _check_choice("--sampler", args.sampler, SAMPLERS)
+    _check_choice("--pruner", args.pruner, PRUNERS)
+    for flag, value, minimum in (
+        ("--n-trials", args.n_trials, 0),
+        ("--max-total-trials", args.max_total_trials, 1),
+        ("--n-jobs", args.n_jobs, 1),
+        ("--n-startup-trials", args.n_startup_trials, 0),
+        ("--n-evaluations", args.n_evaluations, 1),
+        ("--n-seeds", args.n_seeds, 1),
+        ("--trial-id", args.trial_id, 0),
+    ):
+        if value is not None and value < minimum:
+            raise ConfigError(f"{flag} must be >= {minimum}, got {value}")
+    if args.optimize_hyperparameters and args.trial_id is not None:
+        raise ConfigError("--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize")
+    if args.optimize_hyperparameters and args.trained_agent:
+        raise ConfigError("-i/--trained-agent cannot be combined with -optimize: every trial trains from scratch")
+    if args.export_best is not None and Path(args.export_best).suffix not in (".yml", ".yaml"):
+        raise ConfigError(f"--export-best takes a .yml/.yaml path, got {args.export_best!r}")
+
+
+def study_name(args: argparse.Namespace, task: str) -> str:
+    """``--study-name``, or ``<algo>-<task>``."""
+    return str(args.study_name or f"{args.algo}-{task}")
+
+
+def storage_url(args: argparse.Namespace, task: str) -> str:
+    """``--storage``, or the SQLite file ``<log folder>/<algo>/<study>.db``."""
+    if args.storage:
+        return str(args.storage)
+    return f"sqlite:///{Path(args.log_folder) / args.algo / study_name(args, task)}.db"
+
+
+def _redacted(url: str) -> str:
+    import sqlalchemy
+
+    try:
+        return str(sqlalchemy.engine.make_url(url).render_as_string(hide_password=True))
+    except sqlalchemy.exc.ArgumentError:
+        return url
+
+
+def open_storage(url: str, create: bool = True) -> BaseStorage:
+    """Open (or create) the storage at ``url``: an RDB URL or a ``.log`` journal file.
+
+    :param create: if false, a missing SQLite or journal file is an error instead of created.
+    :raises ConfigError: for a malformed URL, a missing driver or database, or a server that
+        cannot be reached (after 10 s).
+    """
+    import sqlalchemy
+
+    if url.endswith(".log") and "://" not in url:
+        path = Path(url)
+        if not create and not path.is_file():
+            raise ConfigError(f"--storage {url!r}: no such journal file")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return optuna.storages.JournalStorage(JournalFileBackend(str(path)))
+    try:
+        parsed = sqlalchemy.engine.make_url(url)
+    except sqlalchemy.exc.ArgumentError:
+        raise ConfigError(
+            f"--storage {url!r} is not a database URL; use e.g. sqlite:///study.db, "
+            "postgresql://user:password@host/db, or a path ending in .log"
+        ) from None
+    backend = parsed.get_backend_name()
+    if backend == "sqlite":
+        if not parsed.database:
+            raise ConfigError(f"--storage {url!r}: an in-memory SQLite database cannot be shared; name a file")
+        if not create and not Path(parsed.database).is_file():
+            raise ConfigError(f"--storage {url!r}: no such database file")
+        if create:
+            Path(parsed.database).parent.mkdir(parents=True, exist_ok=True)
+        # Several workers on one SQLite file wait for each other's writes instead of failing.
+        engine_kwargs: dict[str, Any] = {"connect_args": {"timeout": 60}}
+    else:
+        engine_kwargs = {"connect_args": {"connect_timeout": 10}} if backend in ("postgresql", "mysql") else {}
+    try:
+        with warnings.catch_warnings():
+            # Heartbeats are "experimental" in Optuna 5.1; they are what marks the trials of a
+            # worker that died as failed, so they stop counting towards --max-total-trials.
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return optuna.storages.RDBStorage(url, engine_kwargs=engine_kwargs, heartbeat_interval=60, grace_period=180)
+    except sqlalchemy.exc.NoSuchModuleError:
+        raise ConfigError(f"--storage {_redacted(url)!r}: unknown database type {parsed.drivername!r}") from None
+    except ModuleNotFoundError as exc:
+        raise ConfigError(
+            f"--storage {_redacted(url)!r} needs the Python driver {exc.name!r}, which is not installed"
+        ) from None
+    except (sqlalchemy.exc.SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
+        cause = getattr(exc, "orig", None) or exc.__cause__ or exc
+        reason = " ".join(str(cause).split())[:300]
+        raise ConfigError(f"cannot open --storage {_redacted(url)!r}: {reason}") from None
+
+
+def create_sampler(name: str, seed: int, n_startup_trials: int) -> BaseSampler:
+    """rl-zoo's samplers: ``random`` or multivariate ``tpe``."""
+    _check_choice("--sampler", name, SAMPLERS)
+    if name == "random":
+        return RandomSampler(seed=seed)
+    return TPESampler(n_startup_trials=n_startup_trials, seed=seed, multivariate=True)
+
+
+def create_pruner(name: str, n_startup_trials: int, n_evaluations: int) -> BasePruner:
+    """rl-zoo's pruners: ``median`` (warm-up a third of the evaluations), ``halving``, ``none``."""
+    _check_choice("--pruner", name, PRUNERS)
+    if name == "halving":
+        return SuccessiveHalvingPruner(min_resource=1, reduction_factor=4, min_early_stopping_rate=0)
+    if name == "median":
+        return MedianPruner(n_startup_trials=n_startup_trials, n_warmup_steps=n_evaluations // 3)
+    return NopPruner()
+
+
+# --------------------------------------------------------------------------- non-finite training
+
+
+class NonFiniteTrainingError(RuntimeError):
+    """A loss, a weight or an evaluation return of a trial became NaN or infinite."""
+
+
+def non_finite(model: BaseAlgorithm) -> str | None:
+    """Name the first non-finite training statistic or policy weight of ``model``, or None."""
+    import torch
+
+    for key, value in model.logger.name_to_value.items():
+        if key.startswith("train/") and isinstance(value, int | float) and not math.isfinite(value):
+            return f"{key} = {value}"
+    for name, param in model.policy.named_parameters():
+        if not bool(torch.isfinite(param).all()):
+            return f"weight {name} is not finite"
+    return None
+
+
+class NonFiniteGuard(BaseCallback):
+    """Stops training as soon as the last update left a NaN/inf loss or weight."""
+
+    def _on_rollout_start(self) -> None:
+        # Called after each update phase, before the next rollout acts with the new weights.
+        problem = non_finite(self.model)
+        if problem is not None:
+            raise NonFiniteTrainingError(f"{problem} at step {self.model.num_timesteps}")
+
+    def _on_step(self) -> bool:
+        return True
+
+
+# --------------------------------------------------------------------------- trials
+
+
+@dataclass
+class _Run:
+    """One seed of a trial: its model and evaluation env."""
+
+    seed: int
+    model: BaseAlgorithm
+    eval_env: VecEnv
+    guard: NonFiniteGuard
+
+    def close(self) -> None:
+        if self.model.env is not None:
+            self.model.env.close()
+        self.eval_env.close()
+
+
+def _learn_in_chunks(model: BaseAlgorithm, total: int) -> None:
+    # Trials learn in one learn() call per evaluation, and SB3 measures schedule progress
+    # against the end of the current call; measure it against the whole budget instead.
+    update = model._update_current_progress_remaining
+
+    def against_budget(num_timesteps: int, _chunk_end: int) -> None:
+        update(num_timesteps, total)
+
+    model._update_current_progress_remaining = against_budget  # type: ignore[method-assign,assignment]
+
+
+def _jsonable(value: Any) -> Any:
+    # Trial user attributes go through JSON: tuples become lists, numpy scalars Python numbers.
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+class _OverBudgetError(Exception):
+    """This trial was created after the study reached ``--max-total-trials``; it is not run."""
+
+
+def _counted(trials: list[FrozenTrial]) -> list[FrozenTrial]:
+    return [t for t in trials if not t.user_attrs.get(OVER_BUDGET)]
+
+
+class Tuner:
+    """Runs the Optuna study for one algorithm and task.
+
+    :param args: the parsed CLI namespace.
+    :param experiment_kwargs: :func:`harness.train.prepare`'s result for the base entry.
+    """
+
+    def __init__(self, args: argparse.Namespace, experiment_kwargs: dict[str, Any]) -> None:
+        self.args = args
+        self.kwargs = experiment_kwargs
+        self.base: ResolvedHyperparams = experiment_kwargs["resolved"]
+        self.task = self.base.task
+        self.pinned = parse_key_values(args.hyperparams, "-params")
+        self.cli_env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
+        self.budget = args.n_timesteps if args.n_timesteps > 0 else int(self.base.hyperparams["n_timesteps"])
+        self.n_evaluations = args.n_evaluations or max(1, self.budget // 100_000)
+        if self.n_evaluations > self.budget:
+            raise ConfigError(f"--n-evaluations {self.n_evaluations} exceeds the budget of {self.budget} steps")
+        self.checkpoints = [round(self.budget * k / self.n_evaluations) for k in range(1, self.n_evaluations + 1)]
+        self.study_name = study_name(args, self.task.name)
+        self.storage_url = storage_url(args, self.task.name)
+        self.export_path = Path(args.export_best or Path(args.log_folder) / args.algo / f"{self.study_name}_best.yml")
+        self.trial_verbose = args.verbose if args.verbose >= 2 else 0
+
+    # ------------------------------------------------------------------ setup
+
+    def setup(self) -> dict[str, Any]:
+        """What must match for a worker to join an existing study."""
+        return {
+            "algo": self.args.algo,
+            "task": self.task.name,
+            "protocol": self.base.protocol,
+            "hyperparams_file": self.base.source,
+            "n_timesteps": self.budget,
+            "n_seeds": self.args.n_seeds,
+            "n_evaluations": self.n_evaluations,
+            "eval_episodes": self.args.eval_episodes,
+            "pinned": _jsonable(self.pinned),
+            "env_kwargs": _jsonable(self.cli_env_kwargs),
+        }
+
+    def open_study(self) -> optuna.Study:
+        """Create the study, or join it after checking it was set up the same way."""
+        storage = open_storage(self.storage_url)
+        study = optuna.create_study(
+            storage=storage,
+            study_name=self.study_name,
+            sampler=create_sampler(self.args.sampler, self.args.seed, self.args.n_startup_trials),
+            pruner=create_pruner(self.args.pruner, self.args.n_startup_trials, self.n_evaluations),
+            direction="maximize",
+            load_if_exists=True,
+        )
+        mine = self.setup()
+        theirs = study.user_attrs.get(SETUP_ATTR)
+        if theirs is None:
+            study.set_user_attr(SETUP_ATTR, mine)
+            study.set_user_attr("command", " ".join(getattr(sys, "orig_argv", sys.argv)))
+        elif theirs != mine:
+            diff = ", ".join(
+                f"{k}: study {theirs.get(k)!r}, here {mine[k]!r}" for k in mine if theirs.get(k) != mine[k]
+            )
+            raise ConfigError(f"study {self.study_name!r} was set up differently ({diff}); pass another --study-name")
+        return study
+
+    # ------------------------------------------------------------------ one trial
+
+    def _build(self, resolved: ResolvedHyperparams, seed: int) -> _Run:
+        from harness.algos import get_algo
+        from harness.experiment import Experiment
+
+        kwargs = {
+            **self.kwargs,
+            "resolved": resolved,
+            "seed": seed,
+            "verbose": 0,
+            "n_timesteps": self.budget,
+            "eval_freq": -1,
+            "save_freq": -1,
+            "show_progress": False,
+            "tensorboard_log": "",
+        }
+        experiment = Experiment(self.args, **kwargs)
+        hyperparams, saved = experiment.read_hyperparameters()
+        hyperparams, experiment.env_wrapper, _, experiment.vec_env_wrapper = experiment._preprocess_hyperparams(
+            hyperparams
+        )
+        env = experiment.create_envs(experiment.n_envs, no_log=True)
+        try:
+            hyperparams = experiment._preprocess_action_noise(hyperparams, saved, env)
+            model = get_algo(self.args.algo)(
+                env=env, seed=seed, verbose=self.trial_verbose, device=experiment.device, **hyperparams
+            )
+            eval_env = experiment.create_envs(self.args.n_eval_envs, eval_env=True)
+        except BaseException:
+            env.close()
+            raise
+        _learn_in_chunks(model, self.budget)
+        return _Run(seed, model, eval_env, NonFiniteGuard())
+
+    def _advance(self, run: _Run, target: int, first: bool) -> float:
+        """Train ``run`` up to ``target`` steps, then evaluate it; return the mean return."""
+        try:
+            if first or run.model.num_timesteps < target:
+                run.model.learn(
+                    target - (0 if first else run.model.num_timesteps), callback=run.guard, reset_num_timesteps=first
+                )
+            problem = non_finite(run.model)
+            if problem is not None:
+                raise NonFiniteTrainingError(f"{problem} at step {run.model.num_timesteps}")
+            result = evaluate_policy(
+                run.model, run.eval_env, n_eval_episodes=self.args.eval_episodes, deterministic=True, warn=False
+            )
+            mean = float(cast(float, result[0]))
+        except NonFiniteTrainingError as exc:
+            raise NonFiniteTrainingError(f"seed {run.seed}: {exc}") from None
+        except Exception as exc:
+            # An error is a prune only when the model demonstrably went non-finite (NaN actions
+            # make torch's distributions and the physics raise); anything else is a bug.
+            problem = non_finite(run.model)
+            if problem is None:
+                raise
+            raise NonFiniteTrainingError(
+                f"seed {run.seed}: {problem} at step {run.model.num_timesteps} ({type(exc).__name__})"
+            ) from None
+        if not math.isfinite(mean):
+            raise NonFiniteTrainingError(f"seed {run.seed}: evaluation return {mean} at step {target}")
+        return mean
+
+    def objective(self, trial: optuna.Trial) -> float:
+        """Sample, train ``--n-seeds`` seeds with pruning, return the seed mean of the final evaluation."""
+        if self._over_budget(trial):
+            trial.set_user_attr(OVER_BUDGET, True)
+            trial.study.stop()
+            raise _OverBudgetError(f"--max-total-trials {self.args.max_total_trials} reached; trial not run")
+        started = time.time()
+        space = Space(trial, self.base.hyperparams, self.pinned, self.budget, self.task.modality)
+        sampled = sample(self.args.algo, space)
+        resolved = resolve_hyperparams(
+            self.args.algo,
+            self.task,
+            self.args.protocol,
+            self.args.conf_file,
+            {**sampled, **self.pinned, "n_timesteps": self.budget},
+            self.cli_env_kwargs,
+        )
+        seeds = [trial.number * self.args.n_seeds + i for i in range(self.args.n_seeds)]
+        trial.set_user_attr("hyperparams", _jsonable(resolved.hyperparams))
+        trial.set_user_attr("seeds", seeds)
+        runs: list[_Run] = []
+        evaluations: list[dict[str, Any]] = []
+        try:
+            for seed in seeds:
+                runs.append(self._build(resolved, seed))
+            for index, target in enumerate(self.checkpoints, start=1):
+                returns = [self._advance(run, target, first=index == 1) for run in runs]
+                mean, std = float(np.mean(returns)), float(np.std(returns))
+                evaluations.append({"step": target, "mean": mean, "std": std, "returns": returns})
+                trial.set_user_attr("evaluations", evaluations)
+                trial.report(mean, index)
+                if index < len(self.checkpoints) and trial.should_prune():
+                    reason = f"pruned by the {self.args.pruner} pruner at evaluation {index} (step {target})"
+                    trial.set_user_attr("pruned_reason", reason)
+                    self._print(trial, f"{reason}: mean {mean:.2f}", started)
+                    raise optuna.TrialPruned(reason)
+        except NonFiniteTrainingError as exc:
+            reason = f"non-finite training: {exc}"
+            trial.set_user_attr("pruned_reason", reason)
+            self._print(trial, f"pruned, {reason}", started)
+            raise optuna.TrialPruned(reason) from None
+        finally:
+            for run in runs:
+                run.close()
+        trial.set_user_attr("mean", mean)
+        trial.set_user_attr("std", std)
+        trial.set_user_attr("returns", returns)
+        trial.set_user_attr("wall_time_s", round(time.time() - started, 1))
+        self._print(trial, f"mean {mean:.2f} +/- {std:.2f} over seeds {seeds}", started)
+        return mean
+
+    def _print(self, trial: optuna.Trial, text: str, started: float) -> None:
+        if self.args.verbose > 0:
+            print(f"trial {trial.number}: {text} ({time.time() - started:.0f} s)", flush=True)
+
+    def _over_budget(self, trial: optuna.Trial) -> bool:
+        if self.args.max_total_trials is None:
+            return False
+        earlier = [t for t in _counted(trial.study.get_trials(deepcopy=False)) if t.number < trial.number]
+        return len(earlier) >= int(self.args.max_total_trials)
+
+    def _stop_at_budget(self, study: optuna.Study, _trial: FrozenTrial) -> None:
+        if self.args.max_total_trials is not None and len(_counted(study.get_trials(deepcopy=False))) >= (
+            self.args.max_total_trials
+        ):
+            study.stop()
+
+    # ------------------------------------------------------------------ the study
+
+    def run(self) -> optuna.Study:
+        """Run this worker's share of the study, then print a summary and export the best trial."""
+        study = self.open_study()
+        if self.args.verbose > 0:
+            print(
+                f"Study {self.study_name!r} in {_redacted(self.storage_url)}: {self.args.algo} on {self.task.name}, "
+                f"{self.budget} steps x {self.args.n_seeds} seed(s) per trial, evaluations at {self.checkpoints}, "
+                f"sampler {self.args.sampler}, pruner {self.args.pruner}",
+                flush=True,
+            )
+        n_trials: int | None = self.args.n_trials
+        if self.args.max_total_trials is not None:
+            n_trials = None  # rl-zoo: the study's budget replaces the per-process one
+            done = len(_counted(study.get_trials(deepcopy=False)))
+            if done >= self.args.max_total_trials:
+                print(f"The study has {done} trials already (--max-total-trials {self.args.max_total_trials})")
+                n_trials = 0
+        if n_trials != 0:
+            try:
+                study.optimize(
+                    self.objective,
+                    n_trials=n_trials,
+                    n_jobs=self.args.n_jobs,
+                    catch=(_OverBudgetError,),
+                    callbacks=[self._stop_at_budget],
+                    gc_after_trial=True,
+                )
+            except KeyboardInterrupt:
+                print("Interrupted: the finished trials are in the study", file=sys.stderr)
+        self.report(study)
+        return study
+
+    def report(self, study: optuna.Study) -> None:
+        """Print the trials, export the best one and say how to inspect the study."""
+        print(trials_table(study))
+        completed = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+        if completed:
+            best = study.best_trial
+            export_best(study, best, self.export_path, self.task.name)
+            print(f"Best trial {best.number}: {best.value:.2f}; exported to {self.export_path}")
+            print(
+                f"Train with it: python -m harness.train --algo {self.args.algo} --env {self.task.name} "
+                f"-conf {self.export_path}"
+            )
+        else:
+            print("No trial completed: nothing exported")
+        if not self.storage_url.endswith(".log"):
+            print(f"Inspect: optuna-dashboard {self.storage_url if self.args.storage is None else '<storage URL>'}")
+
+
+# --------------------------------------------------------------------------- results
+
+
+def _format(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def trials_table(study: optuna.Study) -> str:
+    """A Markdown table of the study's trials: state, objective, spread, searched values."""
+    lines = ["| trial | state | mean | std | seeds | searched values | note |", "|---|---|---|---|---|---|---|"]
+    for t in study.get_trials(deepcopy=False):
+        value = "" if t.value is None else f"{t.value:.2f}"
+        std = t.user_attrs.get("std")
+        params = ", ".join(f"{k}={_format(v)}" for k, v in sorted(t.params.items()))
+        note = (
+            "not run: over --max-total-trials"
+            if t.user_attrs.get(OVER_BUDGET)
+            else t.user_attrs.get("pruned_reason", "")
+        )
+        lines.append(
+            f"| {t.number} | {t.state.name} | {value} | {'' if std is None else f'{std:.2f}'} | "
+            f"{t.user_attrs.get('seeds', '')} | {params} | {note} |"
+        )
+    return "\n".join(lines)
+
+
+def export_best(study: optuna.Study, trial: FrozenTrial, path: Path, task: str) -> None:
+    """Write ``trial``'s hyperparameters as a YAML entry for ``task`` that ``-conf`` loads."""
+    entry = trial.user_attrs["hyperparams"]
+    setup = study.user_attrs.get(SETUP_ATTR, {})
+    header = [
+        f"# Best trial ({trial.number}) of Optuna study {study.study_name!r}, exported by harness.tuning.",
+        f"# Objective: mean over seeds {trial.user_attrs.get('seeds')} of the final evaluation return "
+        f"({setup.get('eval_episodes')} deterministic episodes each): {trial.value:.3f}, "
+        f"std over seeds {trial.user_attrs.get('std', float('nan')):.3f}.",
+        f"# Tuned at n_timesteps {entry.get('n_timesteps')} agent steps per seed (kept below; override with -n).",
+        f"# Train: python -m harness.train --algo {setup.get('algo', '<algo>')} --env {task} -conf {path}",
+    ]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    body = yaml.safe_dump({task: entry}, sort_keys=False, default_flow_style=None)
+    path.write_text("\n".join(header) + "\n" + body)
+
+
+def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
+    """The full hyperparameter entry trial ``--trial-id`` trained with (for replaying it).
+
+    :raises ConfigError: for a missing storage, study or trial, or a trial of another algorithm.
+    """
+    url = storage_url(args, task)
+    name = study_name(args, task)
+    storage = open_storage(url, create=False)
+    try:
+        study = optuna.load_study(study_name=name, storage=storage)
+    except KeyError:
+        known = optuna.get_all_study_names(storage)
+        raise ConfigError(
+            f"no study {name!r} in {_redacted(url)}.{did_you_mean(name, known)} Studies: {', '.join(known) or 'none'}"
+        ) from None
+    trials = study.get_trials(deepcopy=False)
+    if args.trial_id >= len(trials):
+        raise ConfigError(f"study {name!r} has trials 0..{len(trials) - 1}, got --trial-id {args.trial_id}")
+    trial = trials[args.trial_id]
+    setup = study.user_attrs.get(SETUP_ATTR, {})
+    if setup.get("algo") not in (None, args.algo):
+        raise ConfigError(f"study {name!r} tunes {setup['algo']}, not {args.algo}")
+    if "hyperparams" not in trial.user_attrs:
+        raise ConfigError(f"trial {args.trial_id} of study {name!r} has no hyperparameters (state {trial.state.name})")
+    hyperparams: dict[str, Any] = dict(trial.user_attrs["hyperparams"])
+    print(f"Hyperparameters of trial {args.trial_id} ({trial.state.name}) of study {name!r}")
+    return hyperparams
+
+
+def optimize(args: argparse.Namespace, prepare: Callable[[argparse.Namespace], dict[str, Any]]) -> str:
+    """The ``-optimize`` path of ``harness.train``: validate, run the study, return the export path."""
+    import torch
+
+    from harness.algos import register_with_rl_zoo
+
+    kwargs = prepare(args)
+    register_with_rl_zoo()
+    if args.num_threads > 0:
+        torch.set_num_threads(args.num_threads)
+    tuner = Tuner(args, kwargs)
+    tuner.run()
+    return str(tuner.export_path)
