@@ -1,0 +1,688 @@
+"""Turn run folders into the paper's table and figures, with baselines and honest aggregates.
+
+    python -m harness.report -f logs -o results/my_benchmark [--baseline-episodes 30]
+
+Writes into the output folder:
+
+- ``mer.md`` / ``mer.csv``: the paper's Table II metric, MER: for each run the mean return of
+  all its *training* episodes (``*.monitor.csv``), then mean and population std over seeds; the
+  best three algorithms per task are marked; random and zero-action baselines beside them and
+  the paper's own numbers (``harness/data/rmbench_paper_mer.csv``) below.
+- ``final.md`` / ``final.csv``: final performance, the mean evaluation return (``evaluations.npz``)
+  at the largest env-step budget every run of the task reached (matched budgets), mean and std
+  over seeds; and across tasks the interquartile mean with 95% stratified-bootstrap confidence
+  intervals (rliable).
+- ``curves.png``: training episode return vs agent steps, one panel per task, a trailing moving
+  average over 10 episodes (over fewer at the start, never zero-padded), mean and one std over
+  seeds; ``bars.png``: MER per algorithm, one panel per task.
+- ``report.md``: all of the above with the runs' commits, machines and budgets.
+
+Partial data is labelled rather than hidden: seed counts are printed with every number, runs of
+different lengths say so, and unfinished or empty runs are listed as skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import sys
+import warnings
+from collections import Counter, defaultdict
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from harness.errors import ConfigError, run_cli
+
+MOVING_AVERAGE = 10
+#: Bootstrap replications of the confidence intervals.
+BOOTSTRAP_REPS = 5000
+RANK_MARKS = {1: " (1)", 2: " (2)", 3: " (3)"}
+#: The order of the paper's columns.
+ALGO_ORDER = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2")
+BASELINE_ROWS = ("random", "zero")
+
+
+@dataclass
+class Run:
+    """One finished run folder, reduced to what the report needs.
+
+    :param folder: the run folder (``<log folder>/<algo>/<task>_<N>``).
+    :param algo: algorithm.
+    :param task: task name.
+    :param seed: training seed.
+    :param steps: agent steps trained (``num_timesteps``).
+    :param returns: return of every training episode, in order of completion.
+    :param episode_end: agent steps at the end of each training episode.
+    :param eval_steps: agent steps of each evaluation.
+    :param eval_returns: mean evaluation return at each evaluation.
+    :param record: the run's ``run.yml``.
+    """
+
+    folder: Path
+    algo: str
+    task: str
+    seed: int
+    steps: int
+    returns: np.ndarray
+    episode_end: np.ndarray
+    eval_steps: np.ndarray
+    eval_returns: np.ndarray
+    record: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def mer(self) -> float:
+        """Mean training-episode return over the whole run (the paper's per-seed MER)."""
+        return float(np.mean(self.returns))
+
+    def final_eval(self, budget: int) -> float | None:
+        """Mean evaluation return of the last evaluation at or before ``budget`` steps."""
+        done = self.eval_steps <= budget
+        return float(self.eval_returns[done][-1]) if done.any() else None
+
+
+def read_monitor(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Returns and end steps of the training episodes in ``folder``'s ``*.monitor.csv`` files.
+
+    With several envs, episodes are ordered by wall time and their lengths summed, as
+    Stable-Baselines3's ``results_plotter`` does.
+    """
+    rows: list[tuple[float, float, int]] = []
+    for path in sorted(folder.glob("*.monitor.csv")):
+        with path.open() as handle:
+            handle.readline()  # the JSON header line
+            for row in csv.DictReader(handle):
+                rows.append((float(row["t"]), float(row["r"]), int(row["l"])))
+    rows.sort(key=lambda r: r[0])
+    returns = np.array([r[1] for r in rows], dtype=np.float64)
+    ends = np.cumsum([r[2] for r in rows]).astype(np.int64)
+    return returns, ends
+
+
+def load_runs(root: Path) -> tuple[list[Run], list[str]]:
+    """Every finished run under ``root`` (rl-zoo layout), and a note for every folder skipped."""
+    runs: list[Run] = []
+    skipped: list[str] = []
+    for record_path in sorted(root.rglob("run.yml")):
+        folder = record_path.parent.parent
+        if not any(folder.glob("*.monitor.csv")):
+            continue  # not a run folder (a hub export, say)
+        record = yaml.safe_load(record_path.read_text()) or {}
+        if record.get("status") != "finished":
+            skipped.append(f"{folder}: status {record.get('status')!r}")
+            continue
+        returns, ends = read_monitor(folder)
+        if len(returns) == 0:
+            skipped.append(f"{folder}: no finished training episode")
+            continue
+        eval_steps, eval_returns = np.empty(0, np.int64), np.empty(0)
+        if (folder / "evaluations.npz").is_file():
+            data = np.load(folder / "evaluations.npz")
+            eval_steps, eval_returns = data["timesteps"].astype(np.int64), data["results"].mean(axis=1)
+        runs.append(
+            Run(
+                folder=folder,
+                algo=str(record["algo"]),
+                task=str(record["task"]),
+                seed=int(record["seed"]),
+                steps=int(record.get("num_timesteps", ends[-1])),
+                returns=returns,
+                episode_end=ends,
+                eval_steps=eval_steps,
+                eval_returns=eval_returns,
+                record=record,
+            )
+        )
+    return runs, skipped
+
+
+def algo_key(algo: str) -> tuple[int, str]:
+    """Sort algorithms in the paper's order, others after them."""
+    return (ALGO_ORDER.index(algo) if algo in ALGO_ORDER else len(ALGO_ORDER), algo)
+
+
+def group(runs: Iterable[Run]) -> dict[str, dict[str, list[Run]]]:
+    """Runs by task, then algorithm, seeds sorted."""
+    table: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
+    for run in runs:
+        table[run.task][run.algo].append(run)
+    for by_algo in table.values():
+        for seeds in by_algo.values():
+            seeds.sort(key=lambda r: r.seed)
+    return {t: dict(sorted(a.items(), key=lambda kv: algo_key(kv[0]))) for t, a in sorted(table.items())}
+
+
+@dataclass(frozen=True)
+class Cell:
+    """Mean and population std over seeds of one (task, algorithm).
+
+    :param mean: mean over seeds.
+    :param std: population std over seeds (0 for one seed).
+    :param n: number of seeds.
+    :param steps: the distinct budgets (agent steps) of the runs.
+    :param unit: what ``n`` counts: ``seeds`` or ``episodes`` (baselines).
+    """
+
+    mean: float
+    std: float
+    n: int
+    steps: tuple[int, ...] = ()
+    unit: str = "seeds"
+
+    def text(self, digits: int = 3) -> str:
+        """``mean ± std (n=k)`` (``k ep.`` for episodes), with the budgets when they differ."""
+        count = f"n={self.n}" if self.unit == "seeds" else f"{self.n} ep."
+        label = f"{self.mean:.{digits}f} ± {self.std:.{digits}f} ({count})"
+        if len(self.steps) > 1:
+            label += f" [budgets differ: {min(self.steps)}-{max(self.steps)}]"
+        return label
+
+
+def cell(values: Sequence[float], steps: Iterable[int] = (), unit: str = "seeds") -> Cell:
+    """Summarise per-seed (or per-episode) values."""
+    arr = np.asarray(values, dtype=np.float64)
+    return Cell(float(arr.mean()), float(arr.std()), len(arr), tuple(sorted(set(steps))), unit)
+
+
+def ranks(cells: dict[str, Cell]) -> dict[str, int]:
+    """Rank 1, 2, 3 of the algorithms of one task by mean (ties share the better rank)."""
+    order = sorted(cells.values(), key=lambda c: -c.mean)
+    means = [c.mean for c in order]
+    return {algo: 1 + means.index(c.mean) for algo, c in cells.items() if 1 + means.index(c.mean) <= 3}
+
+
+def mer_cells(grouped: dict[str, dict[str, list[Run]]]) -> dict[str, dict[str, Cell]]:
+    """MER per task and algorithm."""
+    return {
+        task: {algo: cell([r.mer for r in seeds], [r.steps for r in seeds]) for algo, seeds in by_algo.items()}
+        for task, by_algo in grouped.items()
+    }
+
+
+def matched_budget(by_algo: dict[str, list[Run]]) -> int | None:
+    """The largest step count every run of a task has an evaluation at (``None``: some run has none)."""
+    lasts = [int(r.eval_steps[-1]) if len(r.eval_steps) else None for seeds in by_algo.values() for r in seeds]
+    return None if any(v is None for v in lasts) else min(v for v in lasts if v is not None)
+
+
+def final_scores(grouped: dict[str, dict[str, list[Run]]]) -> dict[str, tuple[int | None, dict[str, list[float]]]]:
+    """Per task: the matched budget and, per algorithm, each seed's evaluation return at it."""
+    out: dict[str, tuple[int | None, dict[str, list[float]]]] = {}
+    for task, by_algo in grouped.items():
+        budget = matched_budget(by_algo)
+        scores: dict[str, list[float]] = {}
+        if budget is not None:
+            for algo, seeds in by_algo.items():
+                values = [r.final_eval(budget) for r in seeds]
+                scores[algo] = [v for v in values if v is not None]
+        out[task] = (budget, scores)
+    return out
+
+
+@dataclass(frozen=True)
+class Aggregate:
+    """An across-task IQM with its confidence interval.
+
+    :param algo: algorithm.
+    :param iqm: interquartile mean of the (runs x tasks) score matrix.
+    :param low: lower end of the 95% stratified-bootstrap interval.
+    :param high: upper end.
+    :param tasks: the tasks it covers.
+    :param runs_per_task: the runs per task used (the smallest seed count over its tasks).
+    """
+
+    algo: str
+    iqm: float
+    low: float
+    high: float
+    tasks: tuple[str, ...]
+    runs_per_task: int
+
+
+def iqm_with_ci(scores: np.ndarray, reps: int = BOOTSTRAP_REPS, seed: int = 0) -> tuple[float, float, float]:
+    """IQM of a (runs x tasks) matrix and its 95% stratified-bootstrap (percentile) interval.
+
+    Runs are resampled with replacement within each task (rliable's ``StratifiedBootstrap``).
+    """
+    from rliable import library as rly
+    from rliable import metrics
+
+    def iqm(x: np.ndarray) -> np.ndarray:
+        return np.array([metrics.aggregate_iqm(x)])
+
+    with warnings.catch_warnings():
+        # rliable passes arch a RandomState, which arch deprecates; the draws are the same.
+        warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
+        point, interval = rly.get_interval_estimates(
+            {"x": scores}, iqm, reps=reps, random_state=np.random.RandomState(seed)
+        )
+    return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
+
+
+def aggregates(
+    finals: dict[str, tuple[int | None, dict[str, list[float]]]],
+    tasks: Sequence[str] | None = None,
+    reps: int = BOOTSTRAP_REPS,
+) -> list[Aggregate]:
+    """Across-task IQM per algorithm, over ``tasks`` (default: every task the algorithm has).
+
+    The score matrix needs the same number of runs on every task, so an algorithm with more
+    seeds on one task uses its first ``k`` seeds everywhere, ``k`` being its smallest count.
+    """
+    per_algo: dict[str, dict[str, list[float]]] = defaultdict(dict)
+    for task, (_, scores) in finals.items():
+        if tasks is not None and task not in tasks:
+            continue
+        for algo, values in scores.items():
+            if values:
+                per_algo[algo][task] = values
+    result = []
+    for algo in sorted(per_algo, key=algo_key):
+        by_task = per_algo[algo]
+        if tasks is not None and set(by_task) != set(tasks):
+            continue  # not comparable: it lacks some of the requested tasks
+        names = tuple(sorted(by_task))
+        k = min(len(v) for v in by_task.values())
+        matrix = np.array([by_task[t][:k] for t in names], dtype=np.float64).T
+        point, low, high = iqm_with_ci(matrix, reps)
+        result.append(Aggregate(algo, point, low, high, names, k))
+    return result
+
+
+def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
+    """The paper's Table II (pixels, 5 seeds, unmatched budgets), by task and algorithm."""
+    if path is None:
+        text = resources.files("harness").joinpath("data/rmbench_paper_mer.csv").read_text()
+    else:
+        text = path.read_text()
+    table: dict[str, dict[str, Cell]] = defaultdict(dict)
+    for row in csv.DictReader(text.splitlines()):
+        table[row["task"]][row["algo"]] = Cell(float(row["mer_mean"]), float(row["mer_std"]), 5)
+    return dict(table)
+
+
+def paper_task(task: str) -> str:
+    """The paper task a task of ours corresponds to (features variants share their base task)."""
+    return task.removesuffix("_features")
+
+
+def baseline_cells(
+    grouped: dict[str, dict[str, list[Run]]], n_episodes: int, seed: int
+) -> tuple[dict[str, dict[str, Cell]], list[str]]:
+    """Random and zero-action returns per task, played with the env settings of its runs."""
+    from harness.baselines import run_baseline
+    from harness.evaluate import WRAPPER_KWARGS
+
+    out: dict[str, dict[str, Cell]] = {}
+    notes: list[str] = []
+    if n_episodes <= 0:
+        return out, notes
+    for task, by_algo in grouped.items():
+        settings = Counter(
+            tuple(sorted((k, v) for k, v in (r.record.get("env") or {}).items() if k in WRAPPER_KWARGS))
+            for seeds in by_algo.values()
+            for r in seeds
+        )
+        chosen, _ = settings.most_common(1)[0]
+        if len(settings) > 1:
+            notes.append(f"{task}: runs used {len(settings)} env settings; baselines use {dict(chosen)}")
+        out[task] = {}
+        for policy in BASELINE_ROWS:
+            stats = run_baseline(policy, task, n_episodes, seed, dict(chosen))
+            out[task][policy] = cell(stats.returns, unit="episodes")
+    return out, notes
+
+
+def _fmt_ranked(c: Cell | None, rank: int | None, digits: int = 3) -> str:
+    if c is None:
+        return "—"
+    text = c.text(digits) + RANK_MARKS.get(rank or 0, "")
+    return f"**{text}**" if rank == 1 else text
+
+
+def mer_markdown(
+    mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], paper: dict[str, dict[str, Cell]]
+) -> str:
+    """Our MER table (tasks x algorithms, best three marked), then the paper's for the same tasks."""
+    algos = sorted({a for by_algo in mer.values() for a in by_algo}, key=algo_key)
+    header = "| task | " + " | ".join(algos) + " | " + " | ".join(BASELINE_ROWS) + " |"
+    rule = "|---" * (1 + len(algos) + len(BASELINE_ROWS)) + "|"
+    lines = ["MER (mean training-episode return; mean ± population std over seeds, n = seeds).", "", header, rule]
+    for task, cells in mer.items():
+        rank = ranks(cells)
+        row = [_fmt_ranked(cells.get(a), rank.get(a)) for a in algos]
+        base = [baselines.get(task, {}).get(b) for b in BASELINE_ROWS]
+        lines.append(f"| {task} | " + " | ".join(row) + " | " + " | ".join(b.text() if b else "—" for b in base) + " |")
+    shown = sorted({paper_task(t) for t in mer if paper_task(t) in paper})
+    if shown:
+        lines += [
+            "",
+            "The paper's Table II for the same tasks (84x84 pixels, 5 seeds, 400k env steps; DrQ-v2 62.5k):",
+            "",
+            "| task | " + " | ".join(ALGO_ORDER) + " |",
+            "|---" * (1 + len(ALGO_ORDER)) + "|",
+        ]
+        for task in shown:
+            rank = ranks(paper[task])
+            row = [_fmt_ranked(paper[task].get(a), rank.get(a)) for a in ALGO_ORDER]
+            lines.append(f"| {task} | " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def mer_rows(
+    mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], paper: dict[str, dict[str, Cell]]
+) -> list[dict[str, Any]]:
+    """The long-format CSV rows of ``mer.csv`` (ours, baselines and the paper's)."""
+    rows = []
+    for task, cells in mer.items():
+        rank = ranks(cells)
+        for algo, c in cells.items():
+            rows.append(
+                {"task": task, "algo": algo, "source": "ours", "mer_mean": c.mean, "mer_std": c.std, "n_seeds": c.n,
+                 "steps": "/".join(map(str, c.steps)), "rank": rank.get(algo, "")}
+            )  # fmt: skip
+        for policy, c in baselines.get(task, {}).items():
+            rows.append(
+                {"task": task, "algo": policy, "source": "baseline", "mer_mean": c.mean, "mer_std": c.std,
+                 "n_seeds": c.n, "steps": "", "rank": ""}
+            )  # fmt: skip
+        for algo, c in paper.get(paper_task(task), {}).items():
+            rows.append(
+                {"task": paper_task(task), "algo": algo, "source": "paper", "mer_mean": c.mean, "mer_std": c.std,
+                 "n_seeds": c.n, "steps": "", "rank": ranks(paper[paper_task(task)]).get(algo, "")}
+            )  # fmt: skip
+    return rows
+
+
+def final_markdown(finals: dict[str, tuple[int | None, dict[str, list[float]]]], aggs: list[Aggregate]) -> str:
+    """Final evaluation returns at matched budgets, and the across-task IQM table."""
+    lines = [
+        "Final performance: mean evaluation return at the matched budget of each task (the last evaluation",
+        "every run of the task reached); mean ± population std over seeds.",
+        "",
+        "| task | matched budget (agent steps) | algo | final return | seeds |",
+        "|---|---|---|---|---|",
+    ]
+    for task, (budget, scores) in finals.items():
+        if budget is None:
+            lines.append(f"| {task} | — (a run has no evaluation) | — | — | — |")
+            continue
+        for algo, values in scores.items():
+            c = cell(values)
+            lines.append(f"| {task} | {budget} | {algo} | {c.mean:.3f} ± {c.std:.3f} | {c.n} |")
+    lines += [
+        "",
+        "Across tasks: interquartile mean of the final returns (raw returns, not normalised) with 95%",
+        f"stratified-bootstrap confidence intervals (rliable, {BOOTSTRAP_REPS} replications). Compare",
+        "rows only over the same tasks.",
+        "",
+        "| algo | IQM | 95% CI | tasks | runs per task |",
+        "|---|---|---|---|---|",
+    ]
+    for a in aggs:
+        lines.append(
+            f"| {a.algo} | {a.iqm:.3f} | [{a.low:.3f}, {a.high:.3f}] | {', '.join(a.tasks)} | {a.runs_per_task} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def moving_average(values: np.ndarray, window: int = MOVING_AVERAGE) -> np.ndarray:
+    """Trailing mean over the last ``window`` values; the first ones average what exists (no zero padding)."""
+    if len(values) == 0:
+        return values.astype(np.float64)
+    csum = np.cumsum(np.insert(values.astype(np.float64), 0, 0.0))
+    idx = np.arange(1, len(values) + 1)
+    start = np.maximum(idx - window, 0)
+    return (csum[idx] - csum[start]) / (idx - start)
+
+
+def seed_band(runs: Sequence[Run], points: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Mean and std over seeds of the smoothed curves on a common step grid.
+
+    Each seed contributes only between its first and last episode, so runs of different
+    lengths do not drag the mean; the fourth array counts the seeds at each point.
+    """
+    end = max(int(r.episode_end[-1]) for r in runs)
+    grid = np.linspace(0, end, points)
+    curves = np.full((len(runs), points), np.nan)
+    for i, r in enumerate(runs):
+        smooth = moving_average(r.returns)
+        inside = (grid >= r.episode_end[0]) & (grid <= r.episode_end[-1])
+        curves[i, inside] = np.interp(grid[inside], r.episode_end, smooth)
+    count = np.sum(~np.isnan(curves), axis=0)
+    with np.errstate(invalid="ignore"):
+        mean = np.where(count > 0, np.nanmean(np.where(count > 0, curves, 0.0), axis=0), np.nan)
+        std = np.where(count > 0, np.nanstd(np.where(count > 0, curves, 0.0), axis=0), np.nan)
+    return grid, mean, std, count
+
+
+def _panels(n: int) -> tuple[Any, list[Any]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.8 * rows), squeeze=False)
+    flat = list(axes.ravel())
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
+
+
+def _colors() -> dict[str, Any]:
+    import matplotlib
+
+    cmap = matplotlib.colormaps["tab10"]
+    return {algo: cmap(i) for i, algo in enumerate(ALGO_ORDER)}
+
+
+def plot_curves(grouped: dict[str, dict[str, list[Run]]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
+    """The learning-curves figure, one panel per task."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = _panels(len(grouped))
+    colors = _colors()
+    for ax, (task, by_algo) in zip(axes, grouped.items(), strict=True):
+        for algo, seeds in by_algo.items():
+            grid, mean, std, _ = seed_band(seeds)
+            color = colors.get(algo)
+            ax.plot(grid, mean, color=color, label=f"{algo} (n={len(seeds)})")
+            ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
+        for policy, style in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+            if policy in baselines.get(task, {}):
+                ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=policy)
+        repeat = next(iter(next(iter(by_algo.values())))).record.get("env", {}).get("action_repeat", 1)
+        ax.set_title(task)
+        ax.set_xlabel(f"agent steps (action repeat {repeat})")
+        ax.set_ylabel(f"episode return ({MOVING_AVERAGE}-episode moving average)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
+    """MER per algorithm with one-std error bars, one panel per task, baselines as lines."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = _panels(len(mer))
+    colors = _colors()
+    for ax, (task, cells) in zip(axes, mer.items(), strict=True):
+        algos = list(cells)
+        ax.bar(
+            range(len(algos)),
+            [cells[a].mean for a in algos],
+            yerr=[cells[a].std for a in algos],
+            color=[colors.get(a, "C9") for a in algos],
+            capsize=3,
+        )
+        ax.set_xticks(range(len(algos)), [f"{a}\nn={cells[a].n}" for a in algos], fontsize=8)
+        for policy, style in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+            if policy in baselines.get(task, {}):
+                ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=policy)
+        ax.set_title(task)
+        ax.set_ylabel("MER")
+        if baselines.get(task):
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    if not rows:
+        path.write_text("")
+        return
+    with path.open("w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def provenance(runs: Sequence[Run]) -> list[str]:
+    """Lines naming the commits, machines and budgets the runs recorded."""
+    commits = Counter(
+        str((r.record.get("git") or {}).get("commit"))[:10]
+        + ("+dirty" if (r.record.get("git") or {}).get("dirty") else "")
+        for r in runs
+    )
+    machines = Counter(
+        f"{m.get('hostname')} ({m.get('cpus')} CPUs, cuda={m.get('cuda')}, torch threads {m.get('torch_threads')})"
+        for m in (r.record.get("machine") or {} for r in runs)
+    )
+    budgets = Counter(f"{r.task}: {r.steps}" for r in runs)
+    wall = sum(float(r.record.get("wall_time_s") or 0.0) for r in runs)
+    return [
+        f"- runs: {len(runs)}; total training wall time {wall / 60:.1f} min",
+        "- commits: " + ", ".join(f"{c} ({n} runs)" for c, n in commits.items()),
+        "- machines: " + ", ".join(f"{m} ({n} runs)" for m, n in machines.items()),
+        "- budgets (agent steps): " + ", ".join(f"{b} ({n} runs)" for b, n in sorted(budgets.items())),
+    ]
+
+
+def build_report(
+    log_folder: Path,
+    out: Path,
+    *,
+    baseline_episodes: int = 30,
+    baseline_seed: int = 2_000_000,
+    iqm_tasks: Sequence[str] | None = None,
+    paper_csv: Path | None = None,
+    command: str = "",
+) -> Path:
+    """Write every file of the report for the runs under ``log_folder`` into ``out``; return ``report.md``."""
+    runs, skipped = load_runs(log_folder)
+    if not runs:
+        raise ConfigError(f"no finished runs under {str(log_folder)!r}" + (f" (skipped: {skipped})" if skipped else ""))
+    out.mkdir(parents=True, exist_ok=True)
+    grouped = group(runs)
+    mer = mer_cells(grouped)
+    paper = load_paper(paper_csv)
+    baselines, notes = baseline_cells(grouped, baseline_episodes, baseline_seed)
+    finals = final_scores(grouped)
+    aggs = aggregates(finals, iqm_tasks)
+    mer_md = mer_markdown(mer, baselines, paper)
+    final_md = final_markdown(finals, aggs)
+    (out / "mer.md").write_text(mer_md)
+    _write_csv(out / "mer.csv", mer_rows(mer, baselines, paper))
+    (out / "final.md").write_text(final_md)
+    final_rows = [
+        {"task": t, "matched_budget": b, "algo": a, "seed": r.seed, "final_return": r.final_eval(b)}
+        for t, (b, _) in finals.items()
+        if b is not None
+        for a, seeds in grouped[t].items()
+        for r in seeds
+    ]
+    _write_csv(out / "final.csv", final_rows)
+    _write_csv(
+        out / "iqm.csv",
+        [{"algo": a.algo, "iqm": a.iqm, "ci_low": a.low, "ci_high": a.high, "tasks": " ".join(a.tasks),
+          "runs_per_task": a.runs_per_task} for a in aggs],
+    )  # fmt: skip
+    plot_curves(grouped, baselines, out / "curves.png")
+    plot_bars(mer, baselines, out / "bars.png")
+    missing = [
+        f"{task}: no runs of {', '.join(a for a in ALGO_ORDER if a not in by_algo)}"
+        for task, by_algo in grouped.items()
+        if any(a not in by_algo for a in ALGO_ORDER)
+    ]
+    parts = [
+        "# Benchmark report",
+        "",
+        f"Generated by `{command}`." if command else "",
+        "",
+        *provenance(runs),
+        f"- baselines: {baseline_episodes} episodes per policy from seed {baseline_seed}"
+        if baseline_episodes > 0
+        else "- baselines: not played",
+        "",
+        "## Mean Episode Reward (the paper's Table II)",
+        "",
+        mer_md,
+        "## Final performance at matched budgets",
+        "",
+        final_md,
+        "## Figures",
+        "",
+        "![learning curves](curves.png)",
+        "",
+        "![MER per algorithm](bars.png)",
+        "",
+        "## Partial data",
+        "",
+        *(f"- {line}" for line in [*missing, *notes, *(f"skipped {s}" for s in skipped)]),
+        "" if (missing or notes or skipped) else "- none: every algorithm ran on every task",
+        "",
+    ]
+    path = out / "report.md"
+    path.write_text("\n".join(parts))
+    return path
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI flags."""
+    p = argparse.ArgumentParser(prog="python -m harness.report", description=__doc__.splitlines()[0])
+    p.add_argument("-f", "--log-folder", required=True, help="root of the run folders")
+    p.add_argument("-o", "--output", required=True, help="folder to write the report into")
+    p.add_argument("--baseline-episodes", type=int, default=30, help="episodes per baseline and task (0: none)")
+    p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
+    p.add_argument("--iqm-tasks", nargs="+", default=None, help="aggregate over exactly these tasks")
+    p.add_argument("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: exit code 2 with one line on bad input."""
+    args = build_parser().parse_args(argv)
+
+    def body() -> None:
+        folder = Path(args.log_folder)
+        if not folder.is_dir():
+            raise ConfigError(f"log folder {args.log_folder!r} does not exist")
+        command = "python -m harness.report " + " ".join(argv if argv is not None else sys.argv[1:])
+        path = build_report(
+            folder,
+            Path(args.output),
+            baseline_episodes=args.baseline_episodes,
+            baseline_seed=args.baseline_seed,
+            iqm_tasks=args.iqm_tasks,
+            paper_csv=Path(args.paper_csv) if args.paper_csv else None,
+            command=command,
+        )
+        print(f"wrote {path}")
+
+    return run_cli(body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
