@@ -1,0 +1,238 @@
+"""harness.report on synthetic run folders whose numbers are known by hand."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from harness import report
+from harness.report import Cell
+
+ENV = {"task": "reach_site_features", "observation": "features", "frame_stack": 1, "action_repeat": 2}
+
+
+def make_run(
+    root: Path,
+    algo: str,
+    task: str,
+    seed: int,
+    episodes: list[tuple[float, int]] | list[list[tuple[float, int]]],
+    evals: list[tuple[int, list[float]]] = (),  # type: ignore[assignment]
+    status: str = "finished",
+    exp_id: int | None = None,
+) -> Path:
+    """Write a run folder in rl-zoo's layout: monitor file(s), evaluations.npz and run.yml.
+
+    ``episodes`` is one env's (return, length) list, or one list per env.
+    """
+    exp_id = exp_id if exp_id is not None else seed + 1
+    folder = root / algo / f"{task}_{exp_id}"
+    (folder / task).mkdir(parents=True)
+    per_env = episodes if episodes and isinstance(episodes[0], list) else [episodes]
+    t = 0.0
+    steps = 0
+    for rank, env_episodes in enumerate(per_env):
+        lines = ['#{"t_start": 0, "env_id": "x"}', "r,l,t"]
+        for i, (ret, length) in enumerate(env_episodes):  # type: ignore[misc]
+            # interleave envs in time: env k's episode i ends at t = i + k/10
+            t = i + rank / 10
+            lines.append(f"{ret},{length},{t}")
+            steps += length
+        (folder / f"{rank}.monitor.csv").write_text("\n".join(lines) + "\n")
+    if evals:
+        np.savez(
+            folder / "evaluations.npz",
+            timesteps=np.array([s for s, _ in evals]),
+            results=np.array([r for _, r in evals]),
+            ep_lengths=np.ones((len(evals), len(evals[0][1]))),
+        )
+    record: dict[str, Any] = {
+        "status": status,
+        "algo": algo,
+        "task": task,
+        "seed": seed,
+        "num_timesteps": steps,
+        "env": {**ENV, "task": task},
+        "git": {"commit": "abc1234567890", "dirty": False},
+        "machine": {"hostname": "test", "cpus": 2, "cuda": None, "torch_threads": 1},
+        "wall_time_s": 60.0,
+    }
+    (folder / task / "run.yml").write_text(yaml.safe_dump(record))
+    return folder
+
+
+def test_mer_is_the_mean_of_training_episodes_then_mean_and_population_std_over_seeds(tmp_path: Path) -> None:
+    make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10), (2.0, 10), (3.0, 10)])
+    make_run(tmp_path, "sac", "reach_site_features", 1, [(4.0, 10), (5.0, 10)])
+    runs, skipped = report.load_runs(tmp_path)
+    assert skipped == []
+    mer = report.mer_cells(report.group(runs))
+    c = mer["reach_site_features"]["sac"]
+    # seed MERs 2.0 and 4.5 -> mean 3.25, population std 1.25
+    assert c.mean == pytest.approx(3.25)
+    assert c.std == pytest.approx(1.25)
+    assert c.n == 2
+
+
+def test_several_monitor_files_are_merged_in_time_order(tmp_path: Path) -> None:
+    # env 0 ends episodes at t=0,1; env 1 at t=0.1,1.1 -> order r=1,10,2,20
+    make_run(tmp_path, "ppo", "reach_site_features", 0, [[(1.0, 5), (2.0, 5)], [(10.0, 7), (20.0, 7)]])
+    (run,), _ = report.load_runs(tmp_path)
+    np.testing.assert_array_equal(run.returns, [1.0, 10.0, 2.0, 20.0])
+    np.testing.assert_array_equal(run.episode_end, [5, 12, 17, 24])
+    assert run.mer == pytest.approx(8.25)
+
+
+def test_unfinished_and_empty_runs_are_skipped_with_a_reason(tmp_path: Path) -> None:
+    make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10)], status="running")
+    make_run(tmp_path, "sac", "reach_site_features", 1, [])
+    make_run(tmp_path, "td3", "reach_site_features", 0, [(1.0, 10)])
+    runs, skipped = report.load_runs(tmp_path)
+    assert [r.algo for r in runs] == ["td3"]
+    assert len(skipped) == 2
+    assert any("status 'running'" in s for s in skipped)
+    assert any("no finished training episode" in s for s in skipped)
+
+
+def test_ranks_mark_the_best_three_and_ties_share_a_rank() -> None:
+    cells = {a: Cell(m, 0.0, 1) for a, m in {"a": 1.0, "b": 5.0, "c": 3.0, "d": 5.0, "e": 0.5}.items()}
+    assert report.ranks(cells) == {"b": 1, "d": 1, "c": 3}
+
+
+def test_final_performance_uses_the_matched_budget(tmp_path: Path) -> None:
+    make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10)], evals=[(1000, [1.0, 3.0]), (2000, [10.0, 10.0])])
+    make_run(tmp_path, "td3", "reach_site_features", 0, [(1.0, 10)], evals=[(1000, [4.0, 6.0])])
+    finals = report.final_scores(report.group(report.load_runs(tmp_path)[0]))
+    budget, scores = finals["reach_site_features"]
+    assert budget == 1000  # td3 stopped evaluating at 1000, so sac is compared there too
+    assert scores == {"sac": [2.0], "td3": [5.0]}
+
+
+def test_iqm_matches_the_hand_computed_trimmed_mean_and_a_naive_stratified_bootstrap() -> None:
+    scores = np.array([[1.0, 5.0], [2.0, 6.0], [3.0, 7.0], [4.0, 8.0]])  # 4 runs x 2 tasks
+    assert report.iqm_with_ci(scores, reps=100)[0] == pytest.approx(4.5)  # 1..8 less 2 at each end: mean(3,4,5,6)
+    # A smoother case for the interval: 10 runs x 3 tasks, compared with the bootstrap done by
+    # hand (resample runs within each task, IQM = mean of the middle 16 of 30, 2.5/97.5 percentiles).
+    scores = np.random.default_rng(0).normal(size=(10, 3)) * [1.0, 2.0, 4.0] + [0.0, 5.0, 10.0]
+    point, low, high = report.iqm_with_ci(scores, reps=4000, seed=0)
+    assert point == pytest.approx(np.sort(scores.ravel())[7:23].mean())
+    rng = np.random.default_rng(1)
+    draws = []
+    for _ in range(4000):
+        sample = np.take_along_axis(scores, rng.integers(0, 10, size=(10, 3)), axis=0)
+        draws.append(np.sort(sample.ravel())[7:23].mean())
+    width = np.percentile(draws, 97.5) - np.percentile(draws, 2.5)
+    assert low == pytest.approx(np.percentile(draws, 2.5), abs=0.05 * width)
+    assert high == pytest.approx(np.percentile(draws, 97.5), abs=0.05 * width)
+    assert low < point < high
+
+
+def test_iqm_interval_collapses_when_every_run_scores_the_same() -> None:
+    point, low, high = report.iqm_with_ci(np.full((3, 2), 7.0), reps=200)
+    assert point == low == high == pytest.approx(7.0)
+
+
+def test_aggregates_use_the_smallest_seed_count_and_requested_tasks() -> None:
+    finals: dict[str, tuple[int | None, dict[str, list[float]]]] = {
+        "a": (100, {"sac": [1.0, 2.0, 3.0], "td3": [1.0]}),
+        "b": (100, {"sac": [4.0, 5.0]}),
+    }
+    aggs = {a.algo: a for a in report.aggregates(finals, reps=200)}
+    assert aggs["sac"].tasks == ("a", "b")
+    assert aggs["sac"].runs_per_task == 2
+    assert aggs["sac"].iqm == pytest.approx(3.0)  # IQM of [1, 2, 4, 5] = mean(2, 4)
+    assert aggs["td3"].tasks == ("a",)
+    only = report.aggregates(finals, tasks=["a", "b"], reps=200)
+    assert [a.algo for a in only] == ["sac"]  # td3 lacks task b
+
+
+def test_moving_average_has_no_zero_padding_dip() -> None:
+    np.testing.assert_allclose(report.moving_average(np.array([10.0, 10.0, 10.0]), window=10), [10.0, 10.0, 10.0])
+    np.testing.assert_allclose(report.moving_average(np.array([0.0, 2.0, 4.0, 6.0]), window=2), [0.0, 1.0, 3.0, 5.0])
+
+
+def test_seed_band_counts_only_seeds_that_reached_a_step(tmp_path: Path) -> None:
+    make_run(tmp_path, "sac", "reach_site_features", 0, [(2.0, 10)] * 10)  # ends at step 100
+    make_run(tmp_path, "sac", "reach_site_features", 1, [(4.0, 10)] * 5)  # ends at step 50
+    runs, _ = report.load_runs(tmp_path)
+    grid, mean, std, count = report.seed_band(runs, points=11)
+    np.testing.assert_array_equal(grid, np.arange(0, 101, 10))
+    assert count[0] == 0 and np.isnan(mean[0])  # before any episode ended
+    assert count[5] == 2 and mean[5] == pytest.approx(3.0) and std[5] == pytest.approx(1.0)
+    assert count[10] == 1 and mean[10] == pytest.approx(2.0)
+
+
+def test_bundled_paper_table_is_the_papers_table_ii() -> None:
+    paper = report.load_paper()
+    assert len(paper) == 9
+    assert all(len(v) == 7 for v in paper.values())
+    assert paper["reach_site"]["sac"].mean == pytest.approx(4.519)
+    assert paper["reassemble_5_bricks_random_order"]["drqv2"].std == pytest.approx(2.912)
+
+
+def test_report_on_partial_data_labels_it_and_writes_every_file(tmp_path: Path) -> None:
+    logs = tmp_path / "logs"
+    # sac: 2 seeds of different lengths; td3: one seed; no other algorithm; two tasks for sac.
+    make_run(logs, "sac", "reach_site_features", 0, [(1.0, 100)] * 4, evals=[(200, [1.0]), (400, [3.0])])
+    make_run(logs, "sac", "reach_site_features", 1, [(3.0, 100)] * 2, evals=[(200, [5.0])])
+    make_run(logs, "td3", "reach_site_features", 0, [(9.0, 100)] * 4, evals=[(200, [2.0]), (400, [4.0])])
+    make_run(logs, "sac", "reach_duplo_features", 0, [(0.5, 100)] * 4, evals=[(400, [0.5])])
+    out = tmp_path / "out"
+    path = report.build_report(logs, out, baseline_episodes=0, command="python -m harness.report -f logs -o out")
+    text = path.read_text()
+    for name in ("report.md", "mer.md", "mer.csv", "final.md", "final.csv", "iqm.csv", "curves.png", "bars.png"):
+        assert (out / name).stat().st_size > 0, name
+    assert (out / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "budgets differ: 200-400" in text  # sac seeds ran 400 and 200 steps
+    assert "(n=1)" in text  # td3 has one seed
+    assert "no runs of vpg, trpo, ppo, ddpg, drqv2" in text
+    assert "no runs of vpg, trpo, ppo, ddpg, td3, drqv2" in text  # reach_duplo_features
+    assert "**9.000 ± 0.000 (n=1) (1)**" in text  # td3 is best on reach_site_features
+    with (out / "mer.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    ours = {(r["task"], r["algo"]): r for r in rows if r["source"] == "ours"}
+    assert float(ours["reach_site_features", "sac"]["mer_mean"]) == pytest.approx(2.0)  # seed MERs 1 and 3
+    assert float(ours["reach_site_features", "sac"]["mer_std"]) == pytest.approx(1.0)
+    assert ours["reach_site_features", "td3"]["rank"] == "1"
+    assert any(r["source"] == "paper" and r["task"] == "reach_site" for r in rows)
+    with (out / "final.csv").open() as handle:
+        finals = list(csv.DictReader(handle))
+    site = {(r["algo"], r["seed"]): float(r["final_return"]) for r in finals if r["task"] == "reach_site_features"}
+    assert site == {("sac", "0"): 1.0, ("sac", "1"): 5.0, ("td3", "0"): 2.0}  # matched budget 200
+
+
+def test_report_plays_baselines_with_the_runs_env_settings(tmp_path: Path) -> None:
+    logs = tmp_path / "logs"
+    make_run(logs, "sac", "reach_site_features", 0, [(1.0, 125)], evals=[(125, [1.0])])
+    report.build_report(logs, tmp_path / "out", baseline_episodes=2)
+    rows = list(csv.DictReader((tmp_path / "out" / "mer.csv").open()))
+    from harness.baselines import run_baseline
+
+    expected = run_baseline(
+        "zero", "reach_site_features", 2, 2_000_000, {"observation": "features", "frame_stack": 1, "action_repeat": 2}
+    )
+    zero = next(r for r in rows if r["algo"] == "zero")
+    assert float(zero["mer_mean"]) == pytest.approx(expected.mean)
+    assert zero["n_seeds"] == "2"
+
+
+def test_cli_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert report.main(["-f", str(tmp_path / "missing"), "-o", str(tmp_path / "o")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    assert report.main(["-f", str(tmp_path / "empty"), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: no finished runs") and err.count("\n") == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_cli_writes_the_report(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    make_run(tmp_path / "logs", "vpg", "reach_site_features", 0, [(1.0, 10)], evals=[(10, [1.0])])
+    assert report.main(["-f", str(tmp_path / "logs"), "-o", str(tmp_path / "o"), "--baseline-episodes", "0"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert "Generated by `python -m harness.report -f" in (tmp_path / "o" / "report.md").read_text()
