@@ -1,0 +1,216 @@
+"""harness.evaluate and harness.push_to_hub: every loading path, videos, JSON and bad input."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import zipfile
+from pathlib import Path
+
+import huggingface_hub.constants
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from harness import evaluate, push_to_hub
+from harness.baselines import run_baseline
+from harness.train import main as train_main
+from tests.hub_cache import fill_hub_cache
+from tests.test_train import tiny_args
+
+TASK = "reach_site_features"
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One tiny TD3 run with checkpoints at 100 and 200 steps and a best model."""
+    folder = tmp_path_factory.mktemp("logs")
+    args = tiny_args("td3", TASK, folder, steps=250, seed=3, extra=["--save-freq", "100"])
+    args[args.index("--eval-freq") + 1] = "125"
+    assert train_main(args) == 0
+    return folder
+
+
+@pytest.fixture
+def offline_hub(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """An empty hub cache with the network switched off."""
+    cache = tmp_path / "hub-cache"
+    cache.mkdir()
+    monkeypatch.setattr(huggingface_hub.constants, "HF_HUB_OFFLINE", True)
+    monkeypatch.setattr(huggingface_hub.constants, "HF_HUB_CACHE", str(cache))
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
+    return cache
+
+
+def run_dir(logs: Path) -> Path:
+    return logs / "td3" / f"{TASK}_1"
+
+
+def test_run_folder_paths_load_the_final_best_and_checkpoint_models(logs: Path) -> None:
+    final = evaluate.from_run_folder("td3", TASK, logs)
+    assert final.model_path == run_dir(logs) / f"{TASK}.zip"
+    assert final.env_kwargs == {
+        "observation": "features",
+        "frame_stack": 1,
+        "action_repeat": 2,
+        "render_quality": "default",
+    }
+    assert evaluate.from_run_folder("td3", TASK, logs, load_best=True).model_path == run_dir(logs) / "best_model.zip"
+    ckpt = evaluate.from_run_folder("td3", TASK, logs, 1, load_checkpoint=100)
+    assert ckpt.model_path == run_dir(logs) / "rl_model_100_steps.zip"
+    last = evaluate.from_run_folder("td3", TASK, logs, load_last_checkpoint=True)
+    assert last.model_path == run_dir(logs) / "rl_model_200_steps.zip"  # 200 > 100, not sorted as text
+    result = evaluate.evaluate(final, 2, seed=5)
+    assert len(result.stats.returns) == 2
+    assert result.stats.lengths == (125, 125)
+
+
+def test_evaluation_is_deterministic_and_episode_seeds_are_seed_plus_i(logs: Path) -> None:
+    source = evaluate.from_run_folder("td3", TASK, logs)
+    two = evaluate.evaluate(source, 2, seed=10)
+    again = evaluate.evaluate(source, 2, seed=10)
+    second = evaluate.evaluate(source, 1, seed=11)
+    assert two.stats == again.stats
+    assert two.stats.returns[1] == second.stats.returns[0]
+
+
+def test_cli_prints_returns_and_writes_json(logs: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "result.json"
+    argv = ["--algo", "td3", "--env", TASK, "-f", str(logs), "-n", "3", "--seed", "7", "--json", str(out)]
+    assert evaluate.main(argv) == 0
+    printed = capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert data["n_episodes"] == 3 and len(data["returns"]) == 3
+    assert data["mean_return"] == pytest.approx(np.mean(data["returns"]))
+    assert data["std_return"] == pytest.approx(np.std(data["returns"]))
+    assert data["seed"] == 7 and data["deterministic"] is True and data["algo"] == "td3"
+    assert f"mean {data['mean_return']:.3f}" in printed
+
+
+def test_model_file_path_reads_the_run_settings_beside_it(logs: Path) -> None:
+    source = evaluate.from_model_file(run_dir(logs) / "best_model.zip")
+    assert (source.algo, source.task) == ("td3", TASK)
+    assert source.env_kwargs["action_repeat"] == 2
+
+
+def test_bare_model_file_needs_algo_and_env(logs: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bare = tmp_path / "model.zip"
+    shutil.copy(run_dir(logs) / f"{TASK}.zip", bare)
+    assert evaluate.main(["--model", str(bare)]) == 2
+    assert "pass --algo and --env" in capsys.readouterr().err
+    # Without the run's settings the task preset applies (action repeat 1): same spaces, so it runs.
+    argv = ["--model", str(bare), "--algo", "td3", "--env", TASK, "-n", "1", "--env-kwargs", "action_repeat:2"]
+    assert evaluate.main(argv) == 0
+    assert "(mean length 125)" in capsys.readouterr().out
+
+
+def test_video_has_one_frame_per_step_plus_the_reset_at_the_requested_size(logs: Path, tmp_path: Path) -> None:
+    source = evaluate.from_run_folder("td3", TASK, logs)
+    fast = {"render_quality": "fast"}  # rendering is the cost here; quality does not change the spaces
+    mp4 = evaluate.evaluate(source, 2, env_overrides=fast, video=tmp_path / "a.mp4", video_episodes=1, video_size=64)
+    frames = iio.imread(tmp_path / "a.mp4")
+    assert mp4.video_frames == 126 == len(frames)  # 125 steps + the first frame
+    assert frames.shape[1:] == (64, 64, 3)
+    gif = evaluate.evaluate(
+        source, 2, env_overrides=fast, video=tmp_path / "b.gif", video_episodes=2, video_size=32, video_max_frames=140
+    )
+    frames = iio.imread(tmp_path / "b.gif")
+    assert gif.video_frames == 140 == len(frames)  # into the second episode, cut at 140
+    assert frames.shape[1:3] == (32, 32)
+
+
+def test_baselines_run_through_the_same_path(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "zero.json"
+    assert evaluate.main(["--algo", "zero", "--env", TASK, "-n", "2", "--seed", "3", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    expected = run_baseline("zero", TASK, 2, 3, {"observation": "features", "frame_stack": 1, "action_repeat": 2})
+    assert data["returns"] == pytest.approx(list(expected.returns))
+    assert data["env_kwargs"]["action_repeat"] == 2  # the default protocol's setting
+    assert evaluate.main(["--algo", "random", "--env", TASK, "-n", "1"]) == 0
+
+
+def test_push_to_hub_writes_the_folder_and_evaluate_loads_it_offline(
+    logs: Path, tmp_path: Path, offline_hub: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = tmp_path / "hub"
+    argv = ["--algo", "td3", "--env", TASK, "-f", str(logs), "--repo-id", "me/td3-test", "--output-dir", str(folder)]
+    assert push_to_hub.main([*argv, "--n-eval-episodes", "2", "--video-length", "30"]) == 0
+    assert "offline: not uploaded" in capsys.readouterr().out  # HF_HUB_OFFLINE=1: folder only
+    names = {p.name for p in folder.iterdir()}
+    assert names >= {f"td3-{TASK}.zip", "config.yml", "args.yml", "env_kwargs.yml", "run.yml", "results.json",
+                     "train_eval_metrics.zip", "replay.mp4", "README.md"}  # fmt: skip
+    assert len(iio.imread(folder / "replay.mp4")) == 30
+    with zipfile.ZipFile(folder / "train_eval_metrics.zip") as metrics:
+        assert set(metrics.namelist()) == {"0.monitor.csv", "evaluations.npz"}
+    results = json.loads((folder / "results.json").read_text())
+    card = (folder / "README.md").read_text()
+    assert card.startswith("---\nlibrary_name: stable-baselines3")
+    assert f"{results['mean_return']:.2f} +/- {results['std_return']:.2f}" in card
+    # Loaded from the cache, as a download would leave it, with the network off.
+    fill_hub_cache(offline_hub, "me/td3-test", folder)
+    assert evaluate.main(["--repo-id", "me/td3-test", "-n", "2"]) == 2
+    assert "pass --trust-pickles" in capsys.readouterr().err  # never unpickled without consent
+    out = tmp_path / "hub.json"
+    assert evaluate.main(["--repo-id", "me/td3-test", "-n", "2", "--trust-pickles", "--json", str(out)]) == 0
+    again = json.loads(out.read_text())
+    assert again["origin"] == "hub:me/td3-test"
+    assert again["returns"] == pytest.approx(results["returns"])  # same model, same seeds
+
+
+def test_missing_hub_repo_offline_is_one_line(offline_hub: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert evaluate.main(["--repo-id", "me/nothing-here", "--trust-pickles"]) == 2
+    err = capsys.readouterr().err
+    assert "not in the local hub cache" in err and err.count("\n") == 1
+
+
+def test_upload_failure_is_one_line_and_keeps_the_folder(
+    logs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setenv("HF_HUB_OFFLINE", "0")
+
+    def refuse(*_: object, **__: object) -> None:
+        raise OSError("no network")
+
+    monkeypatch.setattr("huggingface_hub.HfApi.create_repo", refuse)
+    argv = ["--algo", "td3", "--env", TASK, "-f", str(logs), "--repo-id", "me/x", "--output-dir", str(tmp_path / "h")]
+    assert push_to_hub.main([*argv, "--n-eval-episodes", "1", "--video-length", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "upload to 'me/x' failed: no network" in err and err.count("\n") == 1
+    assert (tmp_path / "h" / f"td3-{TASK}.zip").is_file()
+    assert not (tmp_path / "h" / "replay.mp4").exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--algo", "td3", "--env", TASK, "-f", "{logs}", "--exp-id", "9"], "no run folder"),
+        (["--algo", "td3", "--env", TASK, "-f", "{logs}", "--load-checkpoint", "150"], "no checkpoint at 150 steps"),
+        (["--algo", "sac", "--env", TASK, "-f", "{logs}"], "runs of sac on reach_site_features there: none"),
+        (["--algo", "td4", "--env", TASK, "-f", "{logs}"], "Did you mean: 'td3'"),
+        (["--algo", "td3", "--env", "reach_sit", "-f", "{logs}"], "unknown task 'reach_sit'"),
+        (["--model", "{tmp}/missing.zip"], "missing.zip' does not exist"),
+        (["--model", "{tmp}/corrupt.zip"], "corrupt.zip' is not a zip"),
+        (["--model", "{tmp}/truncated/model.zip"], "cannot load model"),
+        (["--model", "{run}/best_model.zip", "--env-kwargs", "frame_stack:2"], "was trained on observation space"),
+        (["--model", "{run}/best_model.zip", "--algo", "sac"], "which 'td3' trained"),
+        (["--model", "{run}/best_model.zip", "--repo-id", "a/b"], "give exactly one of"),
+        (["--model", "{run}/best_model.zip", "--load-best"], "need -f"),
+        (["--repo-id", "not a repo"], "must look like ORG/NAME"),
+        (["--algo", "random", "--env", TASK, "-f", "{logs}"], "takes --env TASK and none of"),
+        (["--algo", "zero", "--env", TASK, "-n", "0"], "must be >= 1"),
+        (["--model", "{run}/best_model.zip", "--video", "{tmp}/v.avi"], "must end in one of ['.mp4', '.gif']"),
+    ],
+)
+def test_bad_input_is_one_line_naming_the_problem(
+    argv: list[str], message: str, logs: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "corrupt.zip").write_bytes(b"this is not a zip file")
+    (tmp_path / "truncated").mkdir()
+    with zipfile.ZipFile(tmp_path / "truncated" / "model.zip", "w") as broken:
+        broken.writestr("data", "{not json")
+    shutil.copy(run_dir(logs) / TASK / "run.yml", tmp_path / "truncated" / "run.yml")
+    filled = [a.format(logs=logs, tmp=tmp_path, run=run_dir(logs)) for a in argv]
+    assert evaluate.main(filled) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1
+    assert message in err
