@@ -2,7 +2,7 @@
 # The small real benchmark committed under results/small_benchmark/, with its exact commands.
 #
 #   bash benchmarks/small_benchmark.sh            # train everything missing, then report + export
-#   STAGE=features bash benchmarks/small_benchmark.sh   # only one stage: features | pixels | report
+#   STAGE=features bash benchmarks/small_benchmark.sh   # one stage: features | pixels | publish | report
 #
 # Budgets (agent steps, the same for every algorithm of a task, default protocol):
 #   - 6 algorithms x {reach_site_features, reach_duplo_features} x seeds {0,1,2}: FEATURES_BUDGET
@@ -17,6 +17,7 @@ PY=${PY:-.venv/bin/python}
 STAGE=${STAGE:-all}
 LOGS=${LOGS:-logs/small_benchmark}
 OUT=${OUT:-results/small_benchmark}
+PUBLISH_LOGS=${PUBLISH_LOGS:-logs/small_benchmark_publish}
 FEATURES_BUDGET=${FEATURES_BUDGET:-15000}
 PIXEL_BUDGET=${PIXEL_BUDGET:-2500}
 SEEDS=${SEEDS:-"0 1 2"}
@@ -63,15 +64,26 @@ if [[ $STAGE == all || $STAGE == pixels ]]; then
   done
 fi
 
+if [[ $STAGE == all || $STAGE == publish ]]; then
+  # DrQ-v2's default nets make a zip of ~100 MB (two trunks on a 39200-wide encoder output, plus
+  # three Adam states), too big to commit; the published DrQ-v2 is a small-network run.
+  (
+    LOGS=$PUBLISH_LOGS
+    train drqv2 reach_site 0 "$PIXEL_BUDGET" "$PIXEL_BUDGET" 5 --env-kwargs render_quality:fast \
+      -params "policy_kwargs:{feature_dim: 16, net_arch: [64, 64], features_extractor_kwargs: {n_filters: 4, n_layers: 4}}" \
+      buffer_size:10000
+  )
+fi
+
 if [[ $STAGE == all || $STAGE == report ]]; then
   "$PY" -m harness.report -f "$LOGS" -o "$OUT" --baseline-episodes 30
   # One small published checkpoint folder per algorithm (seed 0), in rl-zoo's hub layout.
   for algo in vpg trpo ppo ddpg td3 sac; do
     "$PY" -m harness.push_to_hub --algo "$algo" --env reach_site_features -f "$LOGS" --exp-id 1 \
-      --repo-id "rmbench-sb3/$algo-reach_site_features" --output-dir "$OUT/hub" --offline \
-      --n-eval-episodes 10 --video-length 0
+      --repo-id "rmbench-sb3/$algo-reach_site_features" --output-dir "$OUT/hub/$algo-reach_site_features" \
+      --offline --n-eval-episodes 10 --video-length 0 --num-threads 1
   done
-  "$PY" -m harness.push_to_hub --algo drqv2 --env reach_site -f "$LOGS" --exp-id 1 \
-    --repo-id "rmbench-sb3/drqv2-reach_site" --output-dir "$OUT/hub" --offline \
-    --n-eval-episodes 2 --video-length 0
+  "$PY" -m harness.push_to_hub --algo drqv2 --env reach_site -f "$PUBLISH_LOGS" --exp-id 1 \
+    --repo-id "rmbench-sb3/drqv2-reach_site" --output-dir "$OUT/hub/drqv2-reach_site" \
+    --offline --n-eval-episodes 3 --video-length 125 --num-threads 1
 fi
