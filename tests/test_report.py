@@ -21,8 +21,8 @@ def make_run(
     algo: str,
     task: str,
     seed: int,
-    episodes: list[tuple[float, int]] | list[list[tuple[float, int]]],
-    evals: list[tuple[int, list[float]]] = (),  # type: ignore[assignment]
+    episodes: list[Any],
+    evals: list[tuple[int, list[float]]] | None = None,
     status: str = "finished",
     exp_id: int | None = None,
 ) -> Path:
@@ -33,12 +33,12 @@ def make_run(
     exp_id = exp_id if exp_id is not None else seed + 1
     folder = root / algo / f"{task}_{exp_id}"
     (folder / task).mkdir(parents=True)
-    per_env = episodes if episodes and isinstance(episodes[0], list) else [episodes]
+    per_env: list[list[tuple[float, int]]] = episodes if episodes and isinstance(episodes[0], list) else [episodes]
     t = 0.0
     steps = 0
     for rank, env_episodes in enumerate(per_env):
         lines = ['#{"t_start": 0, "env_id": "x"}', "r,l,t"]
-        for i, (ret, length) in enumerate(env_episodes):  # type: ignore[misc]
+        for i, (ret, length) in enumerate(env_episodes):
             # interleave envs in time: env k's episode i ends at t = i + k/10
             t = i + rank / 10
             lines.append(f"{ret},{length},{t}")
