@@ -34,12 +34,15 @@ $(STAMP): pyproject.toml
 
 # A small real example: one random pixel episode of reach_site, then a short TD3 run on
 # reach_site_features (5000 updates, about a minute on 2 CPU cores) written to
-# logs/demo/td3/reach_site_features_<N>/. Learning this task takes ~60k steps (tests/test_learning.py).
+# logs/demo/td3/reach_site_features_<N>/, then 5 evaluation episodes of it with a video of the first.
+# Learning this task takes ~60k steps (tests/test_learning.py).
 demo: setup
 	$(PY) -m harness.demo --skip-build-all
 	$(PY) -m harness.train --algo td3 --env reach_site_features -n 6000 --eval-freq 6000 --eval-episodes 5 \
 	  -f logs/demo --seed 0 -P --verbose 0 --num-threads 1 \
 	  -params learning_starts:1000 batch_size:128 "policy_kwargs:{net_arch: [128, 128]}"
+	$(PY) -m harness.evaluate --algo td3 --env reach_site_features -f logs/demo -n 5 --num-threads 1 \
+	  --env-kwargs render_quality:fast --video logs/demo/td3-reach_site_features.mp4
 
 lint: setup
 	$(VENV)/bin/ruff check .
