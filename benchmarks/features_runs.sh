@@ -22,11 +22,6 @@ for pair in "sac vpg" "td3 trpo" "ddpg ppo"; do
   set -- $pair
   run "$1" & run "$2" & wait
 done
-mkdir -p "$OUT"
-{
-  echo "# One run per algorithm on $TASK, default protocol, seed $SEED, $BUDGET agent steps"
-  echo
-  echo "Command: BUDGET=$BUDGET SEED=$SEED TASK=$TASK bash benchmarks/features_runs.sh"
-  echo
-  "$PY" benchmarks/summarize_runs.py "$LOGS" --baseline-episodes 100
-} | tee "$OUT/summary.md"
+# The table, baselines and figures (results/features_runs/summary.md came from this recipe's
+# earlier summary script, at commit 763de05).
+"$PY" -m harness.report -f "$LOGS" -o "$OUT" --baseline-episodes 100
