@@ -7,7 +7,6 @@ import shutil
 import zipfile
 from pathlib import Path
 
-import huggingface_hub.constants
 import imageio.v3 as iio
 import numpy as np
 import pytest
@@ -29,17 +28,6 @@ def logs(tmp_path_factory: pytest.TempPathFactory) -> Path:
     args[args.index("--eval-freq") + 1] = "125"
     assert train_main(args) == 0
     return folder
-
-
-@pytest.fixture
-def offline_hub(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """An empty hub cache with the network switched off."""
-    cache = tmp_path / "hub-cache"
-    cache.mkdir()
-    monkeypatch.setattr(huggingface_hub.constants, "HF_HUB_OFFLINE", True)
-    monkeypatch.setattr(huggingface_hub.constants, "HF_HUB_CACHE", str(cache))
-    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
-    return cache
 
 
 def run_dir(logs: Path) -> Path:
