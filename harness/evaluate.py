@@ -52,6 +52,7 @@ class AgentSource:
     :param origin: a human-readable description (run folder, file or hub repository).
     :param trusted: whether unpickling the file is allowed.
     :param folder: the folder holding the model's config files, if any.
+    :param record: the run's ``run.yml`` (empty for baselines and bare model files).
     """
 
     algo: str
