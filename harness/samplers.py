@@ -171,8 +171,12 @@ def _rollout(s: Space, n_steps: Sequence[int]) -> None:
 
 def _batch_size(s: Space) -> None:
     # Minibatches no larger than one rollout (n_steps x n_envs), so every epoch sees all data.
+    # The choices are fixed (Optuna cannot change a categorical's choices between trials) and
+    # the value is clipped to the rollout; the trial's entry records the clipped value.
+    batch_size = s.categorical("batch_size", [32, 64, 128, 256, 512])
     rollout = int(s.current("n_steps") or 1) * int(s.current("n_envs") or 1)
-    s.categorical("batch_size", [b for b in (32, 64, 128, 256, 512) if b <= rollout] or [rollout])
+    if batch_size is not None and batch_size > rollout:
+        s.derived("batch_size", rollout)
 
 
 def sample_ppo(s: Space) -> None:

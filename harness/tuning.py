@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import socket
 import sys
 import time
 import warnings
@@ -176,9 +178,11 @@ def open_storage(url: str, create: bool = True) -> BaseStorage:
             return optuna.storages.RDBStorage(url, engine_kwargs=engine_kwargs, heartbeat_interval=60, grace_period=180)
     except sqlalchemy.exc.NoSuchModuleError:
         raise ConfigError(f"--storage {_redacted(url)!r}: unknown database type {parsed.drivername!r}") from None
-    except ModuleNotFoundError as exc:
+    except ImportError as exc:
+        # Optuna re-raises SQLAlchemy's missing-driver error as a plain ImportError; name the module.
+        missing = getattr(exc.__cause__, "name", None) or getattr(exc, "name", None) or "?"
         raise ConfigError(
-            f"--storage {_redacted(url)!r} needs the Python driver {exc.name!r}, which is not installed"
+            f"--storage {_redacted(url)!r} needs the Python driver {missing!r}, which is not installed"
         ) from None
     except (sqlalchemy.exc.SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
         cause = getattr(exc, "orig", None) or exc.__cause__ or exc
@@ -215,7 +219,9 @@ def non_finite(model: BaseAlgorithm) -> str | None:
     """Name the first non-finite training statistic or policy weight of ``model``, or None."""
     import torch
 
-    for key, value in model.logger.name_to_value.items():
+    # The logger exists once learn() has started; before that there are no statistics.
+    logger = getattr(model, "_logger", None)
+    for key, value in (logger.name_to_value if logger is not None else {}).items():
         if key.startswith("train/") and isinstance(value, int | float) and not math.isfinite(value):
             return f"{key} = {value}"
     for name, param in model.policy.named_parameters():
@@ -433,6 +439,7 @@ class Tuner:
         seeds = [trial.number * self.args.n_seeds + i for i in range(self.args.n_seeds)]
         trial.set_user_attr("hyperparams", _jsonable(resolved.hyperparams))
         trial.set_user_attr("seeds", seeds)
+        trial.set_user_attr("worker", f"{socket.gethostname()}:{os.getpid()}")
         runs: list[_Run] = []
         evaluations: list[dict[str, Any]] = []
         try:
