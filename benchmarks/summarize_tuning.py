@@ -1,0 +1,184 @@
+"""Summarise benchmarks/tune_sac.sh: the study's trials, best vs default, and the fresh-seed check.
+
+Reads only what the recipe wrote (the SQLite study, ``meta.txt``, the fresh runs' ``run.yml`` and
+``evaluations.npz``) and writes ``<results>/summary.md`` plus a copy of the exported best YAML.
+Every number in the summary comes from those files.
+
+    python benchmarks/summarize_tuning.py --study-dir logs/tune_sac --results results/tuning
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import optuna
+import yaml
+from optuna.trial import TrialState
+
+import wrappers
+from harness.config import load_yaml, resolve_hyperparams
+from harness.tuning import trials_table
+
+TASK = "reach_site_features"
+STUDY = f"sac-{TASK}"
+ARMS = {
+    "best": "best trial's exported YAML (`-conf best.yml`)",
+    "default": "default entry (`hyperparams/default/sac.yml`, default_features)",
+    "default_ls1000": "default entry with `-params learning_starts:1000`",
+}
+
+
+def _fresh_runs(folder: Path) -> list[dict[str, Any]]:
+    runs = []
+    for run in sorted((folder / "sac").glob(f"{TASK}_*")):
+        record = yaml.safe_load((run / TASK / "run.yml").read_text())
+        evaluations = np.load(run / "evaluations.npz")
+        last = evaluations["results"][-1]
+        runs.append(
+            {
+                "seed": record["seed"],
+                "status": record["status"],
+                "steps": int(evaluations["timesteps"][-1]),
+                "mean": float(last.mean()),
+                "median": float(np.median(last)),
+                "episodes": len(last),
+                "wall": record.get("wall_time_s"),
+                "commit": record["git"]["commit"],
+                "dirty": record["git"]["dirty"],
+                "machine": record["machine"],
+            }
+        )
+    return runs
+
+
+def _value(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
+
+
+def summarize(study_dir: Path, results: Path) -> str:
+    """Build the Markdown summary (and copy the best YAML into ``results``)."""
+    storage = f"sqlite:///{study_dir / 'sac' / STUDY}.db"
+    study = optuna.load_study(study_name=STUDY, storage=storage)
+    setup = study.user_attrs["setup"]
+    meta = (study_dir / "meta.txt").read_text().strip()
+    states = {s.name: len(study.get_trials(states=(s,))) for s in (TrialState.COMPLETE, TrialState.PRUNED)}
+    walls = [t.user_attrs.get("wall_time_s") for t in study.trials if t.user_attrs.get("wall_time_s")]
+    durations = [
+        (t.datetime_complete - t.datetime_start).total_seconds()
+        for t in study.trials
+        if t.datetime_complete and t.datetime_start
+    ]
+    best = study.best_trial
+    best_entry = load_yaml(study_dir / "best.yml")[TASK]
+    default_entry = resolve_hyperparams("sac", wrappers.resolve_task(TASK)).hyperparams
+    results.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(study_dir / "best.yml", results / "sac_reach_site_features_best.yml")
+
+    out = [
+        "# Tuning SAC on reach_site_features: a 20-trial Optuna study and a fresh-seed check",
+        "",
+        "Recipe: `bash benchmarks/tune_sac.sh` (exact commands below, from its `meta.txt`).",
+        "",
+        "```",
+        meta,
+        "```",
+        "",
+        "## Budget",
+        "",
+        f"- Per trial: {setup['n_seeds']} seeds x {setup['n_timesteps']} agent steps "
+        f"(action repeat 2, so {2 * setup['n_timesteps']} control steps per seed), evaluated after "
+        f"{setup['n_evaluations']} equal chunks with {setup['eval_episodes']} deterministic episodes per seed; "
+        "objective: mean over the seeds of the last evaluation. TPE sampler (5 random startup trials), "
+        "median pruner (5 startup trials).",
+        f"- Trials: {len(study.trials)} ({states['COMPLETE']} complete, {states['PRUNED']} pruned); "
+        f"wall time per trial {min(durations):.0f}-{max(durations):.0f} s, "
+        f"{sum(durations) / 60:.1f} min in all, one torch thread"
+        + (f" (trial-measured: {sum(w for w in walls if w) / 60:.1f} min for completed trials)." if walls else "."),
+        "- This is a very small budget: the default SAC entry starts learning only after 5000 steps, and "
+        "TD3 needs ~60k steps to learn this task clearly (tests/test_learning.py). What the study can find "
+        f"at this budget is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is large "
+        "(reach_site pays only within ~10 cm of the target; a random policy averages ~5 per episode, "
+        "mostly from episodes that start near it).",
+        "",
+        "## Trials",
+        "",
+        trials_table(study),
+        "",
+        f"## Best trial ({best.number}) against the default entry",
+        "",
+        f"Study objective of the best trial: {best.value:.2f} (std over its seeds "
+        f"{best.user_attrs.get('std', float('nan')):.2f}; seeds {best.user_attrs.get('seeds')}).",
+        "",
+        "| hyperparameter | default | best trial |",
+        "|---|---|---|",
+    ]
+    for key in sorted(set(best_entry) | set(default_entry)):
+        a, b = default_entry.get(key), best_entry.get(key)
+        mark = "" if a == b else " **(changed)**"
+        out.append(f"| {key} | {_value(a)} | {_value(b)}{mark} |")
+    out += [
+        "",
+        "`n_timesteps` in the exported file is the tuning budget (the default entry's is the full "
+        "300k); the fresh runs below all use `-n` with the tuning budget.",
+        "",
+        "## Fresh seeds",
+        "",
+        "Each arm trained from scratch on seeds the study never used (trial k used seeds 2k, 2k+1), "
+        "for the tuning budget, then evaluated once at the end (deterministic episodes, count in "
+        "brackets) on the evaluation seed (training seed + 1,000,000).",
+        "",
+        "| arm | seeds | per-seed mean return (episodes) | mean over seeds +/- std | per-seed median | wall s/run |",
+        "|---|---|---|---|---|---|",
+    ]
+    provenance: set[tuple[str, bool]] = set()
+    machines: set[str] = set()
+    for arm, label in ARMS.items():
+        runs = _fresh_runs(study_dir / "fresh" / arm)
+        if not runs:
+            out.append(f"| {label} | - | not run | | | |")
+            continue
+        means = np.array([r["mean"] for r in runs])
+        per_seed = ", ".join(f"{r['seed']}: {r['mean']:.2f} ({r['episodes']})" for r in runs)
+        medians = ", ".join(f"{r['median']:.2f}" for r in runs)
+        wall = np.mean([r["wall"] for r in runs if r["wall"] is not None])
+        out.append(
+            f"| {label} | {len(runs)} | {per_seed} | {means.mean():.2f} +/- {means.std():.2f} | {medians} "
+            f"| {wall:.0f} |"
+        )
+        for r in runs:
+            provenance.add((r["commit"], bool(r["dirty"])))
+            m = r["machine"]
+            machines.add(
+                f"{m['hostname']} ({m['cpus']} CPU cores, cuda={m['cuda']}, torch threads {m['torch_threads']})"
+            )
+    out += [
+        "",
+        "Fresh runs: commit(s) "
+        + ", ".join(f"{c[:10]}{' (checkout had uncommitted changes)' if d else ''}" for c, d in sorted(provenance))
+        + "; machine(s): "
+        + ", ".join(sorted(machines))
+        + ".",
+        "",
+    ]
+    return "\n".join(out)
+
+
+def main() -> None:
+    """Write ``summary.md`` for the study in ``--study-dir``."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--study-dir", type=Path, default=Path("logs/tune_sac"))
+    parser.add_argument("--results", type=Path, default=Path("results/tuning"))
+    args = parser.parse_args()
+    text = summarize(args.study_dir, args.results)
+    (args.results / "summary.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
