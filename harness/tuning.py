@@ -171,11 +171,7 @@ def open_storage(url: str, create: bool = True) -> BaseStorage:
     else:
         engine_kwargs = {"connect_args": {"connect_timeout": 10}} if backend in ("postgresql", "mysql") else {}
     try:
-        with warnings.catch_warnings():
-            # Heartbeats are "experimental" in Optuna 5.1; they are what marks the trials of a
-            # worker that died as failed, so they stop counting towards --max-total-trials.
-            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-            return optuna.storages.RDBStorage(url, engine_kwargs=engine_kwargs, heartbeat_interval=60, grace_period=180)
+        return _rdb_storage(url, engine_kwargs)
     except sqlalchemy.exc.NoSuchModuleError:
         raise ConfigError(f"--storage {_redacted(url)!r}: unknown database type {parsed.drivername!r}") from None
     except ImportError as exc:
@@ -188,6 +184,32 @@ def open_storage(url: str, create: bool = True) -> BaseStorage:
         cause = getattr(exc, "orig", None) or exc.__cause__ or exc
         reason = " ".join(str(cause).split())[:300]
         raise ConfigError(f"cannot open --storage {_redacted(url)!r}: {reason}") from None
+
+
+#: What a database says when another worker created Optuna's tables (or their version row) a moment earlier.
+_SCHEMA_RACE = ("already exists", "duplicate key", "UNIQUE constraint failed", "Duplicate entry")
+
+
+def _rdb_storage(url: str, engine_kwargs: dict[str, Any], attempts: int = 5) -> optuna.storages.RDBStorage:
+    import sqlalchemy
+
+    attempt = 1
+    while True:
+        try:
+            with warnings.catch_warnings():
+                # Heartbeats are "experimental" in Optuna 5.1; they are what marks the trials of
+                # a worker that died as failed, so they stop counting towards --max-total-trials.
+                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+                return optuna.storages.RDBStorage(
+                    url, engine_kwargs=engine_kwargs, heartbeat_interval=60, grace_period=180
+                )
+        except sqlalchemy.exc.DBAPIError as exc:
+            # Workers started together on a new database race to create the schema; the loser
+            # finds the tables there when it tries again.
+            if attempt >= attempts or not any(text in str(exc) for text in _SCHEMA_RACE):
+                raise
+            time.sleep(0.5 * attempt)
+            attempt += 1
 
 
 def create_sampler(name: str, seed: int, n_startup_trials: int) -> BaseSampler:

@@ -132,10 +132,12 @@ def test_zero_trials_exports_from_an_existing_study(study_folder: Path, tmp_path
 # --------------------------------------------------------------------------- samplers and pruners
 
 
-@pytest.mark.parametrize(("sampler", "pruner"), [("random", "halving"), ("random", "none"), ("tpe", "none")])
-def test_two_trial_study_for_each_sampler_and_pruner(sampler: str, pruner: str, tmp_path: Path) -> None:
-    # tpe + median runs in the shared study above.
-    assert main(study_args(tmp_path, "--sampler", sampler, "--pruner", pruner, *TINY)) == 0
+@pytest.mark.parametrize(
+    ("sampler", "pruner", "n_jobs"), [("random", "halving", "1"), ("random", "none", "1"), ("tpe", "none", "2")]
+)
+def test_two_trial_study_for_each_sampler_and_pruner(sampler: str, pruner: str, n_jobs: str, tmp_path: Path) -> None:
+    # tpe + median runs in the shared study above; --n-jobs 2 runs the two trials in two threads.
+    assert main(study_args(tmp_path, "--sampler", sampler, "--pruner", pruner, "--n-jobs", n_jobs, *TINY)) == 0
     study = load(tmp_path)
     check_trials(study, 2)
     assert (tmp_path / "sac" / f"{STUDY}_best.yml").is_file() or not study.get_trials(states=(TrialState.COMPLETE,))
@@ -345,6 +347,15 @@ def _unavailable(reason: str) -> None:
     pytest.skip(reason)
 
 
+def test_ci_turns_a_missing_postgresql_into_a_failure(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("RMBENCH_REQUIRE_POSTGRES", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="no server"):
+        _unavailable("no server")
+    monkeypatch.setenv("RMBENCH_REQUIRE_POSTGRES", "1")
+    with pytest.raises(pytest.fail.Exception, match=r"PostgreSQL is required here .*: no server"):
+        _unavailable("no server")
+
+
 def _pg_bin(name: str) -> str | None:
     found = shutil.which(name)
     if found:
@@ -423,6 +434,25 @@ def _check_total(study: optuna.Study, total: int) -> None:
     for t in study.trials:
         if t.user_attrs.get(tuning.OVER_BUDGET):
             assert t.state is TrialState.FAIL and not t.params, "a trial past the budget never trains"
+
+
+def test_a_schema_race_between_starting_workers_is_retried(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Seen with two workers starting on a new SQLite file: the second one to write Optuna's
+    # version row fails. It must retry (and then find the tables), not stop with an error.
+    import sqlalchemy
+
+    real, calls = optuna.storages.RDBStorage, []
+
+    def flaky(*args: Any, **kwargs: Any) -> Any:
+        calls.append(1)
+        if len(calls) == 1:
+            orig = Exception("UNIQUE constraint failed: alembic_version.version_num")
+            raise sqlalchemy.exc.IntegrityError("INSERT INTO alembic_version", {}, orig)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(optuna.storages, "RDBStorage", flaky)
+    assert tuning.open_storage(f"sqlite:///{tmp_path / 'x.db'}") is not None
+    assert len(calls) == 2
 
 
 def test_two_workers_share_a_sqlite_study(tmp_path: Path) -> None:
