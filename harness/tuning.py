@@ -283,7 +283,7 @@ class _Run:
         self.eval_env.close()
 
 
-def _learn_in_chunks(model: BaseAlgorithm, total: int) -> None:
+def _schedules_over_budget(model: BaseAlgorithm, total: int) -> None:
     # Trials learn in one learn() call per evaluation, and SB3 measures schedule progress
     # against the end of the current call; measure it against the whole budget instead.
     update = model._update_current_progress_remaining
@@ -409,7 +409,7 @@ class Tuner:
         except BaseException:
             env.close()
             raise
-        _learn_in_chunks(model, self.budget)
+        _schedules_over_budget(model, self.budget)
         return _Run(seed, model, eval_env, NonFiniteGuard())
 
     def _advance(self, run: _Run, target: int, first: bool) -> float:
