@@ -26,7 +26,7 @@ mkdir -p "$OUT"
   echo "commit: $(git rev-parse HEAD)"
   echo "dirty: $(if git diff --quiet HEAD -- harness wrappers drqv2 hyperparams; then echo false; else echo true; fi)"
   echo "started: $(date -u +%FT%TZ)"
-  echo "machine: $(hostname), $(nproc) CPU cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+  echo "machine: $(hostname), $(nproc --all) CPU cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
   echo "budget: $BUDGET agent steps x $SEEDS seeds per trial, $TRIALS trials; fresh seeds: $FRESH"
 } > "$OUT/meta.txt"
 
