@@ -76,7 +76,9 @@ if [[ $STAGE == all || $STAGE == publish ]]; then
 fi
 
 if [[ $STAGE == all || $STAGE == report ]]; then
-  "$PY" -m harness.report -f "$LOGS" -o "$OUT" --baseline-episodes 30
+  # The across-task IQM over the two features tasks, where every algorithm but DrQ-v2 has 3 seeds
+  # (with the 1-seed pixel task in the set, every algorithm would be cut to 1 run per task).
+  "$PY" -m harness.report -f "$LOGS" -o "$OUT" --baseline-episodes 30 --iqm-tasks $FEATURE_TASKS
   # One small published checkpoint folder per algorithm (seed 0), in rl-zoo's hub layout.
   for algo in vpg trpo ppo ddpg td3 sac; do
     "$PY" -m harness.push_to_hub --algo "$algo" --env reach_site_features -f "$LOGS" --exp-id 1 \

@@ -1,0 +1,48 @@
+status: finished
+algo: td3
+task: reach_site_features
+gym_id: rmbench/reach_site_features-v0
+protocol: default
+hyperparams_file: /work/main/hyperparams/default/td3.yml
+hyperparams_entry: default_features
+seed: 0
+eval_seed: 1000000
+n_timesteps: 15000
+continued_from: null
+env:
+  task: reach_site_features
+  observation: features
+  frame_stack: 1
+  action_repeat: 2
+  render_quality: default
+  render_size:
+  - 256
+  - 256
+render_quality: default
+device: auto
+git:
+  commit: 5a2354c62cb503db78c052d268f574a8f09c22fd
+  dirty: true
+machine:
+  hostname: vm
+  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
+  cpus: 2
+  python: 3.11.7
+  torch_threads: 1
+  cuda: null
+  mujoco_gl: egl
+versions:
+  rmbench-sb3: 0.1.0
+  torch: 2.13.0+cpu
+  stable-baselines3: 2.9.2
+  sb3-contrib: 2.9.2
+  rl-zoo3: 2.9.2
+  gymnasium: 1.4.0
+  dm-control: 1.0.52
+  mujoco: 4.0.1
+  numpy: 2.4.6
+  optuna: 5.1.0
+started_at: '2026-12-14T18:35:53+00:00'
+num_timesteps: 15000
+finished_at: '2026-12-14T18:37:56+00:00'
+wall_time_s: 122.5
