@@ -75,7 +75,8 @@ def _read_yaml(path: Path) -> dict[str, Any]:
     return data
 
 
-def _wrapper_kwargs(settings: dict[str, Any]) -> dict[str, Any]:
+def wrapper_kwargs(settings: dict[str, Any]) -> dict[str, Any]:
+    """The wrapper-selecting part (``WRAPPER_KWARGS``) of a run's recorded env settings."""
     return {k: settings[k] for k in WRAPPER_KWARGS if k in settings}
 
 
@@ -99,7 +100,7 @@ def _source_from_run_record(model: Path, folder: Path, origin: str, trusted: boo
     return AgentSource(
         algo=str(record["algo"]),
         task=str(record["task"]),
-        env_kwargs=_wrapper_kwargs(record["env"] or {}),
+        env_kwargs=wrapper_kwargs(record["env"] or {}),
         model_path=model,
         origin=origin,
         trusted=trusted,
@@ -375,15 +376,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def source_from_args(args: argparse.Namespace) -> AgentSource:
     """Pick the loading path the flags ask for."""
-    from harness.config import parse_key_values
-
     given = (("-f", args.folder), ("--model", args.model), ("--repo-id", args.repo_id))
     paths = [name for name, value in given if value]
     if args.algo in BASELINES:
         if paths or not args.env:
             raise ConfigError(f"--algo {args.algo} takes --env TASK and none of -f/--model/--repo-id")
-        overrides = parse_key_values(args.env_kwargs, "--env-kwargs")
-        return baseline_source(args.algo, args.env, {**protocol_env_kwargs(args.env), **overrides})
+        return baseline_source(args.algo, args.env)
     if len(paths) != 1:
         raise ConfigError(f"give exactly one of -f (with --algo/--env), --model or --repo-id; got {paths or 'none'}")
     if args.algo is not None and args.algo not in ALGOS:
@@ -437,13 +435,12 @@ def main(argv: list[str] | None = None) -> int:
         if args.video_episodes < 1 or args.video_size < 16 or args.fps < 1:
             raise ConfigError("--video-episodes and --fps must be >= 1 and --video-size >= 16")
         source = source_from_args(args)
-        overrides = {} if source.algo in BASELINES else parse_key_values(args.env_kwargs, "--env-kwargs")
         result = evaluate(
             source,
             args.n_episodes,
             seed=args.seed,
             deterministic=not args.stochastic,
-            env_overrides=overrides,
+            env_overrides=parse_key_values(args.env_kwargs, "--env-kwargs"),
             video=args.video,
             video_episodes=args.video_episodes,
             video_size=args.video_size,

@@ -317,7 +317,7 @@ def baseline_cells(
 ) -> tuple[dict[str, dict[str, Cell]], list[str]]:
     """Random and zero-action returns per task, played with the env settings of its runs."""
     from harness.baselines import run_baseline
-    from harness.evaluate import WRAPPER_KWARGS
+    from harness.evaluate import wrapper_kwargs
 
     out: dict[str, dict[str, Cell]] = {}
     notes: list[str] = []
@@ -325,7 +325,7 @@ def baseline_cells(
         return out, notes
     for task, by_algo in grouped.items():
         settings = Counter(
-            tuple(sorted((k, v) for k, v in (r.record.get("env") or {}).items() if k in WRAPPER_KWARGS))
+            tuple(sorted(wrapper_kwargs(r.record.get("env") or {}).items()))
             for seeds in by_algo.values()
             for r in seeds
         )
