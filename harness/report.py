@@ -392,10 +392,13 @@ def mer_rows(
                 {"task": task, "algo": policy, "source": "baseline", "mer_mean": c.mean, "mer_std": c.std,
                  "n_seeds": c.n, "steps": "", "rank": ""}
             )  # fmt: skip
-        for algo, c in paper.get(paper_task(task), {}).items():
+    # Once per paper task: reach_site and reach_site_features share the paper's reach_site.
+    for task in sorted({paper_task(t) for t in mer if paper_task(t) in paper}):
+        rank = ranks(paper[task])
+        for algo, c in paper[task].items():
             rows.append(
-                {"task": paper_task(task), "algo": algo, "source": "paper", "mer_mean": c.mean, "mer_std": c.std,
-                 "n_seeds": c.n, "steps": "", "rank": ranks(paper[paper_task(task)]).get(algo, "")}
+                {"task": task, "algo": algo, "source": "paper", "mer_mean": c.mean, "mer_std": c.std,
+                 "n_seeds": c.n, "steps": "", "rank": rank.get(algo, "")}
             )  # fmt: skip
     return rows
 
