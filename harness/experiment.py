@@ -31,6 +31,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from harness import run_record
 from harness.config import ResolvedHyperparams, materialize
+from harness.resume import RecordEpisodes
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import TaskSpec
 
@@ -61,17 +62,27 @@ class Experiment(ExperimentManager):
         args: argparse.Namespace,
         resolved: ResolvedHyperparams,
         eval_env_kwargs: dict[str, Any] | None,
+        run_folder: str | None = None,
+        resuming: bool = False,
+        extra_record: dict[str, Any] | None = None,
         **kwargs: Any,
     ) -> None:
         super().__init__(args, resolved.algo, resolved.task.gym_id, **kwargs)
         self.resolved = resolved
         self._eval_env_kwargs_override = eval_env_kwargs
+        #: Continuing the same run folder from a checkpoint (the sweep runner): the monitor
+        #: appends, and config.yml/args.yml/command.txt of the first start are kept.
+        self.resuming = resuming
+        self.extra_record = dict(extra_record or {})
+        self.interrupted = False
         # rl-zoo derives folder names from the gym id ("rmbench-reach_site-v0"); use the task name.
         self.env_name = TaskName(resolved.task)
         uuid_str = kwargs.get("uuid_str", "")
-        self.save_path = str(
-            Path(self.log_path) / f"{self.env_name}_{get_latest_run_id(self.log_path, self.env_name) + 1}{uuid_str}"
-        )
+        if run_folder is not None:
+            self.save_path = str(run_folder)
+        else:
+            run_id = get_latest_run_id(self.log_path, self.env_name) + 1
+            self.save_path = str(Path(self.log_path) / f"{self.env_name}_{run_id}{uuid_str}")
         self.params_path = f"{self.save_path}/{self.env_name}"
         if self.tensorboard_log is not None:
             self.tensorboard_log = str(Path(kwargs["tensorboard_log"]) / self.env_name)
@@ -99,15 +110,21 @@ class Experiment(ExperimentManager):
         return super()._preprocess_hyperparams(materialize(hyperparams))
 
     def create_envs(self, n_envs: int, eval_env: bool = False, no_log: bool = False) -> VecEnv:
-        """Build the vec env; evaluation envs are seeded apart from the training ones."""
-        if not eval_env:
-            return super().create_envs(n_envs, eval_env=False, no_log=no_log)
-        train_seed = self.seed
-        self.seed = train_seed + EVAL_SEED_OFFSET
+        """Build the vec env; evaluation envs are seeded apart from the training ones.
+
+        Every env gets an :class:`~harness.resume.EpisodeRecorder` outermost (so a checkpoint can
+        replay its episode); a resumed run's monitor appends to the file restored beside it.
+        """
+        user_wrapper, train_seed = self.env_wrapper, self.seed
+        self.env_wrapper = RecordEpisodes(user_wrapper)
+        if self.resuming:
+            self.monitor_kwargs = {**self.monitor_kwargs, "override_existing": False}
+        if eval_env:
+            self.seed = train_seed + EVAL_SEED_OFFSET
         try:
-            env: VecEnv = super().create_envs(n_envs, eval_env=True, no_log=no_log)
+            env: VecEnv = super().create_envs(n_envs, eval_env=eval_env, no_log=no_log)
         finally:
-            self.seed = train_seed
+            self.env_wrapper, self.seed = user_wrapper, train_seed
         return env
 
     def learn(self, model: BaseAlgorithm) -> None:
@@ -122,6 +139,7 @@ class Experiment(ExperimentManager):
         try:
             model.learn(self.n_timesteps, **kwargs)
         except KeyboardInterrupt:
+            self.interrupted = True
             print("Interrupted: saving the model as it is", file=sys.stderr)
         finally:
             if self.callbacks:
@@ -131,6 +149,10 @@ class Experiment(ExperimentManager):
 
     def _save_config(self, saved_hyperparams: dict[str, Any]) -> None:
         params = Path(self.params_path)
+        if self.resuming:
+            self.write_run_record(status="running")
+            print(f"Log path: {self.save_path} (resumed)")
+            return
         run_record.write_yaml(params / "config.yml", saved_hyperparams)
         run_record.write_yaml(params / "args.yml", {k: v for k, v in sorted(vars(self.args).items())})
         (params / "command.txt").write_text(" ".join(getattr(sys, "orig_argv", sys.argv)) + "\n")
@@ -146,7 +168,7 @@ class Experiment(ExperimentManager):
             "task": self.resolved.task.name,
             "gym_id": self.resolved.task.gym_id,
             "protocol": self.resolved.protocol,
-            "hyperparams_file": self.resolved.source,
+            "hyperparams_file": run_record.project_path(self.resolved.source),
             "hyperparams_entry": self.resolved.entry,
             "seed": self.seed,
             "eval_seed": self.seed + EVAL_SEED_OFFSET,
@@ -157,6 +179,7 @@ class Experiment(ExperimentManager):
             "device": str(self.device),
             **self._provenance,
             "started_at": dt.datetime.fromtimestamp(self.started, dt.timezone.utc).isoformat(timespec="seconds"),
+            **self.extra_record,
         }
         if model is not None:
             record["num_timesteps"] = int(model.num_timesteps)

@@ -73,6 +73,15 @@ def machine() -> dict[str, Any]:
     return info
 
 
+def project_path(path: str | Path) -> str:
+    """``path`` relative to the project when it lies inside it (published records show no local paths)."""
+    resolved = Path(path).resolve()
+    try:
+        return str(resolved.relative_to(REPO_ROOT))
+    except ValueError:
+        return str(path)
+
+
 def now() -> str:
     """The current UTC time, ISO 8601."""
     return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")

@@ -119,6 +119,21 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         """The wrapped dm_env (rebuilt by every seeded reset)."""
         return self._env
 
+    def rng_state(self) -> Any:
+        """The state of the dm_env's random stream (``None`` if it has none), e.g. before a reset.
+
+        With :meth:`set_rng_state` it lets a caller replay the next unseeded ``reset()`` exactly
+        (the sweep runner's resume does: a restored episode starts from the same state).
+        """
+        random_state = getattr(self._env, "random_state", None)
+        return None if random_state is None else random_state.get_state()
+
+    def set_rng_state(self, state: Any) -> None:
+        """Restore a state returned by :meth:`rng_state` into the current dm_env's random stream."""
+        random_state = getattr(self._env, "random_state", None)
+        if random_state is not None and state is not None:
+            random_state.set_state(state)
+
     def set_defer_lazy_observations(self, defer: bool) -> None:
         """Skip computing lazy observations on the following steps (used by action repeat).
 

@@ -1,0 +1,278 @@
+"""Run a benchmark grid as resumable runs: ``python -m harness.sweep run benchmarks/sweeps/smoke.yml``.
+
+Subcommands:
+
+- ``run SWEEP.yml``: train every run not yet done, on ``--workers`` local processes or as Slurm
+  job arrays (``--backend slurm``); a stopped or killed run resumes from its last checkpoint,
+  a finished one is never trained again, a failed one only with ``--retry-failed``;
+- ``status SWEEP.yml``: one row per run (done / running with steps, speed and ETA /
+  interrupted / failed with its error / pending) and totals; ``--json`` for machines;
+- ``plan SWEEP.yml``: runs, agent and control steps, and the machine-hours they cost at the
+  speeds measured in ``harness/data/speeds.yml``.
+
+Run folders: ``<log folder>/<sweep name>/<algo>/<task>_<seed + 1>/`` (rl-zoo's layout), so
+``harness.report -f <log folder>/<sweep name>`` and ``harness.evaluate`` read them directly.
+Bad input is one line on stderr and exit code 2, before anything starts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+import warnings
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from harness.errors import run_cli
+from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select
+from harness.sweeps.state import RunState, check_fingerprints, new_sweep_root, require_folder_free, run_state
+
+SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI with its four subcommands."""
+    p = argparse.ArgumentParser(prog="python -m harness.sweep", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="train every run that is not done")
+    run.add_argument("sweep", help="sweep file (benchmarks/sweeps/*.yml)")
+    run.add_argument("-f", "--log-folder", default="logs", help="root of sweep folders")
+    run.add_argument("--backend", default="local", choices=["local", "slurm"], help="where runs execute")
+    run.add_argument("--workers", type=int, default=1, help="local: runs at a time")
+    run.add_argument("--threads-per-run", type=int, default=1, help="torch/OpenMP threads of each run")
+    run.add_argument("--only", action="append", help="run a subset: algo=td3,task=reach_site,seed=0")
+    run.add_argument("--retry-failed", action="store_true", help="train failed runs again (from their checkpoint)")
+    run.add_argument("--dry-run", action="store_true", help="print what would run, start nothing")
+    run.add_argument("--force-new", action="store_true", help="settings changed: start a new sweep folder <name>-<k>")
+    slurm = run.add_argument_group("slurm backend")
+    slurm.add_argument("--partition", default=None)
+    slurm.add_argument("--time", type=int, default=240, help="job time limit, minutes (jobs requeue at the limit)")
+    slurm.add_argument("--account", default=None)
+    slurm.add_argument("--qos", default=None)
+    slurm.add_argument("--constraint", default=None)
+    slurm.add_argument("--cpus-per-job", type=int, default=None, help="default: runs per job x threads per run")
+    slurm.add_argument("--mem-gb", type=int, default=None)
+    slurm.add_argument("--gpus-per-job", type=int, default=0)
+    slurm.add_argument("--runs-per-job", type=int, default=1, help="runs sharing one job (and its GPU)")
+    slurm.add_argument("--array-parallelism", type=int, default=256, help="array tasks running at once")
+    slurm.add_argument("--wait", action="store_true", help="wait until every submitted run has ended")
+
+    status = sub.add_parser("status", help="what each run of a sweep is doing")
+    status.add_argument("sweep")
+    status.add_argument("-f", "--log-folder", default="logs")
+    status.add_argument("--json", action="store_true", help="JSON on stdout")
+
+    plan = sub.add_parser("plan", help="what a sweep costs before launching it")
+    plan.add_argument("sweep")
+    plan.add_argument("--device", default="cpu", help="speed rows to use: cpu or cuda")
+    plan.add_argument("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
+
+    worker = sub.add_parser("worker", help="(internal) train one run of a sweep")
+    worker.add_argument("sweep")
+    worker.add_argument("--run", required=True, help="algo/task/seed")
+    worker.add_argument("--sweep-root", required=True)
+    worker.add_argument("--threads", type=int, default=1)
+    return p
+
+
+def _positive(flag: str, value: int) -> None:
+    if value < 1:
+        raise SweepError(f"{flag} must be >= 1, got {value}")
+
+
+def _format_duration(seconds: float | None) -> str:
+    if seconds is None:
+        return "-"
+    seconds = int(seconds)
+    return f"{seconds // 3600}h{seconds % 3600 // 60:02d}m" if seconds >= 3600 else f"{seconds // 60}m{seconds % 60:02d}s"
+
+
+def _root(log_folder: str, sweep: Sweep) -> Path:
+    root = Path(log_folder) / sweep.name
+    require_folder_free(root)
+    return root
+
+
+def command_run(args: argparse.Namespace) -> int:
+    """``run``: validate everything, then train the runs that are not done."""
+    from harness.sweeps import backends
+
+    _positive("--workers", args.workers)
+    _positive("--threads-per-run", args.threads_per_run)
+    _positive("--runs-per-job", args.runs_per_job)
+    sweep = load_sweep(args.sweep)
+    runs = select(sweep.runs, parse_only(args.only))
+    root = _root(args.log_folder, sweep)
+    try:
+        check_fingerprints(runs, root)
+    except SweepError:
+        if not args.force_new:
+            raise
+        root = new_sweep_root(Path(args.log_folder), sweep.name)
+        print(f"settings differ from {Path(args.log_folder) / sweep.name}: new sweep folder {root}")
+    if args.backend == "slurm":
+        backends.require_sbatch()
+    cores = os.cpu_count() or 1
+    per_machine = args.workers if args.backend == "local" else args.runs_per_job
+    if per_machine * args.threads_per_run > cores:
+        warnings.warn(
+            f"{per_machine} runs x {args.threads_per_run} threads > {cores} cores: runs will slow each other down",
+            stacklevel=1,
+        )
+    states = [run_state(r, root) for r in runs]
+    todo = [s.spec for s in states if s.status in ("pending", "interrupted") or (args.retry_failed and s.status == "failed")]
+    counts = Counter(s.status for s in states)
+    print(f"sweep {sweep.name}: {len(runs)} runs in {root} ({_counts_text(counts)}); {len(todo)} to train")
+    if args.dry_run:
+        for spec in todo:
+            print(f"  would train {spec.run_id} ({spec.n_timesteps} steps) in {spec.folder(root)}")
+        return 0
+    if not todo:
+        return 0
+    sweep_file = Path(args.sweep)
+    if args.backend == "local":
+        codes = backends.run_local(sweep_file, root, todo, args.workers, args.threads_per_run)
+        return _summary(codes)
+    options = backends.SlurmOptions(
+        partition=args.partition,
+        time_min=args.time,
+        account=args.account,
+        qos=args.qos,
+        constraint=args.constraint,
+        cpus_per_task=args.cpus_per_job,
+        mem_gb=args.mem_gb,
+        gpus_per_node=args.gpus_per_job,
+        runs_per_job=args.runs_per_job,
+        array_parallelism=args.array_parallelism,
+    )
+    jobs = backends.submit_slurm(sweep_file, root, todo, args.threads_per_run, options)
+    print(f"submitted {len(jobs)} Slurm array tasks ({', '.join(sorted({str(j.job_id).split('_')[0] for j in jobs}))}); "
+          f"job logs in {root / 'slurm'}; follow with: python -m harness.sweep status {args.sweep} -f {args.log_folder}")
+    if args.wait:
+        return _wait_slurm(jobs, todo, root)
+    return 0
+
+
+def _wait_slurm(jobs: list[Any], runs: list[Any], root: Path) -> int:
+    # Job states are unreliable without Slurm accounting (slurm-single-node.md); a job is over
+    # when submitit finds its result file or Slurm no longer lists it.
+    import subprocess
+
+    ids = sorted({str(j.job_id).split("_")[0] for j in jobs})
+    while True:
+        listed = subprocess.run(["squeue", "-h", "-o", "%i", "-j", ",".join(ids)], capture_output=True, text=True).stdout
+        if not listed.strip():
+            break
+        time.sleep(2)
+    states = [run_state(r, root) for r in runs]
+    print(f"slurm jobs ended: {_counts_text(Counter(s.status for s in states))}")
+    return 0 if all(s.status == "done" for s in states) else 1
+
+
+def _counts_text(counts: Counter[str]) -> str:
+    order = ("done", "running", "interrupted", "failed", "pending")
+    return ", ".join(f"{counts[k]} {k}" for k in order if counts.get(k))
+
+
+def _summary(codes: dict[str, int]) -> int:
+    from harness.sweeps.backends import describe_exit
+
+    words = Counter(describe_exit(c).split(" (")[0].split(":")[0] for c in codes.values())
+    print("finished this call: " + ", ".join(f"{n} {w}" for w, n in sorted(words.items())))
+    if any(c not in (0, 4) for c in codes.values()):
+        return 1
+    return 0
+
+
+def command_status(args: argparse.Namespace) -> int:
+    """``status``: a table (or JSON) of every run's state."""
+    sweep = load_sweep(args.sweep)
+    root = _root(args.log_folder, sweep)
+    states = [run_state(r, root) for r in sweep.runs]
+    counts = Counter(s.status for s in states)
+    if args.json:
+        out = {"sweep": sweep.name, "folder": str(root), "totals": dict(counts), "runs": [s.as_dict() for s in states]}
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"sweep {sweep.name} in {root}")
+    print(f"{'run':<44} {'status':<12} {'steps':>17} {'steps/s':>8} {'ETA':>8}  detail")
+    for s in states:
+        print(_status_row(s))
+    done_steps = sum(min(s.steps, s.spec.n_timesteps) for s in states)
+    total_steps = sum(s.spec.n_timesteps for s in states)
+    print(f"totals: {_counts_text(counts)}; {done_steps}/{total_steps} agent steps ({100 * done_steps / total_steps:.1f}%)")
+    print(f"logs: {root}/<algo>/<task>_<seed+1>/ (console.log, error.txt, run.yml); report: python -m harness.report -f {root}")
+    return 0
+
+
+def _status_row(s: RunState) -> str:
+    speed = f"{s.steps_per_s:.0f}" if s.steps_per_s else "-"
+    steps = f"{s.steps}/{s.spec.n_timesteps}"
+    return f"{s.spec.run_id:<44} {s.status:<12} {steps:>17} {speed:>8} {_format_duration(s.eta_s):>8}  {s.detail}"
+
+
+def load_speeds(path: Path) -> dict[str, Any]:
+    """The measured-speeds table (see ``benchmarks/sweep_speeds.py``)."""
+    from harness.config import load_yaml
+
+    data = load_yaml(path)
+    if not isinstance(data, dict) or "speeds" not in data:
+        raise SweepError(f"{path} is not a speeds table (no 'speeds' key)")
+    return data
+
+
+def command_plan(args: argparse.Namespace) -> int:
+    """``plan``: the sweep's size and its cost at measured speeds."""
+    sweep = load_sweep(args.sweep)
+    table = load_speeds(Path(args.speeds))
+    speeds = table["speeds"]
+    print(f"sweep {sweep.name}: {len(sweep.runs)} runs; speeds from {Path(args.speeds).name} ({table.get('machine', '?')})")
+    print(f"{'algo':<7} {'obs':<9} {'runs':>5} {'agent steps':>13} {'control steps':>14} {'steps/s':>9} {'machine-hours':>14}")
+    groups: dict[tuple[str, str], list[Any]] = {}
+    for run in sweep.runs:
+        kind = "features" if run.observation == "features" else "pixels"
+        groups.setdefault((run.algo, kind), []).append(run)
+    total_hours, unmeasured = 0.0, []
+    for (algo, kind), runs in groups.items():
+        agent = sum(r.n_timesteps for r in runs)
+        control = sum(r.n_timesteps * r.action_repeat for r in runs)
+        speed = (speeds.get(args.device, {}).get(kind, {}) or {}).get(algo)
+        if speed:
+            hours = agent / float(speed) / 3600
+            total_hours += hours
+            cost = f"{hours:.1f}"
+        else:
+            cost = "not measured"
+            unmeasured.append(f"{algo}/{kind}")
+        print(f"{algo:<7} {kind:<9} {len(runs):>5} {agent:>13} {control:>14} {speed or '-':>9} {cost:>14}")
+    line = f"total: {total_hours:.1f} machine-hours at one run per {args.device} slot"
+    if unmeasured:
+        line += f" (plus {', '.join(unmeasured)}: not measured on {args.device})"
+    print(line)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; exit code 2 with one line on bad input."""
+    args = build_parser().parse_args(argv)
+    if args.command == "worker":
+        from harness.sweeps.worker import worker_main
+
+        return worker_main(args.sweep, args.run, "", args.threads, sweep_root=args.sweep_root)
+    handlers = {"run": command_run, "status": command_status, "plan": command_plan}
+    result: dict[str, int] = {}
+
+    def body() -> None:
+        result["code"] = handlers[args.command](args)
+
+    code = run_cli(body)
+    return code if code else result.get("code", 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,198 @@
+"""What a sweep's run folders say about each run: done, running, interrupted, failed or pending.
+
+The files, all inside the run folder, all written atomically:
+
+- ``sweep_run.yml``: the run's fingerprint (settings that must match to reuse the folder) and
+  the ``harness.train`` command that trains the same run outside the sweep;
+- ``lock``: held (``flock``) by the worker training the run; the kernel drops it when the
+  worker dies, even by kill -9;
+- ``progress.yml``: step count, speed and time of the last heartbeat;
+- ``resume/``: the last checkpoint (see ``harness.resume``);
+- ``error.txt``: the traceback of a failed attempt;
+- ``done.yml``: the completion record, written last: a run with one is never trained again.
+
+Status never asks Slurm: without accounting its job states are unknown, and the folders are
+the truth anyway.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from harness.resume import LATEST, RESUME_DIR
+from harness.sweeps.spec import RunSpec, SweepError
+
+DONE = "done.yml"
+ERROR = "error.txt"
+FINGERPRINT = "sweep_run.yml"
+LOCK = "lock"
+PROGRESS = "progress.yml"
+CONSOLE = "console.log"
+#: A heartbeat younger than this counts as running when the lock cannot tell (another node).
+HEARTBEAT_STALE_S = 180.0
+
+
+class RunLock:
+    """An exclusive, non-blocking ``flock`` on ``<run>/lock``, held while a worker trains the run.
+
+    :param folder: the run folder.
+    """
+
+    def __init__(self, folder: Path) -> None:
+        self.path = folder / LOCK
+        self._fd: int | None = None
+
+    def acquire(self) -> bool:
+        """Take the lock; ``False`` if another process holds it."""
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            return False
+        self._fd = fd
+        return True
+
+    def release(self) -> None:
+        """Drop the lock."""
+        if self._fd is not None:
+            fcntl.flock(self._fd, fcntl.LOCK_UN)
+            os.close(self._fd)
+            self._fd = None
+
+
+def is_locked(folder: Path) -> bool:
+    """Whether a live process holds ``folder``'s run lock."""
+    if not (folder / LOCK).exists():
+        return False
+    lock = RunLock(folder)
+    if lock.acquire():
+        lock.release()
+        return False
+    return True
+
+
+def read_yaml(path: Path) -> dict[str, Any]:
+    """A YAML mapping from ``path`` (``{}`` when missing or empty)."""
+    if not path.is_file():
+        return {}
+    data = yaml.safe_load(path.read_text())
+    return data if isinstance(data, dict) else {}
+
+
+@dataclass
+class RunState:
+    """One run's state as its folder tells it.
+
+    :param spec: the run.
+    :param folder: its folder.
+    :param status: ``done``, ``running``, ``interrupted`` (has a checkpoint or progress),
+        ``failed`` or ``pending``.
+    :param steps: agent steps reached (last heartbeat or completion).
+    :param steps_per_s: speed at the last heartbeat (running runs).
+    :param eta_s: seconds left at that speed.
+    :param detail: the error's last line (failed) or the checkpoint's step (interrupted).
+    """
+
+    spec: RunSpec
+    folder: Path
+    status: str
+    steps: int = 0
+    steps_per_s: float | None = None
+    eta_s: float | None = None
+    detail: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready fields."""
+        return {
+            "run": self.spec.run_id,
+            "algo": self.spec.algo,
+            "task": self.spec.task,
+            "seed": self.spec.seed,
+            "status": self.status,
+            "steps": self.steps,
+            "budget": self.spec.n_timesteps,
+            "steps_per_s": self.steps_per_s,
+            "eta_s": self.eta_s,
+            "detail": self.detail,
+            "folder": str(self.folder),
+        }
+
+
+def last_error_line(folder: Path) -> str:
+    """The last non-empty line of ``error.txt``."""
+    lines = [line for line in (folder / ERROR).read_text().splitlines() if line.strip()]
+    return lines[-1].strip() if lines else "failed"
+
+
+def run_state(spec: RunSpec, sweep_root: Path) -> RunState:
+    """Read one run's state from its folder."""
+    folder = spec.folder(sweep_root)
+    if (folder / DONE).is_file():
+        done = read_yaml(folder / DONE)
+        return RunState(spec, folder, "done", steps=int(done.get("num_timesteps", spec.n_timesteps)))
+    progress = read_yaml(folder / PROGRESS)
+    steps = int(progress.get("num_timesteps", 0))
+    fresh = time.time() - float(progress.get("updated_at", 0.0)) < HEARTBEAT_STALE_S
+    if folder.is_dir() and (is_locked(folder) or (fresh and not (folder / ERROR).is_file())):
+        speed = progress.get("steps_per_s")
+        eta = (spec.n_timesteps - steps) / speed if speed else None
+        return RunState(spec, folder, "running", steps=steps, steps_per_s=speed, eta_s=eta)
+    if (folder / ERROR).is_file():
+        return RunState(spec, folder, "failed", steps=steps, detail=last_error_line(folder))
+    pointer = read_yaml(folder / RESUME_DIR / LATEST)
+    if pointer:
+        return RunState(spec, folder, "interrupted", steps=steps, detail=f"resumes at step {pointer['num_timesteps']}")
+    if steps:
+        return RunState(spec, folder, "interrupted", steps=steps, detail="no checkpoint yet: restarts from step 0")
+    return RunState(spec, folder, "pending")
+
+
+def check_fingerprints(runs: list[RunSpec], sweep_root: Path) -> None:
+    """Refuse a sweep folder whose existing runs were made with other settings.
+
+    :raises SweepError: naming the first run and the keys that differ.
+    """
+    for spec in runs:
+        path = spec.folder(sweep_root) / FINGERPRINT
+        if not path.is_file():
+            continue
+        old = read_yaml(path).get("fingerprint", {})
+        new = spec.fingerprint()
+        differ = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        if differ:
+            detail = _first_difference(old, new, differ[0])
+            raise SweepError(
+                f"{path.parent} was made with other settings ({', '.join(differ)} differ{detail}); "
+                "use --force-new for a new sweep folder, or remove that run folder to redo it"
+            )
+
+
+def _first_difference(old: dict[str, Any], new: dict[str, Any], key: str) -> str:
+    a, b = old.get(key), new.get(key)
+    if isinstance(a, dict) and isinstance(b, dict):
+        inner = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+        if inner:
+            return f": {key}.{inner[0]} was {a.get(inner[0])!r}, now {b.get(inner[0])!r}"
+    return f": was {a!r}, now {b!r}"
+
+
+def new_sweep_root(log_folder: Path, name: str) -> Path:
+    """The first free ``<name>-<k>`` folder (``--force-new``)."""
+    k = 2
+    while (log_folder / f"{name}-{k}").exists():
+        k += 1
+    return log_folder / f"{name}-{k}"
+
+
+def require_folder_free(root: Path) -> None:
+    """Refuse a sweep root that is a file."""
+    if root.exists() and not root.is_dir():
+        raise SweepError(f"{root} exists and is not a folder")

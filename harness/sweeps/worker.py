@@ -1,0 +1,206 @@
+"""Train one run of a sweep: lock its folder, resume it from its last checkpoint, record the end.
+
+A run trained here is the same computation as ``harness.train`` with the arguments in its
+``sweep_run.yml`` (same seed, same envs, same updates); the sweep only adds checkpoints, which
+consume no random numbers. SIGTERM, SIGINT and SIGUSR2 (Slurm's time limit through submitit)
+stop the run at the next safe point, leaving its last checkpoint; exit codes: 0 done, 1 failed,
+3 stopped (resumable), 4 another worker holds the run.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import socket
+import sys
+import time
+import traceback
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+from harness import run_record
+from harness.resume import (
+    RESUME_DIR,
+    ResumeCallback,
+    atomic_write_yaml,
+    clean_stale_checkpoints,
+    latest_checkpoint,
+    load_state,
+    restore,
+    restore_run_files,
+)
+from harness.sweeps.spec import RunSpec, SweepError, load_sweep
+from harness.sweeps.state import CONSOLE, DONE, ERROR, FINGERPRINT, LOCK, RunLock, check_fingerprints, read_yaml
+
+EXIT_DONE, EXIT_FAILED, EXIT_STOPPED, EXIT_BUSY = 0, 1, 3, 4
+#: Files a fresh start keeps (everything else in the folder is a leftover of an attempt that
+#: died before its first checkpoint).
+_KEEP_ON_FRESH_START = {LOCK, FINGERPRINT, CONSOLE, "segments.yml"}
+
+
+def find_run(runs: list[RunSpec], run_id: str) -> RunSpec:
+    """The run called ``run_id`` (``algo/task/seed``).
+
+    :raises SweepError: naming the known runs' format when there is none.
+    """
+    for spec in runs:
+        if spec.run_id == run_id:
+            return spec
+    raise SweepError(f"no run {run_id!r} in this sweep (runs are named algo/task/seed, e.g. {runs[0].run_id!r})")
+
+
+def _write_fingerprint(folder: Path, spec: RunSpec, log_folder: Path) -> None:
+    if (folder / FINGERPRINT).is_file():
+        return
+    command = ["python", "-m", "harness.train", *spec.train_args(), "-f", str(log_folder)]
+    atomic_write_yaml(
+        folder / FINGERPRINT,
+        {"sweep": spec.sweep, "run": spec.run_id, "fingerprint": spec.fingerprint(), "train_command": " ".join(command)},
+    )
+
+
+def _fresh_start(folder: Path) -> None:
+    for child in folder.iterdir():
+        if child.name in _KEEP_ON_FRESH_START:
+            continue
+        if child.is_dir():
+            shutil.rmtree(child)
+        else:
+            child.unlink()
+
+
+def _append_segment(folder: Path, from_step: int) -> int:
+    path = folder / "segments.yml"
+    segments = read_yaml(path).get("segments", [])
+    segments.append({"started_at": run_record.now(), "from_step": from_step, "host": socket.gethostname(), "pid": os.getpid()})
+    atomic_write_yaml(path, {"segments": segments})
+    return len(segments)
+
+
+def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int) -> int:
+    """Train (or resume) one run in its folder; return the exit code (see the module docstring)."""
+    folder = spec.folder(sweep_root)
+    folder.mkdir(parents=True, exist_ok=True)
+    lock = RunLock(folder)
+    if not lock.acquire():
+        print(f"{spec.run_id}: another worker is training it", file=sys.stderr)
+        return EXIT_BUSY
+    try:
+        if (folder / DONE).is_file():
+            return EXIT_DONE
+        check_fingerprints([spec], sweep_root)
+        _write_fingerprint(folder, spec, sweep_root.parent)
+        try:
+            return _train(spec, sweep_file, folder, sweep_root, threads)
+        except Exception:
+            text = traceback.format_exc()
+            print(text, file=sys.stderr)
+            atomic_write_yaml_text(folder / ERROR, text)
+            return EXIT_FAILED
+    finally:
+        lock.release()
+
+
+def atomic_write_yaml_text(path: Path, text: str) -> None:
+    """Write a text file atomically (the traceback of a failed attempt)."""
+    from harness.resume import atomic_write_bytes
+
+    atomic_write_bytes(path, text.encode())
+
+
+def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int) -> int:
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
+
+    import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
+    from harness.algos import register_with_rl_zoo
+    from harness.experiment import Experiment
+    from harness.train import build_parser, prepare
+
+    clean_stale_checkpoints(folder)
+    checkpoint = latest_checkpoint(folder)
+    state: dict[str, Any] | None = None
+    argv = [*spec.train_args(), "-f", str(sweep_root), "--num-threads", str(threads), "--verbose", "1"]
+    if checkpoint is None:
+        _fresh_start(folder)
+        from_step = 0
+    else:
+        state = load_state(checkpoint)
+        from_step = int(state["num_timesteps"])
+        restore_run_files(folder, state)
+        argv += ["-i", str(checkpoint / "model.zip"), "-n", str(spec.n_timesteps - from_step)]
+    (folder / ERROR).unlink(missing_ok=True)
+    segment = _append_segment(folder, from_step)
+    print(f"{spec.run_id}: segment {segment}, from step {from_step}, in {folder}", flush=True)
+
+    resume_callback = ResumeCallback(folder, spec.checkpoint_freq, [])
+    _install_stop_handlers(resume_callback)
+    args = build_parser().parse_args(argv)
+    kwargs = prepare(args)
+    register_with_rl_zoo()
+    torch.set_num_threads(threads)
+    set_random_seed(args.seed)
+    extra = {
+        "n_timesteps": spec.n_timesteps,
+        "sweep": {"name": spec.sweep, "file": run_record.project_path(sweep_file), "run": spec.run_id},
+        "resumed_from_step": from_step or None,
+        "segments": segment,
+    }
+    experiment = Experiment(
+        args, **kwargs, run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra
+    )
+    setup = experiment.setup_experiment()
+    if setup is None:
+        raise SweepError("internal: no model was built")
+    model, _ = setup
+    resume_callback.tracked = list(experiment.callbacks)
+    if state is not None:
+        restore(model, experiment.callbacks, resume_callback, state)
+    experiment.callbacks.append(resume_callback)
+    experiment.learn(model)
+    if resume_callback.stop_requested or experiment.interrupted:
+        experiment.write_run_record(status="interrupted")
+        print(f"{spec.run_id}: stopped at step {model.num_timesteps}; resumable from its last checkpoint", flush=True)
+        return EXIT_STOPPED
+    experiment.save_trained_model(model)
+    record = experiment.run_record("finished", model)
+    record["wall_time_s"] = round(resume_callback.elapsed(), 1)
+    run_record.write_yaml(Path(experiment.params_path) / "run.yml", record)
+    atomic_write_yaml(
+        folder / DONE,
+        {
+            "run": spec.run_id,
+            "num_timesteps": int(model.num_timesteps),
+            "wall_time_s": round(resume_callback.elapsed(), 1),
+            "segments": segment,
+            "finished_at": run_record.now(),
+            "commit": record["git"]["commit"],
+            "host": socket.gethostname(),
+        },
+    )
+    # The completion record is on disk: the checkpoint is no longer needed (and is large).
+    shutil.rmtree(folder / RESUME_DIR, ignore_errors=True)
+    print(f"{spec.run_id}: done, {model.num_timesteps} steps in {resume_callback.elapsed():.0f} s", flush=True)
+    return EXIT_DONE
+
+
+def _install_stop_handlers(callback: ResumeCallback) -> None:
+    def handler(signum: int, frame: FrameType | None) -> None:
+        print(f"received signal {signum}: stopping at the next safe point", file=sys.stderr, flush=True)
+        callback.request_stop()
+
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGUSR2):
+        signal.signal(sig, handler)
+
+
+def worker_main(sweep_file: str, run_id: str, log_folder: str, threads: int, sweep_root: str | None = None) -> int:
+    """``python -m harness.sweep worker``: train one run; return its exit code."""
+    sweep = load_sweep(sweep_file)
+    spec = find_run(sweep.runs, run_id)
+    root = Path(sweep_root) if sweep_root else Path(log_folder) / sweep.name
+    started = time.time()
+    code = train_run(spec, Path(sweep_file), root, threads)
+    print(f"{run_id}: exit {code} after {time.time() - started:.0f} s", flush=True)
+    return code
