@@ -27,6 +27,7 @@ was never interrupted (``tests/test_sweep.py``).
 
 from __future__ import annotations
 
+import copy
 import os
 import pickle
 import random
@@ -286,6 +287,47 @@ def _set_random_states(model: BaseAlgorithm, states: dict[str, Any]) -> None:
 # --------------------------------------------------------------------------- checkpoints
 
 
+def _pickles_everything(buffer: Any) -> bool:
+    # SB3's buffers have no __getstate__ of their own (FrameStackReplayBuffer compacts itself).
+    own = getattr(type(buffer), "__getstate__", None)
+    return own is None or own is getattr(object, "__getstate__", None)
+
+
+def save_replay_buffer(buffer: Any, path: Path) -> None:
+    """Pickle a replay buffer, leaving out the slots never written.
+
+    SB3's ``ReplayBuffer`` preallocates ``buffer_size`` rows and pickles them all (a 1e6 buffer
+    of 50-float observations is 400 MB of mostly zeros, every checkpoint); the unwritten rows
+    are dropped here and restored as zeros by :func:`expand_replay_buffer`.
+    """
+    if _pickles_everything(buffer) and not buffer.full:
+        clone = copy.copy(buffer)
+        names = [
+            name
+            for name, value in vars(buffer).items()
+            if isinstance(value, np.ndarray) and value.shape[:1] == (buffer.buffer_size,)
+        ]
+        for name in names:
+            setattr(clone, name, getattr(buffer, name)[: buffer.pos])
+        clone._compacted = (buffer.buffer_size, names)
+        buffer = clone
+    with path.open("wb") as handle:
+        pickle.dump(buffer, handle, protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def expand_replay_buffer(buffer: Any) -> None:
+    """Undo :func:`save_replay_buffer`'s compaction in a loaded buffer (in place)."""
+    compacted = vars(buffer).pop("_compacted", None)
+    if compacted is None:
+        return
+    size, names = compacted
+    for name in names:
+        stored = getattr(buffer, name)
+        full = np.zeros((size, *stored.shape[1:]), dtype=stored.dtype)
+        full[: len(stored)] = stored
+        setattr(buffer, name, full)
+
+
 def latest_checkpoint(run_folder: Path) -> Path | None:
     """The complete checkpoint folder named by ``resume/latest.yml``, or ``None``.
 
@@ -445,8 +487,8 @@ class ResumeCallback(BaseCallback):
         }
         model.save(folder / "model.zip")
         written = [folder / "model.zip"]
-        if isinstance(model, OffPolicyAlgorithm):
-            model.save_replay_buffer(folder / "replay_buffer.pkl")
+        if isinstance(model, OffPolicyAlgorithm) and model.replay_buffer is not None:
+            save_replay_buffer(model.replay_buffer, folder / "replay_buffer.pkl")
             written.append(folder / "replay_buffer.pkl")
         with (folder / "state.pkl").open("wb") as handle:
             pickle.dump(state, handle, protocol=pickle.HIGHEST_PROTOCOL)
@@ -476,6 +518,10 @@ def restore(model: BaseAlgorithm, callbacks: list[BaseCallback], resume_callback
     env = model.get_env()
     if env is None:
         raise ResumeError("the model has no env to restore")
+    if isinstance(model, OffPolicyAlgorithm):
+        if model.replay_buffer is None or model.replay_buffer.size() == 0 and state["num_timesteps"] > 0:
+            raise ResumeError("the checkpoint's replay buffer was not loaded")
+        expand_replay_buffer(model.replay_buffer)
     # The replayed observation and the saved one must agree: a cheap end-to-end check.
     obs = restore_vec_env(env, state["train_env"])
     if not _same_obs(obs, state["last_obs"]):
