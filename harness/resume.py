@@ -32,6 +32,7 @@ import os
 import pickle
 import random
 import shutil
+import socket
 import time
 from pathlib import Path
 from typing import Any
@@ -454,6 +455,7 @@ class ResumeCallback(BaseCallback):
                 "steps_per_s": round((self.model.num_timesteps - self._segment_steps) / seconds, 2),
                 "elapsed_s": round(self.elapsed(), 1),
                 "updated_at": now,
+                "host": socket.gethostname(),
                 "pid": os.getpid(),
             },
         )

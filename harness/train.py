@@ -66,6 +66,34 @@ def _validate_counts(args: argparse.Namespace) -> None:
         path = Path(args.trained_agent)
         if path.suffix != ".zip" or not path.is_file():
             raise ConfigError(f"-i/--trained-agent must be an existing .zip model, got {args.trained_agent!r}")
+        check_model_zip(path, args.algo)
+
+
+def check_model_zip(path: Path, algo: str) -> None:
+    """Refuse a model file SB3 could not load, before any run folder exists.
+
+    :raises ConfigError: for a file that is not a zip, lacks SB3's ``data`` entry, or was saved
+        by another algorithm.
+    """
+    import json
+    import zipfile
+
+    from harness.algos import get_algo
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+            archive.testzip()
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError) as exc:
+        reason = "not a zip file" if isinstance(exc, zipfile.BadZipFile) else f"{type(exc).__name__}: {exc}"
+        raise ConfigError(f"-i/--trained-agent {str(path)!r} is not a readable SB3 model ({reason})") from None
+    saved = data.get("policy_class", {}).get("__module__")
+    allowed = {cls.__module__ for cls in get_algo(algo).policy_aliases.values()}
+    if saved is not None and saved not in allowed:
+        raise ConfigError(
+            f"-i/--trained-agent {str(path)!r} holds a {saved} policy, which {algo} cannot load "
+            f"(its policies live in {', '.join(sorted(allowed))})"
+        )
 
 
 def prepare(args: argparse.Namespace) -> dict[str, Any]:
@@ -137,11 +165,32 @@ def train(args: argparse.Namespace) -> str:
     if setup is None:  # only when optimising, which returned above
         raise ConfigError("internal: no model was built")
     model, _ = setup
+    if experiment.continue_training:
+        _fresh_seed_phase_without_replay(model)
     experiment.learn(model)
     experiment.save_trained_model(model)
     experiment.write_run_record(status="finished", model=model)
     _print_summary(Path(experiment.save_path), model.num_timesteps, time.time() - experiment.started)
     return str(experiment.save_path)
+
+
+def _fresh_seed_phase_without_replay(model: Any) -> None:
+    """Continuing an off-policy model without its replay buffer: warm up again, and say so.
+
+    Updates would otherwise start at once from an empty buffer (DrQ-v2's 3-step windows fail
+    after two steps); a new ``learning_starts`` phase of random actions refills it first.
+    """
+    from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+
+    if not isinstance(model, OffPolicyAlgorithm) or model.replay_buffer is None or model.replay_buffer.size() > 0:
+        return
+    warmup = int(model.learning_starts)
+    model.learning_starts = int(model.num_timesteps) + warmup
+    print(
+        f"No replay buffer beside the model: a fresh seed phase of {warmup} random-action steps "
+        f"(until step {model.learning_starts}) refills it before updates resume",
+        file=sys.stderr,
+    )
 
 
 def _print_summary(run: Path, steps: int, seconds: float) -> None:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import fcntl
 import os
+import socket
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -140,8 +141,10 @@ def run_state(spec: RunSpec, sweep_root: Path) -> RunState:
         return RunState(spec, folder, "done", steps=int(done.get("num_timesteps", spec.n_timesteps)))
     progress = read_yaml(folder / PROGRESS)
     steps = int(progress.get("num_timesteps", 0))
-    fresh = time.time() - float(progress.get("updated_at", 0.0)) < HEARTBEAT_STALE_S
-    if folder.is_dir() and (is_locked(folder) or (fresh and not (folder / ERROR).is_file())):
+    # On this host the lock tells; a run on another node (a Slurm job) only by its heartbeat.
+    elsewhere = progress.get("host") not in (None, socket.gethostname())
+    fresh = elsewhere and time.time() - float(progress.get("updated_at", 0.0)) < HEARTBEAT_STALE_S
+    if folder.is_dir() and (is_locked(folder) or fresh):
         speed = progress.get("steps_per_s")
         eta = (spec.n_timesteps - steps) / speed if speed else None
         return RunState(spec, folder, "running", steps=steps, steps_per_s=speed, eta_s=eta)

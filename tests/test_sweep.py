@@ -1,0 +1,335 @@
+"""Sweeps: sweep files, the CLI's bad-input cases, exact resume after kill -9, the local pool."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import subprocess
+import time
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from harness.resume import latest_checkpoint, load_state
+from harness.sweep import main
+from harness.sweeps.spec import load_sweep
+from tests.sweep_helpers import ROOT, TINY_PARAMS, assert_same_run, run_sweep, sweep_cmd, write_sweep
+
+SWEEPS = ROOT / "benchmarks" / "sweeps"
+
+
+# --------------------------------------------------------------------------- sweep files
+
+
+def test_shipped_sweep_files_resolve_every_run() -> None:
+    paper = load_sweep(SWEEPS / "paper.yml")
+    assert len(paper.runs) == 7 * 9 * 5
+    assert {r.protocol for r in paper.runs} == {"paper"}
+    drq = next(r for r in paper.runs if r.algo == "drqv2")
+    sac = next(r for r in paper.runs if r.algo == "sac")
+    # The paper's budgets are matched in control steps: DrQ-v2 at action repeat 2.
+    assert drq.n_timesteps * drq.action_repeat == sac.n_timesteps * sac.action_repeat == 400_000
+    assert len(load_sweep(SWEEPS / "default.yml").runs) == 315
+    cpu = load_sweep(SWEEPS / "cpu_features.yml")
+    assert len(cpu.runs) == 6 * 3 * 3 and {r.n_timesteps for r in cpu.runs} == {100_000}
+    assert {r.eval["freq"] for r in cpu.runs} == {10_000} and {r.eval["episodes"] for r in cpu.runs} == {10}
+    smoke = load_sweep(SWEEPS / "smoke.yml")
+    assert smoke.runs and all(r.n_timesteps <= 1000 for r in smoke.runs)
+    # Launch order: every cell once (seed 0) before any second seed.
+    assert [r.seed for r in cpu.runs[:18]] == [0] * 18
+
+
+def test_run_folders_follow_rl_zoo_layout(tmp_path: Path) -> None:
+    sweep = load_sweep(write_sweep(tmp_path))
+    run = sweep.runs[1]
+    assert run.folder(tmp_path / "tiny") == tmp_path / "tiny" / "ppo" / "reach_site_features_2"
+    assert run.run_id == "ppo/reach_site_features/1"
+    train_args = run.train_args()
+    assert train_args[:6] == ["--algo", "ppo", "--env", "reach_site_features", "--protocol", "default"]
+
+
+def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path, capsys: Any) -> None:
+    speeds = tmp_path / "speeds.yml"
+    speeds.write_text("machine: test box\nspeeds:\n  cpu:\n    features: {ppo: 100}\n    pixels: {}\n")
+    sweep = write_sweep(tmp_path, algos=["ppo", "sac"], n_timesteps=36000)
+    assert main(["plan", str(sweep), "--speeds", str(speeds)]) == 0
+    out = capsys.readouterr().out
+    assert "test box" in out
+    ppo = next(line for line in out.splitlines() if line.startswith("ppo"))
+    assert "72000" in ppo and "144000" in ppo and "0.2" in ppo  # 2 runs x 36000 steps at 100/s = 0.2 h
+    assert "sac/features: not measured on cpu" in out
+
+
+BAD_SWEEPS: list[tuple[dict[str, Any], str]] = [
+    ({"algoz": ["ppo"]}, "unknown key 'algoz' in tiny.yml. Did you mean: 'algos'?"),
+    ({"algos": ["ppoo"]}, "tiny.yml: algos: unknown value 'ppoo'. Did you mean: 'ppo'?"),
+    ({"tasks": ["reach_sight_features"]}, "unknown task 'reach_sight_features'. Did you mean: 'reach_site_features'"),
+    ({"seeds": [0, 0]}, "tiny.yml: seeds lists 0 twice"),
+    ({"seeds": [0, 1.5]}, "tiny.yml: seeds must be an integer >= 0, got 1.5"),
+    ({"seeds": [-1]}, "tiny.yml: seeds must be an integer >= 0, got -1"),
+    ({"tasks": ["reach_site_features", "rmbench/reach_site_features-v0"]}, "tasks lists 'reach_site_features' twice"),
+    ({"n_timesteps": 0}, "tiny.yml: n_timesteps must be an integer >= 1, got 0"),
+    ({"n_timesteps": {"sac": 100}}, "n_timesteps has no budget for 'ppo'"),
+    ({"eval": {"freqq": 10}}, "unknown key eval.freqq in tiny.yml. Did you mean: 'freq'?"),
+    ({"eval": {"episodes": 0}}, "eval.episodes must be an integer >= 1, got 0"),
+    ({"checkpoint_freq": "often"}, "checkpoint_freq must be an integer >= 1, got 'often'"),
+    ({"protocol": "papr"}, "protocol must be one of ['default', 'paper'], got 'papr'. Did you mean: 'paper'?"),
+    ({"params": {"learning_rat": 1e-3}}, "unknown hyperparameter 'learning_rat' for ppo. Did you mean: 'learning_rate'"),
+    ({"env_kwargs": {"action_repeat": 0}}, "action_repeat must be an integer >= 1, got 0"),
+    ({"name": "a/b"}, "name must be a folder name"),
+    ({"algo_params": {"sac": {}}}, "algo_params: unknown value 'sac'"),
+]
+
+
+@pytest.mark.parametrize(("change", "message"), BAD_SWEEPS)
+def test_bad_sweep_file_is_one_line_and_starts_nothing(change: dict[str, Any], message: str, tmp_path: Path, capsys: Any) -> None:
+    sweep = write_sweep(tmp_path, **change)
+    logs = tmp_path / "logs"
+    assert main(["run", str(sweep), "-f", str(logs)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: "), err
+    assert message in err[0]
+    assert not logs.exists()
+
+
+def test_missing_required_key(tmp_path: Path, capsys: Any) -> None:
+    path = tmp_path / "s.yml"
+    path.write_text("name: s\nalgos: [ppo]\ntasks: [reach_site_features]\n")
+    assert main(["status", str(path)]) == 2
+    assert "s.yml lacks the required key 'seeds'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("flags", "message"),
+    [
+        (["--workers", "0"], "--workers must be >= 1, got 0"),
+        (["--threads-per-run", "0"], "--threads-per-run must be >= 1, got 0"),
+        (["--only", "algo"], "--only takes key=value items"),
+        (["--only", "algoo=ppo"], "--only: unknown key 'algoo'. Did you mean: 'algo'?"),
+        (["--only", "algo=sac"], "matches no run of this sweep"),
+    ],
+)
+def test_bad_flags(flags: list[str], message: str, tmp_path: Path, capsys: Any) -> None:
+    logs = tmp_path / "logs"
+    assert main(["run", str(write_sweep(tmp_path)), "-f", str(logs), *flags]) == 2
+    assert message in capsys.readouterr().err
+    assert not logs.exists()
+
+
+def test_slurm_backend_needs_sbatch(tmp_path: Path, capsys: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("PATH", str(tmp_path / "empty"))
+    assert main(["run", str(write_sweep(tmp_path)), "-f", str(tmp_path / "logs"), "--backend", "slurm"]) == 2
+    assert "--backend slurm needs Slurm's sbatch on PATH" in capsys.readouterr().err
+    assert not (tmp_path / "logs").exists()
+
+
+def test_more_threads_than_cores_warns_but_runs(tmp_path: Path, capsys: Any) -> None:
+    workers = str((os.cpu_count() or 1) + 1)
+    with pytest.warns(UserWarning, match="runs will slow each other down"):
+        code = main(["run", str(write_sweep(tmp_path)), "-f", str(tmp_path / "logs"), "--workers", workers, "--dry-run"])
+    assert code == 0
+    assert "would train ppo/reach_site_features/0" in capsys.readouterr().out
+
+
+def test_changed_settings_are_refused_unless_force_new(tmp_path: Path, capsys: Any) -> None:
+    logs = tmp_path / "logs"
+    sweep = write_sweep(tmp_path, seeds=[0])
+    run_sweep("run", str(sweep), "-f", str(logs))
+    folder = logs / "tiny" / "ppo" / "reach_site_features_1"
+    before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file() and p.name != "lock"}
+    changed = write_sweep(tmp_path, seeds=[0], algo_params={"ppo": {**TINY_PARAMS["ppo"], "learning_rate": 1e-3}})
+    assert main(["run", str(changed), "-f", str(logs)]) == 2
+    err = capsys.readouterr().err
+    assert "was made with other settings (hyperparams differ: hyperparams.learning_rate was 0.0003, now 0.001)" in err
+    assert before == {p: p.read_bytes() for p in folder.rglob("*") if p.is_file() and p.name != "lock"}
+    assert main(["run", str(changed), "-f", str(logs), "--force-new", "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert f"new sweep folder {logs / 'tiny-2'}" in out and "1 to train" in out
+
+
+# --------------------------------------------------------------------------- runs and resume
+
+
+def _worker(sweep: Path, run: str, root: Path) -> subprocess.Popen[bytes]:
+    cmd = sweep_cmd("worker", str(sweep), "--run", run, "--sweep-root", str(root), "--threads", "1")
+    return subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def _kill_after_checkpoint(proc: subprocess.Popen[bytes], folder: Path, delay: float, timeout: float = 300) -> bool:
+    """kill -9 ``proc`` ``delay`` s after its first checkpoint; False if it finished first."""
+    deadline = time.time() + timeout
+    while not (folder / "resume" / "latest.yml").is_file():
+        if proc.poll() is not None:
+            return False
+        if time.time() > deadline:
+            proc.kill()
+            raise AssertionError("no checkpoint appeared")
+        time.sleep(0.02)
+    time.sleep(delay)
+    if proc.poll() is not None:
+        return False
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    return True
+
+
+RESUME_CASES = {
+    "ppo": {"tasks": ["reach_site_features"], "n_timesteps": 400},
+    "sac": {"tasks": ["reach_site_features"], "n_timesteps": 300},
+    # Pixels: fast render profile, action repeat 4 (63-step episodes), 3 stacked frames.
+    "drqv2": {
+        "tasks": ["reach_site"],
+        "n_timesteps": 160,
+        "env_kwargs": {"render_quality": "fast", "action_repeat": 4},
+        "checkpoint_freq": 60,
+        "eval": {"freq": 80, "episodes": 1, "n_envs": 1},
+    },
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", sorted(RESUME_CASES))
+def test_killed_and_resumed_run_equals_uninterrupted_run(algo: str, tmp_path: Path) -> None:
+    settings = RESUME_CASES[algo]
+    sweep = write_sweep(tmp_path, algos=[algo], seeds=[0], **settings)
+    task = settings["tasks"][0]
+    run = f"{algo}/{task}/0"
+    reference, resumed = tmp_path / "reference", tmp_path / "resumed"
+    assert _worker(sweep, run, reference).wait(timeout=600) == 0
+    folder = resumed / algo / f"{task}_1"
+    proc = _worker(sweep, run, resumed)
+    assert _kill_after_checkpoint(proc, folder, delay=0.3), "the run ended before it could be killed"
+    checkpoint = latest_checkpoint(folder)
+    assert checkpoint is not None and not (folder / "done.yml").exists()
+    assert _worker(sweep, run, resumed).wait(timeout=600) == 0
+    assert_same_run(reference / algo / f"{task}_1", folder, task)
+    segments = yaml.safe_load((folder / "segments.yml").read_text())["segments"]
+    assert len(segments) == 2 and segments[1]["from_step"] > 0
+    record = yaml.safe_load((folder / task / "run.yml").read_text())
+    assert record["status"] == "finished" and record["n_timesteps"] == settings["n_timesteps"]
+    assert record["sweep"]["file"].endswith("tiny.yml") and not Path(record["hyperparams_file"]).is_absolute()
+    assert not (folder / "resume").exists(), "a finished run keeps no checkpoint"
+
+
+def _checkpoints_loadable(root: Path) -> None:
+    for folder in root.glob("*/*_*"):
+        checkpoint = latest_checkpoint(folder)
+        if checkpoint is None:
+            continue
+        state = load_state(checkpoint)
+        assert state["num_timesteps"] > 0
+        with zipfile.ZipFile(checkpoint / "model.zip") as archive:
+            assert archive.testzip() is None
+
+
+@pytest.mark.slow
+def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Path) -> None:
+    """20 kills of workers (some mid-checkpoint: one every 25 steps), then every run completes exactly."""
+    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0, 1, 2], n_timesteps=500, checkpoint_freq=25)
+    logs, reference = tmp_path / "logs", tmp_path / "reference"
+    for seed in range(3):
+        assert _worker(sweep, f"ppo/reach_site_features/{seed}", reference).wait(timeout=600) == 0
+    rng = random.Random(0)
+    done_records: dict[Path, bytes] = {}
+    kills = 0
+    for _ in range(20):
+        parent = subprocess.Popen(
+            sweep_cmd("run", str(sweep), "-f", str(logs), "--workers", "2"),
+            cwd=ROOT,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        time.sleep(rng.uniform(2.0, 7.0))
+        workers = _workers_of(sweep)
+        if workers:
+            _kill(rng.choice(workers))
+            kills += 1
+        if rng.random() < 0.5:
+            # The parent too: its workers (own sessions) would go on, so they die with it.
+            parent.send_signal(signal.SIGKILL)
+            for pid in _workers_of(sweep):
+                _kill(pid)
+        else:
+            parent.send_signal(signal.SIGINT)
+        parent.wait(timeout=300)
+        _wait_unlocked(logs / "tiny")
+        _checkpoints_loadable(logs / "tiny")
+        for record in (logs / "tiny").glob("*/*/done.yml"):
+            data = record.read_bytes()
+            assert done_records.setdefault(record, data) == data, "a finished run was trained again"
+    assert kills >= 10
+    run_sweep("run", str(sweep), "-f", str(logs), "--workers", "2")
+    for seed in range(3):
+        assert_same_run(reference / "ppo" / f"reach_site_features_{seed + 1}", logs / "tiny" / "ppo" / f"reach_site_features_{seed + 1}", "reach_site_features")
+    status = json.loads(run_sweep("status", str(sweep), "-f", str(logs), "--json").stdout)
+    assert status["totals"] == {"done": 3}
+
+
+def _workers_of(sweep: Path) -> list[int]:
+    # Only this test's workers (its sweep file is in a fresh tmp folder), never other sweeps'.
+    out = subprocess.run(["pgrep", "-f", f"harness.sweep worker {sweep}"], capture_output=True, text=True).stdout
+    return [int(p) for p in out.split()]
+
+
+def _kill(pid: int) -> None:
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+
+
+def _wait_unlocked(root: Path, timeout: float = 120) -> None:
+    from harness.sweeps.state import is_locked
+
+    deadline = time.time() + timeout
+    while any(is_locked(f) for f in root.glob("*/*_*")):
+        if time.time() > deadline:
+            raise AssertionError("a worker still holds a run")
+        time.sleep(0.2)
+
+
+@pytest.mark.slow
+def test_failed_run_keeps_its_traceback_and_the_sweep_goes_on(tmp_path: Path) -> None:
+    sweep = write_sweep(tmp_path, seeds=[0, 1], n_timesteps=400)
+    logs = tmp_path / "logs"
+    folder = logs / "tiny" / "ppo" / "reach_site_features_1"
+    proc = _worker(sweep, "ppo/reach_site_features/0", logs / "tiny")
+    assert _kill_after_checkpoint(proc, folder, delay=0.0)
+    checkpoint = latest_checkpoint(folder)
+    assert checkpoint is not None
+    (checkpoint / "state.pkl").write_bytes(b"not a pickle")
+    result = run_sweep("run", str(sweep), "-f", str(logs), "--workers", "2", check=False)
+    assert result.returncode == 1
+    assert "ppo/reach_site_features/0: failed" in result.stdout
+    assert (logs / "tiny" / "ppo" / "reach_site_features_2" / "done.yml").is_file()
+    status = run_sweep("status", str(sweep), "-f", str(logs)).stdout
+    failed = next(line for line in status.splitlines() if line.startswith("ppo/reach_site_features/0"))
+    assert "failed" in failed and "UnpicklingError" in failed
+    assert "Traceback" in (folder / "error.txt").read_text()
+    # Not retried unless asked.
+    assert "0 to train" in run_sweep("run", str(sweep), "-f", str(logs)).stdout
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_runs_resumably(tmp_path: Path) -> None:
+    sweep = write_sweep(tmp_path, algos=["sac"], seeds=[0], n_timesteps=2000, checkpoint_freq=100)
+    logs = tmp_path / "logs"
+    folder = logs / "tiny" / "sac" / "reach_site_features_1"
+    parent = subprocess.Popen(sweep_cmd("run", str(sweep), "-f", str(logs)), cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    deadline = time.time() + 300
+    while not (folder / "resume" / "latest.yml").is_file():
+        assert time.time() < deadline and parent.poll() is None
+        time.sleep(0.05)
+    parent.send_signal(signal.SIGINT)
+    out, _ = parent.communicate(timeout=120)
+    assert parent.returncode == 1 and "stopped, resumable" in out
+    status = run_sweep("status", str(sweep), "-f", str(logs)).stdout
+    assert "interrupted" in status and "resumes at step" in status
+    run_sweep("run", str(sweep), "-f", str(logs))
+    assert (folder / "done.yml").is_file()
+    assert len(yaml.safe_load((folder / "segments.yml").read_text())["segments"]) == 2
