@@ -154,7 +154,7 @@ def command_run(args: argparse.Namespace) -> int:
     print(f"submitted {len(jobs)} Slurm array tasks ({', '.join(sorted({str(j.job_id).split('_')[0] for j in jobs}))}); "
           f"job logs in {root / 'slurm'}; follow with: python -m harness.sweep status {args.sweep} -f {args.log_folder}")
     if args.wait:
-        return _wait_slurm(jobs, todo, root)
+        return _wait_slurm(jobs, runs, root)
     return 0
 
 

@@ -13,4 +13,4 @@ algo_params:
   ppo: {n_steps: 100, batch_size: 50, n_epochs: 2}
   sac: {learning_starts: 100, batch_size: 32, buffer_size: 10000}
 eval: {freq: 300, episodes: 2, n_envs: 1}
-checkpoint_freq: 200
+checkpoint_freq: 100

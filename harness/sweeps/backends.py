@@ -291,7 +291,8 @@ def submit_slurm(
     require_sbatch()
     k = options.runs_per_job
     chunks = [[r.run_id for r in runs[i : i + k]] for i in range(0, len(runs), k)]
-    executor = submitit.AutoExecutor(folder=str(sweep_root / "slurm" / "%A_%a"), cluster="slurm")
+    # "%j" is the job id, "<array id>_<index>" for array tasks (a one-task array is a plain job).
+    executor = submitit.AutoExecutor(folder=str(sweep_root / "slurm" / "%j"), cluster="slurm")
     parameters: dict[str, Any] = {
         "name": f"sweep-{runs[0].sweep}" if runs else "sweep",
         "timeout_min": options.time_min,
@@ -317,5 +318,19 @@ def submit_slurm(
     limit = max(max_array_size() - 1, 1)
     jobs: list[Any] = []
     for start in range(0, len(chunks), limit):
-        jobs += executor.map_array(job, chunks[start : start + limit])
+        try:
+            jobs += executor.map_array(job, chunks[start : start + limit])
+        except (submitit.core.utils.FailedJobError, submitit.core.utils.FailedSubmissionError) as exc:
+            lines = [line for line in str(exc).splitlines() if line.strip()] or ["no output"]
+            raise SweepError(f"sbatch refused the sweep's jobs: {lines[-1].strip()}") from None
+    # Which job trains which run (for scancel, and for reading a job's log).
+    from harness.resume import atomic_write_yaml
+    from harness.sweeps.state import read_yaml
+
+    index = sweep_root / "slurm" / "jobs.yml"
+    known = read_yaml(index).get("runs", {})
+    for chunk, submitted in zip(chunks, jobs, strict=True):
+        for run_id in chunk:
+            known[run_id] = str(submitted.job_id)
+    atomic_write_yaml(index, {"runs": known})
     return jobs
