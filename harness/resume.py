@@ -255,7 +255,9 @@ def _callback_state(callback: BaseCallback) -> dict[str, Any]:
 
 def _restore_callback(callback: BaseCallback, state: dict[str, Any]) -> None:
     if type(callback).__name__ != state["type"]:
-        raise ResumeError(f"the checkpoint's callback {state['type']} does not match this run's {type(callback).__name__}")
+        raise ResumeError(
+            f"the checkpoint's callback {state['type']} does not match this run's {type(callback).__name__}"
+        )
     callback.n_calls = state["n_calls"]
     if isinstance(callback, EvalCallback):
         for name in _EVAL_FIELDS:
@@ -413,7 +415,10 @@ class ResumeCallback(BaseCallback):
 
     def _frequent_boundaries(self) -> bool:
         model = self.model
-        return isinstance(model, OffPolicyAlgorithm) and model.train_freq.unit == TrainFrequencyUnit.STEP
+        if not isinstance(model, OffPolicyAlgorithm):
+            return False
+        # SB3 turns train_freq into a TrainFreq (frequency, unit) in _setup_model.
+        return getattr(model.train_freq, "unit", None) == TrainFrequencyUnit.STEP
 
     def _on_training_start(self) -> None:
         self._segment_start = time.time()
@@ -435,9 +440,7 @@ class ResumeCallback(BaseCallback):
         now = time.time()
         if now - self._last_heartbeat >= self.heartbeat_s:
             self.write_progress()
-        if self.stop_requested and (self.stopped_at_checkpoint or not self._frequent_boundaries()):
-            return False
-        return True
+        return not (self.stop_requested and (self.stopped_at_checkpoint or not self._frequent_boundaries()))
 
     def elapsed(self) -> float:
         """Training seconds so far, over every segment of the run."""
@@ -498,13 +501,17 @@ class ResumeCallback(BaseCallback):
         for path in written:
             fsync_file(path)
         fsync_dir(folder)
-        atomic_write_yaml(resume / LATEST, {"checkpoint": folder.name, "num_timesteps": steps, "written_at": time.time()})
+        atomic_write_yaml(
+            resume / LATEST, {"checkpoint": folder.name, "num_timesteps": steps, "written_at": time.time()}
+        )
         clean_stale_checkpoints(self.run_folder)
         self.write_progress()
         return folder
 
 
-def restore(model: BaseAlgorithm, callbacks: list[BaseCallback], resume_callback: ResumeCallback, state: dict[str, Any]) -> None:
+def restore(
+    model: BaseAlgorithm, callbacks: list[BaseCallback], resume_callback: ResumeCallback, state: dict[str, Any]
+) -> None:
     """Put a model built from a checkpoint's ``model.zip`` back into the checkpoint's state.
 
     :param model: the loaded model, with its envs (already wrapped as the run wraps them).
@@ -521,7 +528,7 @@ def restore(model: BaseAlgorithm, callbacks: list[BaseCallback], resume_callback
     if env is None:
         raise ResumeError("the model has no env to restore")
     if isinstance(model, OffPolicyAlgorithm):
-        if model.replay_buffer is None or model.replay_buffer.size() == 0 and state["num_timesteps"] > 0:
+        if model.replay_buffer is None or (model.replay_buffer.size() == 0 and state["num_timesteps"] > 0):
             raise ResumeError("the checkpoint's replay buffer was not loaded")
         expand_replay_buffer(model.replay_buffer)
     # The replayed observation and the saved one must agree: a cheap end-to-end check.

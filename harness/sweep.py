@@ -89,7 +89,9 @@ def _format_duration(seconds: float | None) -> str:
     if seconds is None:
         return "-"
     seconds = int(seconds)
-    return f"{seconds // 3600}h{seconds % 3600 // 60:02d}m" if seconds >= 3600 else f"{seconds // 60}m{seconds % 60:02d}s"
+    return (
+        f"{seconds // 3600}h{seconds % 3600 // 60:02d}m" if seconds >= 3600 else f"{seconds // 60}m{seconds % 60:02d}s"
+    )
 
 
 def _root(log_folder: str, sweep: Sweep) -> Path:
@@ -125,7 +127,9 @@ def command_run(args: argparse.Namespace) -> int:
             stacklevel=1,
         )
     states = [run_state(r, root) for r in runs]
-    todo = [s.spec for s in states if s.status in ("pending", "interrupted") or (args.retry_failed and s.status == "failed")]
+    todo = [
+        s.spec for s in states if s.status in ("pending", "interrupted") or (args.retry_failed and s.status == "failed")
+    ]
     counts = Counter(s.status for s in states)
     print(f"sweep {sweep.name}: {len(runs)} runs in {root} ({_counts_text(counts)}); {len(todo)} to train")
     if args.dry_run:
@@ -151,8 +155,10 @@ def command_run(args: argparse.Namespace) -> int:
         array_parallelism=args.array_parallelism,
     )
     jobs = backends.submit_slurm(sweep_file, root, todo, args.threads_per_run, options)
-    print(f"submitted {len(jobs)} Slurm array tasks ({', '.join(sorted({str(j.job_id).split('_')[0] for j in jobs}))}); "
-          f"job logs in {root / 'slurm'}; follow with: python -m harness.sweep status {args.sweep} -f {args.log_folder}")
+    print(
+        f"submitted {len(jobs)} Slurm array tasks ({', '.join(sorted({str(j.job_id).split('_')[0] for j in jobs}))}); "
+        f"job logs in {root / 'slurm'}; follow with: python -m harness.sweep status {args.sweep} -f {args.log_folder}"
+    )
     if args.wait:
         return _wait_slurm(jobs, runs, root)
     return 0
@@ -165,7 +171,9 @@ def _wait_slurm(jobs: list[Any], runs: list[Any], root: Path) -> int:
 
     ids = sorted({str(j.job_id).split("_")[0] for j in jobs})
     while True:
-        listed = subprocess.run(["squeue", "-h", "-o", "%i", "-j", ",".join(ids)], capture_output=True, text=True).stdout
+        listed = subprocess.run(
+            ["squeue", "-h", "-o", "%i", "-j", ",".join(ids)], capture_output=True, text=True
+        ).stdout
         if not listed.strip():
             break
         time.sleep(2)
@@ -205,8 +213,10 @@ def command_status(args: argparse.Namespace) -> int:
         print(_status_row(s))
     done_steps = sum(min(s.steps, s.spec.n_timesteps) for s in states)
     total_steps = sum(s.spec.n_timesteps for s in states)
-    print(f"totals: {_counts_text(counts)}; {done_steps}/{total_steps} agent steps ({100 * done_steps / total_steps:.1f}%)")
-    print(f"logs: {root}/<algo>/<task>_<seed+1>/ (console.log, error.txt, run.yml); report: python -m harness.report -f {root}")
+    share = 100 * done_steps / total_steps
+    print(f"totals: {_counts_text(counts)}; {done_steps}/{total_steps} agent steps ({share:.1f}%)")
+    print(f"logs: {root}/<algo>/<task>_<seed+1>/ (console.log, error.txt, run.yml)")
+    print(f"report: python -m harness.report -f {root}")
     return 0
 
 
@@ -230,18 +240,21 @@ def command_plan(args: argparse.Namespace) -> int:
     """``plan``: the sweep's size and its cost at measured speeds."""
     sweep = load_sweep(args.sweep)
     table = load_speeds(Path(args.speeds))
-    speeds = table["speeds"]
-    print(f"sweep {sweep.name}: {len(sweep.runs)} runs; speeds from {Path(args.speeds).name} ({table.get('machine', '?')})")
-    print(f"{'algo':<7} {'obs':<9} {'runs':>5} {'agent steps':>13} {'control steps':>14} {'steps/s':>9} {'machine-hours':>14}")
-    groups: dict[tuple[str, str], list[Any]] = {}
+    rows = table["speeds"].get(args.device, {})
+    print(f"sweep {sweep.name}: {len(sweep.runs)} runs; speeds: {Path(args.speeds).name}, {table.get('machine', '?')}")
+    header = ("algo", "obs", "runs", "agent steps", "control steps", "steps/s", "machine-hours")
+    print(
+        f"{header[0]:<7} {header[1]:<9} {header[2]:>5} {header[3]:>13} {header[4]:>14} {header[5]:>9} {header[6]:>14}"
+    )
+    groups: dict[tuple[str, str, str], list[Any]] = {}
     for run in sweep.runs:
         kind = "features" if run.observation == "features" else "pixels"
-        groups.setdefault((run.algo, kind), []).append(run)
+        groups.setdefault((run.protocol, run.algo, kind), []).append(run)
     total_hours, unmeasured = 0.0, []
-    for (algo, kind), runs in groups.items():
+    for (protocol, algo, kind), runs in groups.items():
         agent = sum(r.n_timesteps for r in runs)
         control = sum(r.n_timesteps * r.action_repeat for r in runs)
-        speed = (speeds.get(args.device, {}).get(kind, {}) or {}).get(algo)
+        speed = ((rows.get(protocol) or {}).get(kind) or {}).get(algo)
         if speed:
             hours = agent / float(speed) / 3600
             total_hours += hours
@@ -250,7 +263,9 @@ def command_plan(args: argparse.Namespace) -> int:
             cost = "not measured"
             unmeasured.append(f"{algo}/{kind}")
         print(f"{algo:<7} {kind:<9} {len(runs):>5} {agent:>13} {control:>14} {speed or '-':>9} {cost:>14}")
-    line = f"total: {total_hours:.1f} machine-hours at one run per {args.device} slot"
+    line = (
+        f"total: {total_hours:.1f} machine-hours of one run per {args.device} slot, {sweep.runs[0].protocol} protocol"
+    )
     if unmeasured:
         line += f" (plus {', '.join(unmeasured)}: not measured on {args.device})"
     print(line)

@@ -14,13 +14,13 @@ import socket
 import subprocess
 import time
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 MUNGE_KEY = Path("/etc/munge/munge.key")
 
 
-class SlurmUnavailable(RuntimeError):
+class SlurmUnavailableError(RuntimeError):
     """This machine cannot run the test cluster (not root, or the packages are missing)."""
 
 
@@ -47,7 +47,7 @@ def _start_munge() -> int | None:
     deadline = time.time() + 20
     while not _munge_works():
         if time.time() > deadline:
-            raise SlurmUnavailable("munged did not start")
+            raise SlurmUnavailableError("munged did not start")
         time.sleep(0.2)
     pid_file = Path("/run/munge/munged.pid")
     return int(pid_file.read_text()) if pid_file.is_file() else None
@@ -100,10 +100,8 @@ def _write_conf(folder: Path) -> Path:
 def _stop(pid_file: Path) -> None:
     if not pid_file.is_file():
         return
-    try:
+    with suppress(ProcessLookupError, ValueError):
         os.kill(int(pid_file.read_text().strip()), signal.SIGTERM)
-    except (ProcessLookupError, ValueError):
-        pass
 
 
 @contextmanager
@@ -113,13 +111,13 @@ def slurm_cluster(folder: Path) -> Iterator[Path]:
     ``SLURM_CONF`` is set in this process's environment meanwhile, so ``sbatch``, ``squeue``
     and ``scancel`` (and submitit) talk to this cluster.
 
-    :raises SlurmUnavailable: when not root or Slurm/munge are not installed.
+    :raises SlurmUnavailableError: when not root or Slurm/munge are not installed.
     """
     if os.geteuid() != 0:
-        raise SlurmUnavailable("the test cluster's daemons run as root")
+        raise SlurmUnavailableError("the test cluster's daemons run as root")
     missing = [cmd for cmd in ("slurmctld", "slurmd", "munged", "sbatch") if shutil.which(cmd) is None]
     if missing:
-        raise SlurmUnavailable(f"missing {', '.join(missing)} (apt-get install slurm-wlm munge)")
+        raise SlurmUnavailableError(f"missing {', '.join(missing)} (apt-get install slurm-wlm munge)")
     munged = _start_munge()
     conf = _write_conf(folder)
     previous = os.environ.get("SLURM_CONF")
@@ -134,7 +132,7 @@ def slurm_cluster(folder: Path) -> Iterator[Path]:
                 break
             if time.time() > deadline:
                 log = (folder / "slurmctld.log").read_text()[-2000:] if (folder / "slurmctld.log").exists() else ""
-                raise SlurmUnavailable(f"the node did not become idle (sinfo: {state!r}); slurmctld.log: {log}")
+                raise SlurmUnavailableError(f"the node did not become idle (sinfo: {state!r}); slurmctld.log: {log}")
             time.sleep(0.5)
         yield conf
     finally:
@@ -142,10 +140,8 @@ def slurm_cluster(folder: Path) -> Iterator[Path]:
         _stop(folder / "slurmd.pid")
         _stop(folder / "slurmctld.pid")
         if munged is not None:
-            try:
+            with suppress(ProcessLookupError):
                 os.kill(munged, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
         if previous is None:
             os.environ.pop("SLURM_CONF", None)
         else:

@@ -27,7 +27,11 @@ TINY_PARAMS: dict[str, dict[str, Any]] = {
         "batch_size": 8,
         "buffer_size": 1000,
         "compute_dtype": "float32",
-        "policy_kwargs": {"feature_dim": 8, "net_arch": [16], "features_extractor_kwargs": {"n_filters": 4, "n_layers": 2}},
+        "policy_kwargs": {
+            "feature_dim": 8,
+            "net_arch": [16],
+            "features_extractor_kwargs": {"n_filters": 4, "n_layers": 2},
+        },
     },
 }
 
@@ -88,7 +92,7 @@ def _equal(a: Any, b: Any) -> bool:
 def monitor_rows(folder: Path) -> list[tuple[str, str]]:
     """(return, length) of every training episode in ``0.monitor.csv``."""
     lines = (folder / "0.monitor.csv").read_text().splitlines()[2:]
-    return [tuple(line.split(",")[:2]) for line in lines]  # type: ignore[misc]
+    return [(line.split(",")[0], line.split(",")[1]) for line in lines]
 
 
 def assert_same_run(a: Path, b: Path, task: str) -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tests.slurm_cluster import SlurmUnavailable, slurm_cluster
+from tests.slurm_cluster import SlurmUnavailableError, slurm_cluster
 from tests.sweep_helpers import ROOT, assert_same_run, run_sweep, sweep_cmd
 
 SMOKE = ROOT / "benchmarks" / "sweeps" / "smoke.yml"
@@ -27,7 +27,7 @@ def cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     try:
         with slurm_cluster(tmp_path_factory.mktemp("slurm")) as conf:
             yield conf
-    except SlurmUnavailable as exc:
+    except SlurmUnavailableError as exc:
         if os.environ.get("RMBENCH_REQUIRE_SLURM") == "1":
             pytest.fail(f"RMBENCH_REQUIRE_SLURM=1 but the test cluster cannot start: {exc}")
         pytest.skip(str(exc))

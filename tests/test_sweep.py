@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import random
@@ -55,7 +56,7 @@ def test_run_folders_follow_rl_zoo_layout(tmp_path: Path) -> None:
 
 def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path, capsys: Any) -> None:
     speeds = tmp_path / "speeds.yml"
-    speeds.write_text("machine: test box\nspeeds:\n  cpu:\n    features: {ppo: 100}\n    pixels: {}\n")
+    speeds.write_text("machine: test box\nspeeds:\n  cpu:\n    default: {features: {ppo: 100}}\n")
     sweep = write_sweep(tmp_path, algos=["ppo", "sac"], n_timesteps=36000)
     assert main(["plan", str(sweep), "--speeds", str(speeds)]) == 0
     out = capsys.readouterr().out
@@ -79,7 +80,10 @@ BAD_SWEEPS: list[tuple[dict[str, Any], str]] = [
     ({"eval": {"episodes": 0}}, "eval.episodes must be an integer >= 1, got 0"),
     ({"checkpoint_freq": "often"}, "checkpoint_freq must be an integer >= 1, got 'often'"),
     ({"protocol": "papr"}, "protocol must be one of ['default', 'paper'], got 'papr'. Did you mean: 'paper'?"),
-    ({"params": {"learning_rat": 1e-3}}, "unknown hyperparameter 'learning_rat' for ppo. Did you mean: 'learning_rate'"),
+    (
+        {"params": {"learning_rat": 1e-3}},
+        "unknown hyperparameter 'learning_rat' for ppo. Did you mean: 'learning_rate'",
+    ),
     ({"env_kwargs": {"action_repeat": 0}}, "action_repeat must be an integer >= 1, got 0"),
     ({"name": "a/b"}, "name must be a folder name"),
     ({"algo_params": {"sac": {}}}, "algo_params: unknown value 'sac'"),
@@ -87,7 +91,9 @@ BAD_SWEEPS: list[tuple[dict[str, Any], str]] = [
 
 
 @pytest.mark.parametrize(("change", "message"), BAD_SWEEPS)
-def test_bad_sweep_file_is_one_line_and_starts_nothing(change: dict[str, Any], message: str, tmp_path: Path, capsys: Any) -> None:
+def test_bad_sweep_file_is_one_line_and_starts_nothing(
+    change: dict[str, Any], message: str, tmp_path: Path, capsys: Any
+) -> None:
     sweep = write_sweep(tmp_path, **change)
     logs = tmp_path / "logs"
     assert main(["run", str(sweep), "-f", str(logs)]) == 2
@@ -131,7 +137,9 @@ def test_slurm_backend_needs_sbatch(tmp_path: Path, capsys: Any, monkeypatch: py
 def test_more_threads_than_cores_warns_but_runs(tmp_path: Path, capsys: Any) -> None:
     workers = str((os.cpu_count() or 1) + 1)
     with pytest.warns(UserWarning, match="runs will slow each other down"):
-        code = main(["run", str(write_sweep(tmp_path)), "-f", str(tmp_path / "logs"), "--workers", workers, "--dry-run"])
+        code = main(
+            ["run", str(write_sweep(tmp_path)), "-f", str(tmp_path / "logs"), "--workers", workers, "--dry-run"]
+        )
     assert code == 0
     assert "would train ppo/reach_site_features/0" in capsys.readouterr().out
 
@@ -161,7 +169,7 @@ def _worker(sweep: Path, run: str, root: Path) -> subprocess.Popen[bytes]:
 
 
 def _kill_after_checkpoint(proc: subprocess.Popen[bytes], folder: Path, delay: float, timeout: float = 300) -> bool:
-    """kill -9 ``proc`` ``delay`` s after its first checkpoint; False if it finished first."""
+    """Kill -9 ``proc`` ``delay`` s after its first checkpoint; False if it finished first."""
     deadline = time.time() + timeout
     while not (folder / "resume" / "latest.yml").is_file():
         if proc.poll() is not None:
@@ -265,7 +273,11 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
     assert kills >= 10
     run_sweep("run", str(sweep), "-f", str(logs), "--workers", "2")
     for seed in range(3):
-        assert_same_run(reference / "ppo" / f"reach_site_features_{seed + 1}", logs / "tiny" / "ppo" / f"reach_site_features_{seed + 1}", "reach_site_features")
+        assert_same_run(
+            reference / "ppo" / f"reach_site_features_{seed + 1}",
+            logs / "tiny" / "ppo" / f"reach_site_features_{seed + 1}",
+            "reach_site_features",
+        )
     status = json.loads(run_sweep("status", str(sweep), "-f", str(logs), "--json").stdout)
     assert status["totals"] == {"done": 3}
 
@@ -277,10 +289,8 @@ def _workers_of(sweep: Path) -> list[int]:
 
 
 def _kill(pid: int) -> None:
-    try:
+    with contextlib.suppress(ProcessLookupError):
         os.kill(pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
 
 
 def _wait_unlocked(root: Path, timeout: float = 120) -> None:
@@ -320,7 +330,9 @@ def test_ctrl_c_stops_runs_resumably(tmp_path: Path) -> None:
     sweep = write_sweep(tmp_path, algos=["sac"], seeds=[0], n_timesteps=2000, checkpoint_freq=100)
     logs = tmp_path / "logs"
     folder = logs / "tiny" / "sac" / "reach_site_features_1"
-    parent = subprocess.Popen(sweep_cmd("run", str(sweep), "-f", str(logs)), cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    parent = subprocess.Popen(
+        sweep_cmd("run", str(sweep), "-f", str(logs)), cwd=ROOT, stdout=subprocess.PIPE, text=True
+    )
     deadline = time.time() + 300
     while not (folder / "resume" / "latest.yml").is_file():
         assert time.time() < deadline and parent.poll() is None

@@ -216,3 +216,50 @@ def test_run_record_keeps_the_commit_the_run_started_from(tmp_path: Path, monkey
         (run_folder(tmp_path, "ppo", "reach_site_features") / "reach_site_features" / "run.yml").read_text()
     )
     assert record["git"] == {"commit": "a" * 40, "dirty": False}
+
+
+def test_continue_without_a_replay_buffer_starts_a_fresh_seed_phase(tmp_path: Path, capsys: Any) -> None:
+    # DrQ-v2's 3-step windows used to fail two steps after -i from an empty buffer.
+    task = "reach_site"
+    assert main(tiny_args("drqv2", task, tmp_path, steps=60)) == 0
+    first = run_folder(tmp_path, "drqv2", task, 1)
+    assert not (first / "replay_buffer.pkl").exists()
+    capsys.readouterr()
+    assert main(tiny_args("drqv2", task, tmp_path, steps=60, extra=["-i", str(first / f"{task}.zip")])) == 0
+    assert "a fresh seed phase of 50 random-action steps (until step 110)" in capsys.readouterr().err
+    model = ALGOS["drqv2"].load(run_folder(tmp_path, "drqv2", task, 2) / f"{task}.zip")
+    assert model.num_timesteps >= 120 and model._n_updates > 0
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"not a zip", "is not a readable SB3 model (not a zip file)"),
+        (None, "is not a readable SB3 model (KeyError"),
+    ],
+)
+def test_unreadable_model_zip_is_refused_before_anything_exists(
+    content: bytes | None, message: str, tmp_path: Path, capsys: Any
+) -> None:
+    import zipfile
+
+    bad = tmp_path / "bad.zip"
+    if content is None:
+        with zipfile.ZipFile(bad, "w") as archive:
+            archive.writestr("something_else", "x")
+    else:
+        bad.write_bytes(content)
+    logs = tmp_path / "logs"
+    assert main(["--algo", "sac", "--env", "reach_site_features", "-i", str(bad), "-f", str(logs)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0]
+    assert not logs.exists()
+
+
+def test_model_of_another_algorithm_is_refused(tmp_path: Path, capsys: Any) -> None:
+    assert main(tiny_args("sac", "reach_site_features", tmp_path)) == 0
+    model = run_folder(tmp_path, "sac", "reach_site_features") / "reach_site_features.zip"
+    logs = tmp_path / "other"
+    assert main(["--algo", "ppo", "--env", "reach_site_features", "-i", str(model), "-f", str(logs)]) == 2
+    assert "holds a stable_baselines3.sac.policies policy, which ppo cannot load" in capsys.readouterr().err
+    assert not logs.exists()

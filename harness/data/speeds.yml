@@ -1,10 +1,11 @@
-# Agent steps per second of one run, per device, observation kind and algorithm, used by
-# `python -m harness.sweep plan`. Rows come from real runs; where they came from is below.
+# Agent steps per second of one run, by device, protocol, observation kind and algorithm, used by
+# `python -m harness.sweep plan`. Every row comes from real runs, described under `sources`.
 machine: not measured yet
 speeds:
   cpu:
-    features: {}
-    pixels: {}
+    default: {features: {}, pixels: {}}
+    paper: {features: {}, pixels: {}}
   cuda:
-    features: {}
-    pixels: {}
+    default: {features: {}, pixels: {}}
+    paper: {features: {}, pixels: {}}
+sources: []

@@ -120,7 +120,9 @@ class Launcher:
         self.stop(signal.SIGKILL)
 
 
-def run_local(sweep_file: Path, sweep_root: Path, runs: Sequence[RunSpec], workers: int, threads: int) -> dict[str, int]:
+def run_local(
+    sweep_file: Path, sweep_root: Path, runs: Sequence[RunSpec], workers: int, threads: int
+) -> dict[str, int]:
     """Train ``runs`` with ``workers`` processes at a time; return each run's exit code.
 
     Ctrl-C (SIGINT) or SIGTERM stops every run at its next safe point (each keeps its last
@@ -212,7 +214,9 @@ def require_sbatch() -> None:
 def max_array_size() -> int:
     """The cluster's ``MaxArraySize`` (array indices run from 0 to it minus one); 1001 by default."""
     try:
-        out = subprocess.run(["scontrol", "show", "config"], capture_output=True, text=True, check=True, timeout=30).stdout
+        out = subprocess.run(
+            ["scontrol", "show", "config"], capture_output=True, text=True, check=True, timeout=30
+        ).stdout
     except (OSError, subprocess.SubprocessError):
         return 1001
     for line in out.splitlines():
@@ -274,7 +278,9 @@ class SweepJob:
         if self._launcher is not None:
             self._launcher.stop()
             self._launcher.wait_stopped(timeout=60.0)
-        return submitit.helpers.DelayedSubmission(SweepJob(self.sweep_file, self.sweep_root, self.threads, self.gpu), run_ids)
+        return submitit.helpers.DelayedSubmission(
+            SweepJob(self.sweep_file, self.sweep_root, self.threads, self.gpu), run_ids
+        )
 
 
 def submit_slurm(

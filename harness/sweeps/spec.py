@@ -30,10 +30,10 @@ from pathlib import Path
 from typing import Any
 
 import wrappers
-from wrappers.factory import check_env_kwargs
 from harness.algos import ALGOS
 from harness.config import PROTOCOLS, load_yaml, resolve_hyperparams
 from harness.errors import ConfigError, did_you_mean
+from wrappers.factory import check_env_kwargs
 
 #: Keys of a sweep file and what they hold.
 KEYS = {
@@ -199,7 +199,9 @@ def _budget(path: Path, value: Any, algo: str) -> int | None:
 def _check_keys(path: Path, data: dict[str, Any]) -> None:
     for key in data:
         if key not in KEYS:
-            raise SweepError(f"unknown key {key!r} in {path.name}.{did_you_mean(str(key), KEYS)} Allowed: {', '.join(KEYS)}")
+            raise SweepError(
+                f"unknown key {key!r} in {path.name}.{did_you_mean(str(key), KEYS)} Allowed: {', '.join(KEYS)}"
+            )
     for key in REQUIRED:
         if key not in data:
             raise SweepError(f"{path.name} lacks the required key {key!r} ({KEYS[key]})")
@@ -209,7 +211,8 @@ def _check_eval(path: Path, value: Any) -> dict[str, int]:
     given = _check_mapping(path, "eval", value)
     for key in given:
         if key not in EVAL_KEYS:
-            raise SweepError(f"unknown key eval.{key} in {path.name}.{did_you_mean(str(key), EVAL_KEYS)} Allowed: {', '.join(EVAL_KEYS)}")
+            hint = did_you_mean(str(key), EVAL_KEYS)
+            raise SweepError(f"unknown key eval.{key} in {path.name}.{hint} Allowed: {', '.join(EVAL_KEYS)}")
     out = {**DEFAULT_EVAL, **given}
     _check_int(path, "eval.freq", out["freq"], 0)
     _check_int(path, "eval.episodes", out["episodes"], 1)
@@ -220,9 +223,25 @@ def _check_eval(path: Path, value: Any) -> dict[str, int]:
 def _check_names(path: Path, key: str, values: list[Any], known: list[str]) -> None:
     for value in values:
         if not isinstance(value, str) or value not in known:
-            raise SweepError(
-                f"{_where(path, key)}: unknown value {value!r}.{did_you_mean(str(value), known)} Known: {', '.join(known)}"
-            )
+            hint = did_you_mean(str(value), known)
+            raise SweepError(f"{_where(path, key)}: unknown value {value!r}.{hint} Known: {', '.join(known)}")
+
+
+def _grid(path: Path, data: dict[str, Any]) -> tuple[list[str], list[str], list[int]]:
+    algos = _check_list(path, "algos", data["algos"])
+    _check_names(path, "algos", algos, sorted(ALGOS))
+    _no_duplicates(path, "algos", algos)
+    tasks = []
+    for task in _check_list(path, "tasks", data["tasks"]):
+        if not isinstance(task, str):
+            raise SweepError(f"{_where(path, 'tasks')}: task names are strings, got {task!r}")
+        tasks.append(wrappers.resolve_task(task).name)
+    _no_duplicates(path, "tasks", tasks)
+    seeds = _check_list(path, "seeds", data["seeds"])
+    for seed in seeds:
+        _check_int(path, "seeds", seed, 0)
+    _no_duplicates(path, "seeds", seeds)
+    return algos, tasks, seeds
 
 
 def load_sweep(path: str | Path) -> Sweep:
@@ -243,21 +262,9 @@ def load_sweep(path: str | Path) -> Sweep:
         raise SweepError(f"{_where(path, 'name')} must be a folder name (letters, digits, _ . -), got {name!r}")
     protocol = data.get("protocol", "default")
     if protocol not in PROTOCOLS:
-        raise SweepError(f"{_where(path, 'protocol')} must be one of {list(PROTOCOLS)}, got {protocol!r}.{did_you_mean(str(protocol), PROTOCOLS)}")
-    algos = _check_list(path, "algos", data["algos"])
-    _check_names(path, "algos", algos, sorted(ALGOS))
-    _no_duplicates(path, "algos", algos)
-    tasks_given = _check_list(path, "tasks", data["tasks"])
-    tasks = []
-    for task in tasks_given:
-        if not isinstance(task, str):
-            raise SweepError(f"{_where(path, 'tasks')}: task names are strings, got {task!r}")
-        tasks.append(wrappers.resolve_task(task).name)
-    _no_duplicates(path, "tasks", tasks)
-    seeds = _check_list(path, "seeds", data["seeds"])
-    for seed in seeds:
-        _check_int(path, "seeds", seed, 0)
-    _no_duplicates(path, "seeds", seeds)
+        hint = did_you_mean(str(protocol), PROTOCOLS)
+        raise SweepError(f"{_where(path, 'protocol')} must be one of {list(PROTOCOLS)}, got {protocol!r}.{hint}")
+    algos, tasks, seeds = _grid(path, data)
     budget = data.get("n_timesteps", "protocol")
     if isinstance(budget, dict):
         _check_names(path, "n_timesteps", list(budget), sorted(ALGOS))
@@ -320,7 +327,9 @@ def parse_only(values: list[str] | None) -> dict[str, set[str]]:
             if not sep or not val:
                 raise SweepError(f"--only takes key=value items (keys: {', '.join(allowed)}), got {item!r}")
             if key not in allowed:
-                raise SweepError(f"--only: unknown key {key!r}.{did_you_mean(key, allowed)} Allowed: {', '.join(allowed)}")
+                raise SweepError(
+                    f"--only: unknown key {key!r}.{did_you_mean(key, allowed)} Allowed: {', '.join(allowed)}"
+                )
             if key == "task":
                 val = wrappers.resolve_task(val).name
             out.setdefault(key, set()).add(val.strip())

@@ -57,7 +57,12 @@ def _write_fingerprint(folder: Path, spec: RunSpec, log_folder: Path) -> None:
     command = ["python", "-m", "harness.train", *spec.train_args(), "-f", str(log_folder)]
     atomic_write_yaml(
         folder / FINGERPRINT,
-        {"sweep": spec.sweep, "run": spec.run_id, "fingerprint": spec.fingerprint(), "train_command": " ".join(command)},
+        {
+            "sweep": spec.sweep,
+            "run": spec.run_id,
+            "fingerprint": spec.fingerprint(),
+            "train_command": " ".join(command),
+        },
     )
 
 
@@ -74,7 +79,9 @@ def _fresh_start(folder: Path) -> None:
 def _append_segment(folder: Path, from_step: int) -> int:
     path = folder / "segments.yml"
     segments = read_yaml(path).get("segments", [])
-    segments.append({"started_at": run_record.now(), "from_step": from_step, "host": socket.gethostname(), "pid": os.getpid()})
+    segments.append(
+        {"started_at": run_record.now(), "from_step": from_step, "host": socket.gethostname(), "pid": os.getpid()}
+    )
     atomic_write_yaml(path, {"segments": segments})
     return len(segments)
 
@@ -148,9 +155,7 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
         "resumed_from_step": from_step or None,
         "segments": segment,
     }
-    experiment = Experiment(
-        args, **kwargs, run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra
-    )
+    experiment = Experiment(args, **kwargs, run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra)
     setup = experiment.setup_experiment()
     if setup is None:
         raise SweepError("internal: no model was built")

@@ -1,0 +1,172 @@
+"""Measure training speed (agent steps/s) per protocol, observation kind and algorithm for ``sweep plan``.
+
+Each measurement trains the protocol's real entry (networks, batch sizes, update cadence, env
+settings) on reach_site(_features) and times the steady state: off-policy algorithms after
+their warm-up (``learning_starts`` shortened to 200 steps), on-policy ones over whole
+collect-and-update cycles with the rollout shortened to about 256 steps (collection and
+update both scale with the rollout, so the rate does not). Writes the rows into
+``harness/data/speeds.yml`` and a text report; prints the table.
+
+    python benchmarks/sweep_speeds.py --jobs 2                       # all rows, 2 side by side
+    python benchmarks/sweep_speeds.py --only default/features/td3    # one row
+
+Run it on an otherwise idle machine: with ``--jobs 2`` and one thread each it measures what a
+two-worker sweep gets on a 2-core machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+SPEEDS = ROOT / "harness" / "data" / "speeds.yml"
+ALGOS = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2")
+ON_POLICY = ("vpg", "trpo", "ppo")
+TASK = {"features": "reach_site_features", "pixels": "reach_site"}
+
+
+def rows(only: list[str] | None) -> list[tuple[str, str, str]]:
+    """(protocol, kind, algo) to measure."""
+    out = []
+    for protocol in ("default", "paper"):
+        for kind in ("features", "pixels"):
+            if protocol == "paper" and kind == "features":
+                continue  # the paper protocol has pixel entries only
+            for algo in ALGOS:
+                if algo == "drqv2" and kind == "features":
+                    continue
+                key = f"{protocol}/{kind}/{algo}"
+                if not only or key in only:
+                    out.append((protocol, kind, algo))
+    return out
+
+
+def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, Any]:
+    """Train one entry briefly in this process; return its steady-state speed."""
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.utils import set_random_seed
+
+    import wrappers  # noqa: F401
+    from harness.algos import register_with_rl_zoo
+    from harness.experiment import Experiment
+    from harness.train import build_parser, prepare
+
+    params = ["learning_starts:200"] if algo not in ON_POLICY else []
+    argv = ["--algo", algo, "--env", TASK[kind], "--protocol", protocol, "-n", "1000000", "--seed", "0"]
+    argv += ["--eval-freq", "-1", "--verbose", "0", "--num-threads", "1", "-f", str(Path("/tmp") / f"speeds-{os.getpid()}")]
+    if algo in ON_POLICY:
+        from harness.config import resolve_hyperparams
+
+        entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK[kind]), protocol).hyperparams
+        n_envs = int(entry.get("n_envs", 1))
+        steps = max(256 // n_envs, 16)
+        params.append(f"n_steps:{steps}")
+        if "batch_size" in entry:
+            params.append(f"batch_size:{min(int(entry['batch_size']), steps * n_envs)}")
+    argv += ["-params", *params]
+    args = build_parser().parse_args(argv)
+    kwargs = prepare(args)
+    register_with_rl_zoo()
+    torch.set_num_threads(1)
+    set_random_seed(0)
+    experiment = Experiment(args, **kwargs)
+    setup = experiment.setup_experiment()
+    assert setup is not None
+    model, _ = setup
+
+    class Timer(BaseCallback):
+        """Time whole cycles after the warm-up; stop after ``window_s``."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.start: tuple[float, int] | None = None
+            self.end: tuple[float, int] | None = None
+
+        def _on_rollout_start(self) -> None:
+            warm = algo in ON_POLICY and self.model._n_updates > 0 or self.num_timesteps >= 300
+            if not warm:
+                return
+            now = (time.perf_counter(), self.num_timesteps)
+            if self.start is None:
+                self.start = now
+            elif now[0] - self.start[0] >= window_s:
+                self.end = now
+
+        def _on_step(self) -> bool:
+            return self.end is None
+
+    timer = Timer()
+    experiment.callbacks.append(timer)
+    experiment.learn(model)
+    assert timer.start is not None and timer.end is not None
+    seconds = timer.end[0] - timer.start[0]
+    steps = timer.end[1] - timer.start[1]
+    return {"protocol": protocol, "kind": kind, "algo": algo, "steps": steps, "seconds": round(seconds, 1),
+            "steps_per_s": round(steps / seconds, 2)}
+
+
+def run_child(key: str, window_s: float) -> dict[str, Any]:
+    """One measurement in its own process (one thread), so two can run side by side."""
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "LP_NUM_THREADS": "1"}
+    cmd = [sys.executable, __file__, "--child", key, "--window", str(window_s)]
+    out = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env, check=False)
+    if out.returncode != 0:
+        raise RuntimeError(f"{key} failed:\n{out.stderr[-3000:]}")
+    result: dict[str, Any] = json.loads(out.stdout.strip().splitlines()[-1])
+    return result
+
+
+def main() -> None:
+    """Measure, then merge the rows into the speeds table and write the report."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--jobs", type=int, default=2, help="measurements side by side (one thread each)")
+    p.add_argument("--window", type=float, default=40.0, help="seconds of steady state per measurement")
+    p.add_argument("--only", nargs="+", help="protocol/kind/algo keys")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--child", help=argparse.SUPPRESS)
+    args = p.parse_args()
+    if args.child:
+        protocol, kind, algo = args.child.split("/")
+        print(json.dumps(measure(protocol, kind, algo, args.window)))
+        return
+    from harness import run_record
+
+    keys = ["/".join(r) for r in rows(args.only)]
+    started = time.time()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        results = list(pool.map(lambda k: run_child(k, args.window), keys))
+    table = yaml.safe_load(SPEEDS.read_text())
+    machine = run_record.machine()
+    commit = run_record.git_state()["commit"]
+    label = f"{machine['hostname']}: {machine['cpus']} CPUs, {machine['platform']}, {args.jobs} runs side by side x 1 thread"
+    lines = [f"# python benchmarks/sweep_speeds.py --jobs {args.jobs} --window {args.window}", f"# commit {commit}",
+             f"# machine: {label}", f"# wall time {time.time() - started:.0f} s", "",
+             f"{'protocol':<8} {'kind':<9} {'algo':<6} {'steps':>7} {'seconds':>8} {'steps/s':>8}"]
+    for r in results:
+        table["speeds"].setdefault(args.device, {}).setdefault(r["protocol"], {}).setdefault(r["kind"], {})
+        table["speeds"][args.device][r["protocol"]][r["kind"]][r["algo"]] = r["steps_per_s"]
+        lines.append(f"{r['protocol']:<8} {r['kind']:<9} {r['algo']:<6} {r['steps']:>7} {r['seconds']:>8} {r['steps_per_s']:>8}")
+    table["machine"] = f"{args.device}: {label}"
+    table.setdefault("sources", []).append(
+        {"command": f"python benchmarks/sweep_speeds.py --jobs {args.jobs}", "commit": commit, "date": run_record.now(),
+         "device": args.device, "rows": keys}
+    )
+    SPEEDS.write_text(SPEEDS.read_text().split("machine:")[0] + yaml.safe_dump(table, sort_keys=False))
+    report = ROOT / "results" / "benchmarks" / f"sweep_speeds_{args.device}.txt"
+    report.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
