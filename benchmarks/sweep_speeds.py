@@ -57,14 +57,23 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.utils import set_random_seed
 
-    import wrappers  # noqa: F401
+    import wrappers
     from harness.algos import register_with_rl_zoo
     from harness.experiment import Experiment
     from harness.train import build_parser, prepare
 
     params = ["learning_starts:200"] if algo not in ON_POLICY else []
     argv = ["--algo", algo, "--env", TASK[kind], "--protocol", protocol, "-n", "1000000", "--seed", "0"]
-    argv += ["--eval-freq", "-1", "--verbose", "0", "--num-threads", "1", "-f", str(Path("/tmp") / f"speeds-{os.getpid()}")]
+    argv += [
+        "--eval-freq",
+        "-1",
+        "--verbose",
+        "0",
+        "--num-threads",
+        "1",
+        "-f",
+        str(Path("/tmp") / f"speeds-{os.getpid()}"),
+    ]
     if algo in ON_POLICY:
         from harness.config import resolve_hyperparams
 
@@ -94,7 +103,7 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
             self.end: tuple[float, int] | None = None
 
         def _on_rollout_start(self) -> None:
-            warm = algo in ON_POLICY and self.model._n_updates > 0 or self.num_timesteps >= 300
+            warm = (algo in ON_POLICY and self.model._n_updates > 0) or self.num_timesteps >= 300
             if not warm:
                 return
             now = (time.perf_counter(), self.num_timesteps)
@@ -112,8 +121,14 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
     assert timer.start is not None and timer.end is not None
     seconds = timer.end[0] - timer.start[0]
     steps = timer.end[1] - timer.start[1]
-    return {"protocol": protocol, "kind": kind, "algo": algo, "steps": steps, "seconds": round(seconds, 1),
-            "steps_per_s": round(steps / seconds, 2)}
+    return {
+        "protocol": protocol,
+        "kind": kind,
+        "algo": algo,
+        "steps": steps,
+        "seconds": round(seconds, 1),
+        "steps_per_s": round(steps / seconds, 2),
+    }
 
 
 def run_child(key: str, window_s: float) -> dict[str, Any]:
@@ -149,18 +164,31 @@ def main() -> None:
     table = yaml.safe_load(SPEEDS.read_text())
     machine = run_record.machine()
     commit = run_record.git_state()["commit"]
-    label = f"{machine['hostname']}: {machine['cpus']} CPUs, {machine['platform']}, {args.jobs} runs side by side x 1 thread"
-    lines = [f"# python benchmarks/sweep_speeds.py --jobs {args.jobs} --window {args.window}", f"# commit {commit}",
-             f"# machine: {label}", f"# wall time {time.time() - started:.0f} s", "",
-             f"{'protocol':<8} {'kind':<9} {'algo':<6} {'steps':>7} {'seconds':>8} {'steps/s':>8}"]
+    label = f"{machine['hostname']}: {machine['cpus']} CPUs, {machine['platform']}"
+    label += f", {args.jobs} runs side by side x 1 thread"
+    lines = [
+        f"# python benchmarks/sweep_speeds.py --jobs {args.jobs} --window {args.window}",
+        f"# commit {commit}",
+        f"# machine: {label}",
+        f"# wall time {time.time() - started:.0f} s",
+        "",
+        f"{'protocol':<8} {'kind':<9} {'algo':<6} {'steps':>7} {'seconds':>8} {'steps/s':>8}",
+    ]
     for r in results:
         table["speeds"].setdefault(args.device, {}).setdefault(r["protocol"], {}).setdefault(r["kind"], {})
         table["speeds"][args.device][r["protocol"]][r["kind"]][r["algo"]] = r["steps_per_s"]
-        lines.append(f"{r['protocol']:<8} {r['kind']:<9} {r['algo']:<6} {r['steps']:>7} {r['seconds']:>8} {r['steps_per_s']:>8}")
+        lines.append(
+            f"{r['protocol']:<8} {r['kind']:<9} {r['algo']:<6} {r['steps']:>7} {r['seconds']:>8} {r['steps_per_s']:>8}"
+        )
     table["machine"] = f"{args.device}: {label}"
     table.setdefault("sources", []).append(
-        {"command": f"python benchmarks/sweep_speeds.py --jobs {args.jobs}", "commit": commit, "date": run_record.now(),
-         "device": args.device, "rows": keys}
+        {
+            "command": f"python benchmarks/sweep_speeds.py --jobs {args.jobs}",
+            "commit": commit,
+            "date": run_record.now(),
+            "device": args.device,
+            "rows": keys,
+        }
     )
     SPEEDS.write_text(SPEEDS.read_text().split("machine:")[0] + yaml.safe_dump(table, sort_keys=False))
     report = ROOT / "results" / "benchmarks" / f"sweep_speeds_{args.device}.txt"

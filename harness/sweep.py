@@ -263,9 +263,12 @@ def command_plan(args: argparse.Namespace) -> int:
             cost = "not measured"
             unmeasured.append(f"{algo}/{kind}")
         print(f"{algo:<7} {kind:<9} {len(runs):>5} {agent:>13} {control:>14} {speed or '-':>9} {cost:>14}")
-    line = (
-        f"total: {total_hours:.1f} machine-hours of one run per {args.device} slot, {sweep.runs[0].protocol} protocol"
-    )
+    if len(unmeasured) == len(groups):
+        print(f"total: not measured: no {args.device} speed for these runs in {Path(args.speeds).name} yet")
+        return 0
+    slots = max(int(table.get("slots", 1)), 1)
+    line = f"total: {total_hours:.1f} run-hours at these speeds"
+    line += f" = {total_hours / slots:.1f} hours on {slots} slots like the measured ones"
     if unmeasured:
         line += f" (plus {', '.join(unmeasured)}: not measured on {args.device})"
     print(line)

@@ -63,7 +63,7 @@ def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path,
     assert "test box" in out
     ppo = next(line for line in out.splitlines() if line.startswith("ppo"))
     assert "72000" in ppo and "144000" in ppo and "0.2" in ppo  # 2 runs x 36000 steps at 100/s = 0.2 h
-    assert "sac/features: not measured on cpu" in out
+    assert "sac/features: not measured on cpu" in out and "0.2 run-hours" in out
 
 
 BAD_SWEEPS: list[tuple[dict[str, Any], str]] = [
@@ -280,6 +280,12 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
         )
     status = json.loads(run_sweep("status", str(sweep), "-f", str(logs), "--json").stdout)
     assert status["totals"] == {"done": 3}
+    # The report reads the sweep folder as any run folders, episodes in order across resumes.
+    from harness.report import load_runs
+
+    runs, skipped = load_runs(logs / "tiny")
+    assert sorted(r.seed for r in runs) == [0, 1, 2] and not skipped
+    assert all(len(r.returns) == 4 and (r.episode_end == [125, 250, 375, 500]).all() for r in runs)
 
 
 def _workers_of(sweep: Path) -> list[int]:

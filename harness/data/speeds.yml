@@ -1,11 +1,66 @@
 # Agent steps per second of one run, by device, protocol, observation kind and algorithm, used by
 # `python -m harness.sweep plan`. Every row comes from real runs, described under `sources`.
-machine: not measured yet
+machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 2 runs side
+  by side x 1 thread'
+slots: 2  # the measurement ran this many runs side by side, one thread each (2 cores)
 speeds:
   cpu:
-    default: {features: {}, pixels: {}}
-    paper: {features: {}, pixels: {}}
+    default:
+      features:
+        vpg: 489.5
+        trpo: 377.01
+        ppo: 395.46
+        ddpg: 99.68
+        td3: 91.85
+        sac: 61.1
+      pixels:
+        vpg: 11.69
+        trpo: 6.6
+        ppo: 9.66
+        ddpg: 1.56
+        td3: 1.93
+        sac: 1.34
+        drqv2: 1.64
+    paper:
+      features: {}
+      pixels:
+        vpg: 9.25
+        trpo: 5.92
+        ppo: 9.76
+        ddpg: 1.43
+        td3: 1.31
+        sac: 1.04
+        drqv2: 0.68
   cuda:
-    default: {features: {}, pixels: {}}
-    paper: {features: {}, pixels: {}}
-sources: []
+    default:
+      features: {}
+      pixels: {}
+    paper:
+      features: {}
+      pixels: {}
+sources:
+- command: python benchmarks/sweep_speeds.py --jobs 2
+  commit: 8f313826eb6a544f4cf491a954ef9d77f2369599
+  date: '2026-12-15T11:32:22+00:00'
+  device: cpu
+  rows:
+  - default/features/vpg
+  - default/features/trpo
+  - default/features/ppo
+  - default/features/ddpg
+  - default/features/td3
+  - default/features/sac
+  - default/pixels/vpg
+  - default/pixels/trpo
+  - default/pixels/ppo
+  - default/pixels/ddpg
+  - default/pixels/td3
+  - default/pixels/sac
+  - default/pixels/drqv2
+  - paper/pixels/vpg
+  - paper/pixels/trpo
+  - paper/pixels/ppo
+  - paper/pixels/ddpg
+  - paper/pixels/td3
+  - paper/pixels/sac
+  - paper/pixels/drqv2
