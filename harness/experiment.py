@@ -155,7 +155,9 @@ class Experiment(ExperimentManager):
             return
         run_record.write_yaml(params / "config.yml", saved_hyperparams)
         run_record.write_yaml(params / "args.yml", {k: v for k, v in sorted(vars(self.args).items())})
-        (params / "command.txt").write_text(" ".join(getattr(sys, "orig_argv", sys.argv)) + "\n")
+        # The interpreter as "python": a published record shows no local paths.
+        argv = list(getattr(sys, "orig_argv", ["python", *sys.argv]))
+        (params / "command.txt").write_text(" ".join(["python", *argv[1:]]) + "\n")
         self.write_run_record(status="running")
         print(f"Log path: {self.save_path}")
 

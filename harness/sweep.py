@@ -7,8 +7,10 @@ Subcommands:
   a finished one is never trained again, a failed one only with ``--retry-failed``;
 - ``status SWEEP.yml``: one row per run (done / running with steps, speed and ETA /
   interrupted / failed with its error / pending) and totals; ``--json`` for machines;
-- ``plan SWEEP.yml``: runs, agent and control steps, and the machine-hours they cost at the
-  speeds measured in ``harness/data/speeds.yml``.
+- ``plan SWEEP.yml``: runs, agent and control steps, and the run-hours they cost at the
+  speeds measured in ``harness/data/speeds.yml``;
+- ``collect SWEEP.yml --to DIR``: copy the finished runs' small files (records, config, monitor,
+  evaluations; no models or checkpoints) into ``DIR/<sweep name>/``, e.g. to commit them.
 
 Run folders: ``<log folder>/<sweep name>/<algo>/<task>_<seed + 1>/`` (rl-zoo's layout), so
 ``harness.report -f <log folder>/<sweep name>`` and ``harness.evaluate`` read them directly.
@@ -71,6 +73,12 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("sweep")
     plan.add_argument("--device", default="cpu", help="speed rows to use: cpu or cuda")
     plan.add_argument("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
+
+    collect = sub.add_parser("collect", help="copy finished runs' small files (no models or checkpoints) elsewhere")
+    collect.add_argument("sweep")
+    collect.add_argument("-f", "--log-folder", default="logs")
+    collect.add_argument("--to", required=True, help="destination log folder (the sweep folder is made inside it)")
+    collect.add_argument("--keep-models", action="store_true", help="also copy the final model zips")
 
     worker = sub.add_parser("worker", help="(internal) train one run of a sweep")
     worker.add_argument("sweep")
@@ -275,6 +283,38 @@ def command_plan(args: argparse.Namespace) -> int:
     return 0
 
 
+#: What ``collect`` leaves behind: models, replay buffers, checkpoints, locks, heartbeats, logs.
+LARGE_OR_LIVE = ("*.zip", "*.pkl", "resume", "lock", "progress.yml", "console.log")
+
+
+def command_collect(args: argparse.Namespace) -> int:
+    """``collect``: copy every finished run's records, config, monitor and evaluations."""
+    import shutil
+
+    sweep = load_sweep(args.sweep)
+    root = _root(args.log_folder, sweep)
+    target = Path(args.to) / sweep.name
+    ignore = [p for p in LARGE_OR_LIVE if not (args.keep_models and p == "*.zip")]
+    copied = 0
+    for state in (run_state(r, root) for r in sweep.runs):
+        if state.status != "done":
+            continue
+        destination = state.spec.folder(target)
+        if (destination / "done.yml").is_file() and (destination / "done.yml").read_bytes() == (
+            state.folder / "done.yml"
+        ).read_bytes():
+            continue
+        shutil.copytree(state.folder, destination, ignore=shutil.ignore_patterns(*ignore), dirs_exist_ok=True)
+        for command in destination.glob("*/command.txt"):
+            # Runs started before commands were recorded as "python ..." name the interpreter's path.
+            words = command.read_text().split(" ")
+            if words and Path(words[0]).is_absolute():
+                command.write_text(" ".join(["python", *words[1:]]))
+        copied += 1
+    print(f"copied {copied} finished runs to {target}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; exit code 2 with one line on bad input."""
     args = build_parser().parse_args(argv)
@@ -282,7 +322,7 @@ def main(argv: list[str] | None = None) -> int:
         from harness.sweeps.worker import worker_main
 
         return worker_main(args.sweep, args.run, "", args.threads, sweep_root=args.sweep_root)
-    handlers = {"run": command_run, "status": command_status, "plan": command_plan}
+    handlers = {"run": command_run, "status": command_status, "plan": command_plan, "collect": command_collect}
     result: dict[str, int] = {}
 
     def body() -> None:

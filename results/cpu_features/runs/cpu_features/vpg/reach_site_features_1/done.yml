@@ -1,0 +1,7 @@
+run: vpg/reach_site_features/0
+num_timesteps: 100000
+wall_time_s: 396.6
+segments: 1
+finished_at: '2026-12-15T10:52:31+00:00'
+commit: 93768cd36c92ffcaaac1f15c07e9ead5459351dc
+host: vm
