@@ -94,3 +94,30 @@ def test_slurm_dry_run_lists_runs_without_submitting(cluster: Path, tmp_path: Pa
     )
     assert result.returncode == 0 and "would train" in result.stdout
     assert _queue_empty()
+
+
+@pytest.mark.slow
+def test_preempted_job_checkpoints_requeues_itself_and_resumes(cluster: Path, tmp_path: Path) -> None:
+    # USR2 is what Slurm sends (through submitit's --signal) before a time limit or preemption.
+    from tests.sweep_helpers import write_sweep
+
+    sweep = write_sweep(tmp_path, algos=["sac"], seeds=[0], n_timesteps=3000, checkpoint_freq=200)
+    logs, local = tmp_path / "slurm-logs", tmp_path / "local"
+    run_sweep("run", str(sweep), "-f", str(local))
+    run_sweep("run", str(sweep), "-f", str(logs), "--backend", "slurm", "--partition", "debug", "--time", "10")
+    root = logs / "tiny"
+    folder = root / "sac" / "reach_site_features_1"
+    job = yaml.safe_load((root / "slurm" / "jobs.yml").read_text())["runs"]["sac/reach_site_features/0"]
+    deadline = time.time() + 300
+    while not (folder / "resume" / "latest.yml").is_file():
+        assert time.time() < deadline and not (folder / "done.yml").is_file()
+        time.sleep(0.05)
+    subprocess.run(["scancel", "--signal=USR2", job], check=True)
+    while not (folder / "done.yml").is_file():
+        assert time.time() < deadline + 300, "the requeued job did not finish the run"
+        time.sleep(0.5)
+    segments = yaml.safe_load((folder / "segments.yml").read_text())["segments"]
+    assert len(segments) == 2 and segments[1]["from_step"] > 0
+    logs_text = "".join(p.read_text() for p in (root / "slurm").glob("*/*_log.*"))
+    assert "Caught signal SIGUSR2" in logs_text and "Calling checkpoint method" in logs_text
+    assert_same_run(local / "tiny" / "sac" / "reach_site_features_1", folder, "reach_site_features")

@@ -189,6 +189,8 @@ def _kill_after_checkpoint(proc: subprocess.Popen[bytes], folder: Path, delay: f
 RESUME_CASES = {
     "ppo": {"tasks": ["reach_site_features"], "n_timesteps": 400},
     "sac": {"tasks": ["reach_site_features"], "n_timesteps": 300},
+    # Gaussian action noise drawn from numpy's global stream.
+    "td3": {"tasks": ["reach_site_features"], "n_timesteps": 300},
     # Pixels: fast render profile, action repeat 4 (63-step episodes), 3 stacked frames.
     "drqv2": {
         "tasks": ["reach_site"],
@@ -218,6 +220,7 @@ def test_killed_and_resumed_run_equals_uninterrupted_run(algo: str, tmp_path: Pa
     assert_same_run(reference / algo / f"{task}_1", folder, task)
     segments = yaml.safe_load((folder / "segments.yml").read_text())["segments"]
     assert len(segments) == 2 and segments[1]["from_step"] > 0
+    assert all(len(segment["commit"] or "x" * 40) == 40 for segment in segments)
     record = yaml.safe_load((folder / task / "run.yml").read_text())
     assert record["status"] == "finished" and record["n_timesteps"] == settings["n_timesteps"]
     assert record["sweep"]["file"].endswith("tiny.yml") and not Path(record["hyperparams_file"]).is_absolute()
@@ -351,3 +354,22 @@ def test_ctrl_c_stops_runs_resumably(tmp_path: Path) -> None:
     run_sweep("run", str(sweep), "-f", str(logs))
     assert (folder / "done.yml").is_file()
     assert len(yaml.safe_load((folder / "segments.yml").read_text())["segments"]) == 2
+
+
+def test_a_checkpoint_half_written_when_killed_is_ignored_and_cleaned(tmp_path: Path) -> None:
+    from harness.resume import atomic_write_yaml, clean_stale_checkpoints
+
+    folder = tmp_path / "run"
+    complete = folder / "resume" / "ckpt-000000000100"
+    complete.mkdir(parents=True)
+    (complete / "model.zip").write_bytes(b"zip")
+    (complete / "state.pkl").write_bytes(b"pkl")
+    atomic_write_yaml(folder / "resume" / "latest.yml", {"checkpoint": complete.name, "num_timesteps": 100})
+    # A kill -9 during the next checkpoint: a folder without state.pkl, a temporary pointer.
+    partial = folder / "resume" / "ckpt-000000000200"
+    partial.mkdir()
+    (partial / "model.zip").write_bytes(b"half")
+    (folder / "resume" / ".latest.yml.tmp123").write_text("checkpoint: ckpt-000000000200\n")
+    assert latest_checkpoint(folder) == complete
+    clean_stale_checkpoints(folder)
+    assert sorted(p.name for p in (folder / "resume").iterdir()) == ["ckpt-000000000100", "latest.yml"]

@@ -80,7 +80,13 @@ def _append_segment(folder: Path, from_step: int) -> int:
     path = folder / "segments.yml"
     segments = read_yaml(path).get("segments", [])
     segments.append(
-        {"started_at": run_record.now(), "from_step": from_step, "host": socket.gethostname(), "pid": os.getpid()}
+        {
+            "started_at": run_record.now(),
+            "from_step": from_step,
+            "commit": run_record.git_state()["commit"],
+            "host": socket.gethostname(),
+            "pid": os.getpid(),
+        }
     )
     atomic_write_yaml(path, {"segments": segments})
     return len(segments)
