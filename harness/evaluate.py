@@ -366,7 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--env-kwargs", nargs="+", help="env options, key:value, over the run's")
     p.add_argument("--device", default="auto", help="torch device")
     p.add_argument("--num-threads", type=int, default=-1, help="torch threads (-1: torch's default)")
-    p.add_argument("--json", default=None, help="write the result as JSON to this file")
+    p.add_argument("--json", default=None, help="write the result as JSON to this file ('-': standard output)")
     p.add_argument("--video", default=None, help="write the first episodes as .mp4 or .gif")
     p.add_argument("--video-episodes", type=int, default=1, help="episodes to film")
     p.add_argument("--video-size", type=int, default=256, help="video frame height and width")
@@ -447,10 +447,16 @@ def main(argv: list[str] | None = None) -> int:
             fps=args.fps,
             device=args.device,
         )
+        text = json.dumps(result.as_dict(), indent=2) + "\n"
+        if args.json == "-":
+            # JSON on stdout for pipes, the human summary on stderr (as Unix tools do).
+            print(report(result), file=sys.stderr)
+            sys.stdout.write(text)
+            return
         print(report(result))
         if args.json:
             Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-            Path(args.json).write_text(json.dumps(result.as_dict(), indent=2) + "\n")
+            Path(args.json).write_text(text)
 
     return run_cli(body)
 

@@ -147,11 +147,60 @@ def algo_key(algo: str) -> tuple[int, str]:
     return (ALGO_ORDER.index(algo) if algo in ALGO_ORDER else len(ALGO_ORDER), algo)
 
 
-def group(runs: Iterable[Run]) -> dict[str, dict[str, list[Run]]]:
-    """Runs by task, then algorithm, seeds sorted."""
-    table: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
+#: What must be equal for runs to be seeds of one cell (besides task and algorithm).
+SETTING_KEYS = ("protocol", "observation", "frame_stack", "action_repeat", "render_quality", "budget")
+
+
+def settings_of(run: Run) -> dict[str, Any]:
+    """The settings that make two runs comparable: protocol, env wrappers, render quality, budget."""
+    env = run.record.get("env") or {}
+    return {
+        "protocol": run.record.get("protocol"),
+        "observation": env.get("observation"),
+        "frame_stack": env.get("frame_stack"),
+        "action_repeat": env.get("action_repeat"),
+        "render_quality": env.get("render_quality", run.record.get("render_quality")),
+        "budget": run.record.get("n_timesteps"),
+    }
+
+
+def row_task(row: str) -> str:
+    """The task of a table row (a split row is ``task [key=value, ...]``)."""
+    return row.split(" [", 1)[0]
+
+
+def group(runs: Iterable[Run], refuse_mixed: bool = False) -> dict[str, dict[str, list[Run]]]:
+    """Runs by table row, then algorithm, seeds sorted; unlike runs are never pooled.
+
+    A row is a task. When the runs of one (task, algorithm) differ in any of
+    :data:`SETTING_KEYS`, the task is split into one row per combination of the keys that
+    differ, labelled ``task [key=value, ...]``, so a cell only pools runs made alike.
+
+    :raises ConfigError: with ``refuse_mixed``, naming the first cell whose runs differ.
+    """
+    by_task: dict[str, list[Run]] = defaultdict(list)
     for run in runs:
-        table[run.task][run.algo].append(run)
+        by_task[run.task].append(run)
+    table: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
+    for task, task_runs in by_task.items():
+        cells: dict[str, list[Run]] = defaultdict(list)
+        for run in task_runs:
+            cells[run.algo].append(run)
+        varying = [
+            key
+            for key in SETTING_KEYS
+            if any(len({str(settings_of(r)[key]) for r in cell_runs}) > 1 for cell_runs in cells.values())
+        ]
+        if varying and refuse_mixed:
+            algo, cell_runs = next(
+                (a, c) for a, c in cells.items() if len({str(settings_of(r)[varying[0]]) for r in c}) > 1
+            )
+            values = sorted({str(settings_of(r)[varying[0]]) for r in cell_runs})
+            raise ConfigError(f"{task}/{algo}: runs differ in {varying[0]} ({', '.join(values)}); not pooled")
+        for run in task_runs:
+            settings = settings_of(run)
+            row = task if not varying else f"{task} [" + ", ".join(f"{k}={settings[k]}" for k in varying) + "]"
+            table[row][run.algo].append(run)
     for by_algo in table.values():
         for seeds in by_algo.values():
             seeds.sort(key=lambda r: r.seed)
@@ -308,8 +357,8 @@ def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
 
 
 def paper_task(task: str) -> str:
-    """The paper task a task of ours corresponds to (features variants share their base task)."""
-    return task.removesuffix("_features")
+    """The paper task a task (or table row) of ours corresponds to (features variants share their base task)."""
+    return row_task(task).removesuffix("_features")
 
 
 def baseline_cells(
@@ -334,7 +383,7 @@ def baseline_cells(
             notes.append(f"{task}: runs used {len(settings)} env settings; baselines use {dict(chosen)}")
         out[task] = {}
         for policy in BASELINE_ROWS:
-            stats = run_baseline(policy, task, n_episodes, seed, dict(chosen))
+            stats = run_baseline(policy, row_task(task), n_episodes, seed, dict(chosen))
             out[task][policy] = cell(stats.returns, unit="episodes")
     return out, notes
 
@@ -403,22 +452,58 @@ def mer_rows(
     return rows
 
 
-def final_markdown(finals: dict[str, tuple[int | None, dict[str, list[float]]]], aggs: list[Aggregate]) -> str:
-    """Final evaluation returns at matched budgets, and the across-task IQM table."""
+def mean_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+    """Student-t interval of the mean of ``values`` (``(mean, mean)`` for one value)."""
+    from scipy import stats
+
+    arr = np.asarray(values, dtype=np.float64)
+    if len(arr) < 2:
+        return float(arr.mean()), float(arr.mean())
+    half = float(stats.t.ppf(0.5 + level / 2, len(arr) - 1) * arr.std(ddof=1) / np.sqrt(len(arr)))
+    return float(arr.mean()) - half, float(arr.mean()) + half
+
+
+def beats(values: Sequence[float], baseline: Cell | None) -> str:
+    """``yes`` when the 95% interval of the seed mean lies above the baseline's 95% interval.
+
+    Non-overlapping intervals: stricter than lying above the baseline's mean. ``n/a`` for one
+    seed (no interval) or when the baseline was not played.
+    """
+    if baseline is None or len(values) < 2:
+        return "n/a"
+    low, _ = mean_interval(values)
+    base_high = baseline.mean + 1.96 * baseline.std / np.sqrt(max(baseline.n, 1))
+    return "yes" if low > base_high else "no"
+
+
+def final_markdown(
+    finals: dict[str, tuple[int | None, dict[str, list[float]]]],
+    aggs: list[Aggregate],
+    baselines: dict[str, dict[str, Cell]] | None = None,
+) -> str:
+    """Final evaluation returns at matched budgets (with "beats random/zero"), and the across-task IQM table."""
+    baselines = baselines or {}
     lines = [
         "Final performance: mean evaluation return at the matched budget of each task (the last evaluation",
-        "every run of the task reached); mean ± population std over seeds.",
+        "every run of the task reached); mean ± population std over seeds, and the 95% t-interval of the",
+        "seed mean. *beats random / zero*: that interval lies above the baseline's 95% interval",
+        "(mean ± 1.96 standard errors over its episodes); n/a with one seed.",
         "",
-        "| task | matched budget (agent steps) | algo | final return | seeds |",
-        "|---|---|---|---|---|",
+        "| task | matched budget (agent steps) | algo | final return | 95% CI | seeds | beats random | beats zero |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for task, (budget, scores) in finals.items():
         if budget is None:
-            lines.append(f"| {task} | — (a run has no evaluation) | — | — | — |")
+            lines.append(f"| {task} | — (a run has no evaluation) | — | — | — | — | — | — |")
             continue
+        base = baselines.get(task, {})
         for algo, values in scores.items():
             c = cell(values)
-            lines.append(f"| {task} | {budget} | {algo} | {c.mean:.3f} ± {c.std:.3f} | {c.n} |")
+            low, high = mean_interval(values)
+            lines.append(
+                f"| {task} | {budget} | {algo} | {c.mean:.3f} ± {c.std:.3f} | [{low:.3f}, {high:.3f}] | {c.n} "
+                f"| {beats(values, base.get('random'))} | {beats(values, base.get('zero'))} |"
+            )
     lines += [
         "",
         "Across tasks: interquartile mean of the final returns (raw returns, not normalised) with 95%",
@@ -573,6 +658,28 @@ def provenance(runs: Sequence[Run]) -> list[str]:
     ]
 
 
+def summary_lines(
+    finals: dict[str, tuple[int | None, dict[str, list[float]]]], baselines: dict[str, dict[str, Cell]]
+) -> list[str]:
+    """Per row: the algorithms whose final return beats both baselines (95% intervals), and the rest."""
+    lines = []
+    for task, (budget, scores) in finals.items():
+        base = baselines.get(task, {})
+        if budget is None or not base:
+            lines.append(f"- {task}: not decided (no matched evaluation budget or no baselines)")
+            continue
+        verdicts = {a: (beats(v, base.get("random")), beats(v, base.get("zero"))) for a, v in scores.items()}
+        winners = [a for a, (r, z) in verdicts.items() if r == z == "yes"]
+        undecided = [a for a, (r, z) in verdicts.items() if "n/a" in (r, z)]
+        others = [a for a in verdicts if a not in winners and a not in undecided]
+        text = f"- {task} at {budget} agent steps: beat both: {', '.join(winners) or 'none'}"
+        text += f"; do not: {', '.join(others) or 'none'}"
+        if undecided:
+            text += f"; one seed, no interval: {', '.join(undecided)}"
+        lines.append(text)
+    return lines
+
+
 def build_report(
     log_folder: Path,
     out: Path,
@@ -582,20 +689,21 @@ def build_report(
     iqm_tasks: Sequence[str] | None = None,
     paper_csv: Path | None = None,
     command: str = "",
+    refuse_mixed: bool = False,
 ) -> Path:
     """Write every file of the report for the runs under ``log_folder`` into ``out``; return ``report.md``."""
     runs, skipped = load_runs(log_folder)
     if not runs:
         raise ConfigError(f"no finished runs under {str(log_folder)!r}" + (f" (skipped: {skipped})" if skipped else ""))
     out.mkdir(parents=True, exist_ok=True)
-    grouped = group(runs)
+    grouped = group(runs, refuse_mixed)
     mer = mer_cells(grouped)
     paper = load_paper(paper_csv)
     baselines, notes = baseline_cells(grouped, baseline_episodes, baseline_seed)
     finals = final_scores(grouped)
     aggs = aggregates(finals, iqm_tasks)
     mer_md = mer_markdown(mer, baselines, paper)
-    final_md = final_markdown(finals, aggs)
+    final_md = final_markdown(finals, aggs, baselines)
     (out / "mer.md").write_text(mer_md)
     _write_csv(out / "mer.csv", mer_rows(mer, baselines, paper))
     (out / "final.md").write_text(final_md)
@@ -619,15 +727,26 @@ def build_report(
         for task, by_algo in grouped.items()
         if any(a not in by_algo for a in ALGO_ORDER)
     ]
+    split = [row for row in grouped if row != row_task(row)]
+    groups_line = (
+        "- rows split because their runs differ in settings (never pooled): " + "; ".join(split)
+        if split
+        else "- every cell pools runs made with the same protocol, env settings and budget"
+    )
     parts = [
         "# Benchmark report",
         "",
         f"Generated by `{command}`." if command else "",
         "",
         *provenance(runs),
+        groups_line,
         f"- baselines: {baseline_episodes} episodes per policy from seed {baseline_seed}"
         if baseline_episodes > 0
         else "- baselines: not played",
+        "",
+        "## Summary: what beats the random and zero-action baselines",
+        "",
+        *summary_lines(finals, baselines),
         "",
         "## Mean Episode Reward (the paper's Table II)",
         "",
@@ -661,6 +780,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
     p.add_argument("--iqm-tasks", nargs="+", default=None, help="aggregate over exactly these tasks")
     p.add_argument("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
+    p.add_argument(
+        "--refuse-mixed",
+        action="store_true",
+        help="fail when the runs of a cell differ in protocol, env settings or budget (default: split the row)",
+    )
     return p
 
 
@@ -681,6 +805,7 @@ def main(argv: list[str] | None = None) -> int:
             iqm_tasks=args.iqm_tasks,
             paper_csv=Path(args.paper_csv) if args.paper_csv else None,
             command=command,
+            refuse_mixed=args.refuse_mixed,
         )
         print(f"wrote {path}")
 

@@ -202,3 +202,15 @@ def test_bad_input_is_one_line_naming_the_problem(
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1
     assert message in err
+
+
+def test_json_dash_prints_json_on_stdout_and_the_summary_on_stderr(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert evaluate.main(["--algo", "zero", "--env", TASK, "-n", "2", "--seed", "3", "--json", "-"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert data["n_episodes"] == 2
+    assert "mean " in captured.err
+    assert not (tmp_path / "-").exists()

@@ -246,3 +246,62 @@ def test_paper_rows_appear_once_per_paper_task(tmp_path: Path) -> None:
     rows = list(csv.DictReader((tmp_path / "out" / "mer.csv").open()))
     paper = [r for r in rows if r["source"] == "paper"]
     assert sorted(r["algo"] for r in paper) == sorted(report.ALGO_ORDER)  # reach_site's 7, not 14
+
+
+def _set_record(folder: Path, task: str, **changes: Any) -> None:
+    path = folder / task / "run.yml"
+    record = yaml.safe_load(path.read_text())
+    for key, value in changes.items():
+        if key in ENV:
+            record["env"][key] = value
+        else:
+            record[key] = value
+    path.write_text(yaml.safe_dump(record))
+
+
+def test_unlike_runs_are_split_into_labelled_rows_never_pooled(tmp_path: Path) -> None:
+    task = "reach_site_features"
+    a = make_run(tmp_path, "sac", task, 0, [(1.0, 10)], evals=[(10, [1.0])])
+    b = make_run(tmp_path, "sac", task, 1, [(9.0, 10)], evals=[(10, [9.0])])
+    c = make_run(tmp_path, "td3", task, 0, [(5.0, 10)], evals=[(10, [5.0])])
+    _set_record(a, task, protocol="default", action_repeat=2)
+    _set_record(b, task, protocol="default", action_repeat=1)
+    _set_record(c, task, protocol="default", action_repeat=2)
+    grouped = report.group(report.load_runs(tmp_path)[0])
+    assert sorted(grouped) == [f"{task} [action_repeat=1]", f"{task} [action_repeat=2]"]
+    assert sorted(grouped[f"{task} [action_repeat=2]"]) == ["sac", "td3"]
+    assert [r.seed for r in grouped[f"{task} [action_repeat=1]"]["sac"]] == [1]
+    assert report.paper_task(f"{task} [action_repeat=1]") == "reach_site"
+    with pytest.raises(report.ConfigError, match=r"reach_site_features/sac: runs differ in action_repeat \(1, 2\)"):
+        report.group(report.load_runs(tmp_path)[0], refuse_mixed=True)
+
+
+def test_protocol_and_budget_split_rows_too(tmp_path: Path) -> None:
+    task = "reach_site_features"
+    _set_record(make_run(tmp_path, "sac", task, 0, [(1.0, 10)]), task, protocol="paper", n_timesteps=100)
+    _set_record(make_run(tmp_path, "sac", task, 1, [(2.0, 10)]), task, protocol="default", n_timesteps=200)
+    rows = sorted(report.group(report.load_runs(tmp_path)[0]))
+    assert rows == [f"{task} [protocol=default, budget=200]", f"{task} [protocol=paper, budget=100]"]
+
+
+def test_beats_random_needs_the_seed_interval_above_the_baseline_interval() -> None:
+    baseline = Cell(mean=5.0, std=10.0, n=100, unit="episodes")  # 95% interval up to 6.96
+    assert report.beats([20.0, 21.0, 22.0], baseline) == "yes"
+    # Mean above the baseline, but the t-interval of 3 spread seeds reaches below 6.96.
+    assert report.beats([2.0, 20.0, 38.0], baseline) == "no"
+    assert report.beats([50.0], baseline) == "n/a"
+    low, high = report.mean_interval([2.0, 20.0, 38.0])
+    # t(0.975, 2) = 4.303; sample std 18 -> half width 4.303 * 18 / sqrt(3) = 44.72
+    assert (low, high) == pytest.approx((20.0 - 44.72, 20.0 + 44.72), abs=0.01)
+
+
+def test_report_states_what_beats_the_baselines(tmp_path: Path) -> None:
+    task = "reach_site_features"
+    for seed, value in enumerate([40.0, 42.0, 44.0]):
+        make_run(tmp_path, "td3", task, seed, [(value, 125)], evals=[(125, [value])])
+    for seed, value in enumerate([0.0, 30.0, 1.0]):
+        make_run(tmp_path, "ppo", task, seed, [(value, 125)], evals=[(125, [value])])
+    path = report.build_report(tmp_path, tmp_path / "out", baseline_episodes=5)
+    text = path.read_text()
+    assert f"- {task} at 125 agent steps: beat both: td3; do not: ppo" in text
+    assert "| td3 | 42.000 ± 1.633 |" in text and "| yes | yes |" in text
