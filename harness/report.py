@@ -77,6 +77,16 @@ class Run:
     record: dict[str, Any] = field(default_factory=dict)
 
     @property
+    def action_repeat(self) -> int:
+        """Control steps per agent step (from the run's env settings)."""
+        return int((self.record.get("env") or {}).get("action_repeat") or 1)
+
+    @property
+    def control_end(self) -> np.ndarray:
+        """Control steps (simulated time, 0.04 s each) at the end of each training episode."""
+        return self.episode_end * self.action_repeat
+
+    @property
     def mer(self) -> float:
         """Mean training-episode return over the whole run (the paper's per-seed MER)."""
         return float(np.mean(self.returns))
@@ -531,23 +541,83 @@ def moving_average(values: np.ndarray, window: int = MOVING_AVERAGE) -> np.ndarr
 
 
 def seed_band(runs: Sequence[Run], points: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Mean and std over seeds of the smoothed curves on a common step grid.
+    """Mean and std over seeds of the smoothed curves on a common grid of control steps.
 
-    Each seed contributes only between its first and last episode, so runs of different
-    lengths do not drag the mean; the fourth array counts the seeds at each point.
+    The x axis is simulated time (control steps), the same for every algorithm whatever its
+    action repeat. Each seed contributes only between its first and last episode, so runs of
+    different lengths do not drag the mean; the fourth array counts the seeds at each point.
     """
-    end = max(int(r.episode_end[-1]) for r in runs)
+    end = max(int(r.control_end[-1]) for r in runs)
     grid = np.linspace(0, end, points)
     curves = np.full((len(runs), points), np.nan)
     for i, r in enumerate(runs):
         smooth = moving_average(r.returns)
-        inside = (grid >= r.episode_end[0]) & (grid <= r.episode_end[-1])
-        curves[i, inside] = np.interp(grid[inside], r.episode_end, smooth)
+        inside = (grid >= r.control_end[0]) & (grid <= r.control_end[-1])
+        curves[i, inside] = np.interp(grid[inside], r.control_end, smooth)
+    return (grid, *_nan_mean_std(curves))
+
+
+def _nan_mean_std(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     count = np.sum(~np.isnan(curves), axis=0)
     with np.errstate(invalid="ignore"):
         mean = np.where(count > 0, np.nanmean(np.where(count > 0, curves, 0.0), axis=0), np.nan)
         std = np.where(count > 0, np.nanstd(np.where(count > 0, curves, 0.0), axis=0), np.nan)
-    return grid, mean, std, count
+    return mean, std, count
+
+
+#: The paper's "episode": a block of 2000 control steps (8 real 250-step episodes).
+PAPER_BLOCK = 2000
+#: Fig. 2's panels, in the paper's order, with its titles.
+PAPER_PANELS = (
+    ("place_brick", "(a) place brick"),
+    ("lift_brick", "(b) lift brick"),
+    ("reach_duplo", "(c) reach duplo"),
+    ("place_cradle", "(d) place cradle"),
+    ("lift_large_box", "(e) lift large box"),
+    ("reach_site", "(f) reach site"),
+    ("stack_2_bricks", "(g) stack 2 bricks"),
+    ("stack_2_bricks_moveable_base", "(h) stack 2 bricks movable base"),
+    ("reassemble_5_bricks_random_order", "(i) reassemble 5 bricks random order"),
+)
+
+
+def block_returns(run: Run, block: int = PAPER_BLOCK) -> tuple[np.ndarray, np.ndarray]:
+    """The paper's episode reward: per 2000-control-step block, the mean return of the episodes ending in it.
+
+    :return: block numbers (1-based, only blocks where an episode ended) and their mean returns.
+    """
+    index = (run.control_end - 1) // block + 1
+    blocks = np.unique(index)
+    return blocks, np.array([run.returns[index == b].mean() for b in blocks])
+
+
+def paper_band(runs: Sequence[Run]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Fig. 2's curve: block rewards smoothed over ten blocks, mean and one std over seeds."""
+    end = max(int(block_returns(r)[0][-1]) for r in runs)
+    grid = np.arange(1, end + 1)
+    curves = np.full((len(runs), end), np.nan)
+    for i, r in enumerate(runs):
+        blocks, values = block_returns(r)
+        curves[i, blocks - 1] = moving_average(values)
+    return (grid, *_nan_mean_std(curves))
+
+
+def panel_order(rows: Sequence[str], style: str) -> list[tuple[str, str]]:
+    """(row, title) in drawing order: the paper's panel order and titles for ``paper``, else sorted rows."""
+    if style != "paper":
+        return [(row, row) for row in rows]
+    titles = dict(PAPER_PANELS)
+    rank = {task: i for i, (task, _) in enumerate(PAPER_PANELS)}
+
+    def key(row: str) -> tuple[int, str]:
+        return (rank.get(paper_task(row), len(rank)), row)
+
+    out = []
+    for row in sorted(rows, key=key):
+        title = titles.get(paper_task(row), row)
+        suffix = row[len(paper_task(row)) :]
+        out.append((row, title + suffix))
+    return out
 
 
 def _panels(n: int) -> tuple[Any, list[Any]]:
@@ -572,25 +642,104 @@ def _colors() -> dict[str, Any]:
     return {algo: cmap(i) for i, algo in enumerate(ALGO_ORDER)}
 
 
-def plot_curves(grouped: dict[str, dict[str, list[Run]]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
-    """The learning-curves figure, one panel per task."""
+CURVE_STYLES = ("default", "paper")
+
+
+def plot_curves(
+    grouped: dict[str, dict[str, list[Run]]],
+    baselines: dict[str, dict[str, Cell]],
+    path: Path,
+    style: str = "default",
+) -> Path:
+    """The learning-curves figure, one panel per table row, x in simulated time.
+
+    ``default``: every episode at its control step, a 10-episode trailing mean, one std over
+    seeds. ``paper``: Fig. 2 of the paper: x = 2000-control-step blocks, the block's mean
+    episode return smoothed over ten blocks, one std over seeds, the paper's panel order.
+    """
     import matplotlib.pyplot as plt
 
     fig, axes = _panels(len(grouped))
     colors = _colors()
-    for ax, (task, by_algo) in zip(axes, grouped.items(), strict=True):
-        for algo, seeds in by_algo.items():
-            grid, mean, std, _ = seed_band(seeds)
+    for ax, (row, title) in zip(axes, panel_order(list(grouped), style), strict=True):
+        for algo, seeds in grouped[row].items():
+            grid, mean, std, _ = paper_band(seeds) if style == "paper" else seed_band(seeds)
             color = colors.get(algo)
             ax.plot(grid, mean, color=color, label=f"{algo} (n={len(seeds)})")
             ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
-        for policy, style in zip(BASELINE_ROWS, ("--", ":"), strict=True):
-            if policy in baselines.get(task, {}):
-                ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=policy)
-        repeat = next(iter(next(iter(by_algo.values())))).record.get("env", {}).get("action_repeat", 1)
-        ax.set_title(task)
-        ax.set_xlabel(f"agent steps (action repeat {repeat})")
-        ax.set_ylabel(f"episode return ({MOVING_AVERAGE}-episode moving average)")
+        for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+            if policy in baselines.get(row, {}):
+                ax.axhline(baselines[row][policy].mean, color="gray", linestyle=line, label=policy)
+        ax.set_title(title)
+        if style == "paper":
+            ax.set_xlabel(f"training episode ({PAPER_BLOCK} control steps)")
+            ax.set_ylabel("episode reward (10-episode average)")
+        else:
+            ax.set_xlabel("control steps (0.04 s of simulated time each)")
+            ax.set_ylabel(f"episode return ({MOVING_AVERAGE}-episode moving average)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+#: Fig. 3's encoding: colour by family, hatching for stochastic policies.
+POLICY_OPTIMIZATION = ("vpg", "trpo", "ppo")
+STOCHASTIC = ("vpg", "trpo", "ppo", "sac")
+
+
+def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, int, int]]:
+    """Per algorithm: MER averaged over the rows it has, the std of its row means, rows, runs."""
+    per_algo: dict[str, list[Cell]] = defaultdict(list)
+    for cells in mer.values():
+        for algo, c in cells.items():
+            per_algo[algo].append(c)
+    out = {}
+    for algo in sorted(per_algo, key=algo_key):
+        means = np.array([c.mean for c in per_algo[algo]])
+        out[algo] = (float(means.mean()), float(means.std()), len(means), sum(c.n for c in per_algo[algo]))
+    return out
+
+
+def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
+    """The paper's Fig. 3: each algorithm's MER averaged over the tasks present, one bar each.
+
+    Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2);
+    hatched: stochastic policy. Error bars: std of the per-task means; each label states the
+    tasks and runs behind the bar. Random and zero-action lines average the baselines over all
+    rows; when algorithms cover different tasks the figure says so.
+    """
+    import matplotlib.pyplot as plt
+
+    stats = algo_means(mer)
+    algos = list(stats)
+    fig, ax = plt.subplots(figsize=(1.3 * len(algos) + 2.5, 4.2))
+    for i, algo in enumerate(algos):
+        mean, std, n_tasks, n_runs = stats[algo]
+        ax.bar(
+            i,
+            mean,
+            yerr=std,
+            capsize=4,
+            color="tab:green" if algo in POLICY_OPTIMIZATION else "tab:blue",
+            hatch="///" if algo in STOCHASTIC else None,
+            edgecolor="black",
+        )
+        ax.text(i, 0, f"{n_tasks} tasks\n{n_runs} runs", ha="center", va="bottom", fontsize=7, color="white")
+    ax.set_xticks(range(len(algos)), [a.upper() if a != "drqv2" else "DrQ-v2" for a in algos])
+    for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+        values = [b[policy].mean for b in baselines.values() if policy in b]
+        if values:
+            ax.axhline(float(np.mean(values)), color="gray", linestyle=line, label=f"{policy} (mean over tasks)")
+    tasks = {algo: {row for row, cells in mer.items() if algo in cells} for algo in algos}
+    title = "MER averaged over tasks (error bar: std over tasks of the seed means)"
+    if len({frozenset(t) for t in tasks.values()}) > 1:
+        counts = ", ".join(f"{a}: {len(t)}" for a, t in tasks.items())
+        title += f"\ntasks differ between algorithms ({counts} of {len(mer)})"
+    ax.set_title(title, fontsize=9)
+    ax.set_ylabel("MER")
+    if any(baselines.values()):
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -690,6 +839,7 @@ def build_report(
     paper_csv: Path | None = None,
     command: str = "",
     refuse_mixed: bool = False,
+    curve_style: str = "default",
 ) -> Path:
     """Write every file of the report for the runs under ``log_folder`` into ``out``; return ``report.md``."""
     runs, skipped = load_runs(log_folder)
@@ -720,8 +870,9 @@ def build_report(
         [{"algo": a.algo, "iqm": a.iqm, "ci_low": a.low, "ci_high": a.high, "tasks": " ".join(a.tasks),
           "runs_per_task": a.runs_per_task} for a in aggs],
     )  # fmt: skip
-    plot_curves(grouped, baselines, out / "curves.png")
+    plot_curves(grouped, baselines, out / "curves.png", curve_style)
     plot_bars(mer, baselines, out / "bars.png")
+    plot_algo_bars(mer, baselines, out / "algo_bars.png")
     missing = [
         f"{task}: no runs of {', '.join(a for a in ALGO_ORDER if a not in by_algo)}"
         for task, by_algo in grouped.items()
@@ -758,7 +909,9 @@ def build_report(
         "",
         "![learning curves](curves.png)",
         "",
-        "![MER per algorithm](bars.png)",
+        "![MER per task and algorithm](bars.png)",
+        "",
+        "![MER per algorithm, averaged over tasks (the paper's Fig. 3)](algo_bars.png)",
         "",
         "## Partial data",
         "",
@@ -780,6 +933,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
     p.add_argument("--iqm-tasks", nargs="+", default=None, help="aggregate over exactly these tasks")
     p.add_argument("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
+    p.add_argument(
+        "--curve-style",
+        default="default",
+        choices=CURVE_STYLES,
+        help="curves.png: default (every episode, control steps) or paper (Fig. 2: 2000-step blocks)",
+    )
     p.add_argument(
         "--refuse-mixed",
         action="store_true",
@@ -806,6 +965,7 @@ def main(argv: list[str] | None = None) -> int:
             paper_csv=Path(args.paper_csv) if args.paper_csv else None,
             command=command,
             refuse_mixed=args.refuse_mixed,
+            curve_style=args.curve_style,
         )
         print(f"wrote {path}")
 

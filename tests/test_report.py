@@ -161,7 +161,8 @@ def test_seed_band_counts_only_seeds_that_reached_a_step(tmp_path: Path) -> None
     make_run(tmp_path, "sac", "reach_site_features", 1, [(4.0, 10)] * 5)  # ends at step 50
     runs, _ = report.load_runs(tmp_path)
     grid, mean, std, count = report.seed_band(runs, points=11)
-    np.testing.assert_array_equal(grid, np.arange(0, 101, 10))
+    # x is in control steps: 100 agent steps at action repeat 2 are 200 control steps.
+    np.testing.assert_array_equal(grid, np.arange(0, 201, 20))
     assert count[0] == 0 and np.isnan(mean[0])  # before any episode ended
     assert count[5] == 2 and mean[5] == pytest.approx(3.0) and std[5] == pytest.approx(1.0)
     assert count[10] == 1 and mean[10] == pytest.approx(2.0)
@@ -305,3 +306,65 @@ def test_report_states_what_beats_the_baselines(tmp_path: Path) -> None:
     text = path.read_text()
     assert f"- {task} at 125 agent steps: beat both: td3; do not: ppo" in text
     assert "| td3 | 42.000 ± 1.633 |" in text and "| yes | yes |" in text
+
+
+def test_curves_share_one_axis_of_control_steps_whatever_the_action_repeat(tmp_path: Path) -> None:
+    task = "reach_site"
+    drq = make_run(tmp_path, "drqv2", task, 0, [(1.0, 125)] * 4)  # action repeat 2: 500 agent steps
+    sac = make_run(tmp_path, "sac", task, 0, [(1.0, 250)] * 4)  # action repeat 1: 1000 agent steps
+    _set_record(drq, task, action_repeat=2)
+    _set_record(sac, task, action_repeat=1)
+    runs = {r.algo: r for r in report.load_runs(tmp_path)[0]}
+    np.testing.assert_array_equal(runs["drqv2"].control_end, runs["sac"].control_end)
+    assert report.seed_band([runs["drqv2"]])[0][-1] == report.seed_band([runs["sac"]])[0][-1] == 1000
+
+
+def test_paper_style_curve_is_2000_step_blocks_smoothed_over_ten(tmp_path: Path) -> None:
+    # Action repeat 2, 125-step episodes: 250 control steps each, 8 per 2000-step block.
+    returns = [float(i) for i in range(24)]
+    make_run(tmp_path, "sac", "reach_site_features", 0, [(r, 125) for r in returns])
+    make_run(tmp_path, "sac", "reach_site_features", 1, [(r + 2.0, 125) for r in returns[:16]])
+    runs = sorted(report.load_runs(tmp_path)[0], key=lambda r: r.seed)
+    blocks, values = report.block_returns(runs[0])
+    np.testing.assert_array_equal(blocks, [1, 2, 3])
+    np.testing.assert_allclose(values, [3.5, 11.5, 19.5])  # means of 0..7, 8..15, 16..23
+    grid, mean, std, count = report.paper_band(runs)
+    np.testing.assert_array_equal(grid, [1, 2, 3])
+    # Seed 0 smoothed: 3.5, 7.5, 11.5; seed 1: 5.5, 9.5 (two blocks only).
+    np.testing.assert_allclose(mean, [4.5, 8.5, 11.5])
+    np.testing.assert_allclose(std, [1.0, 1.0, 0.0])
+    np.testing.assert_array_equal(count, [2, 2, 1])
+
+
+def test_paper_panel_order_and_titles() -> None:
+    rows = ["reach_site", "lift_brick_features", "place_brick", "stack_3_bricks"]
+    order = report.panel_order(rows, "paper")
+    assert order == [
+        ("place_brick", "(a) place brick"),
+        ("lift_brick_features", "(b) lift brick_features"),
+        ("reach_site", "(f) reach site"),
+        ("stack_3_bricks", "stack_3_bricks"),
+    ]
+    assert report.panel_order(rows, "default")[0] == ("reach_site", "reach_site")
+
+
+def test_algo_bars_average_mer_over_tasks_and_say_when_tasks_differ(tmp_path: Path) -> None:
+    mer = {
+        "a": {"td3": Cell(10.0, 1.0, 3), "ppo": Cell(2.0, 0.0, 3)},
+        "b": {"td3": Cell(20.0, 1.0, 2)},
+    }
+    stats = report.algo_means(mer)
+    assert stats["td3"] == (15.0, 5.0, 2, 5)
+    assert stats["ppo"] == (2.0, 0.0, 1, 3)
+    path = report.plot_algo_bars(mer, {"a": {"random": Cell(1.0, 0.0, 10, unit="episodes")}}, tmp_path / "bars.png")
+    assert path.stat().st_size > 1000
+
+
+def test_report_writes_algo_bars_and_the_paper_style_curves(tmp_path: Path) -> None:
+    for seed in range(2):
+        make_run(tmp_path, "sac", "reach_site_features", seed, [(1.0, 125)] * 20, evals=[(2500, [1.0])])
+    assert report.main(["-f", str(tmp_path), "-o", str(tmp_path / "out"), "--baseline-episodes", "0",
+                        "--curve-style", "paper"]) == 0  # fmt: skip
+    for name in ("algo_bars.png", "curves.png", "bars.png", "report.md"):
+        assert (tmp_path / "out" / name).is_file(), name
+    assert "algo_bars.png" in (tmp_path / "out" / "report.md").read_text()
