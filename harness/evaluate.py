@@ -53,6 +53,7 @@ class AgentSource:
     :param trusted: whether unpickling the file is allowed.
     :param folder: the folder holding the model's config files, if any.
     :param record: the run's ``run.yml`` (empty for baselines and bare model files).
+    :param settings_known: whether ``env_kwargs`` come from a record (``False`` for a bare zip).
     """
 
     algo: str
@@ -63,6 +64,7 @@ class AgentSource:
     trusted: bool = True
     folder: Path | None = None
     record: dict[str, Any] = field(default_factory=dict)
+    settings_known: bool = True
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
@@ -137,7 +139,11 @@ def from_model_file(
             raise ConfigError(
                 f"no run.yml beside {str(model)!r} (nor in one sub-folder); pass --algo and --env to say what it is"
             )
-        return AgentSource(algo, wrappers.resolve_task(task).name, {}, model, origin or str(model), trusted)
+        # Nothing records the wrappers it was trained with; evaluate() refuses to guess the
+        # action repeat (invisible in the model's spaces) unless --env-kwargs states it.
+        return AgentSource(
+            algo, wrappers.resolve_task(task).name, {}, model, origin or str(model), trusted, settings_known=False
+        )
     if algo is not None and algo != source.algo:
         raise ConfigError(f"--algo {algo!r} does not match {str(model)!r}, which {source.algo!r} trained")
     if task is not None and wrappers.resolve_task(task).name != source.task:
@@ -322,6 +328,11 @@ def evaluate(
     if n_episodes < 1:
         raise ConfigError(f"-n/--n-episodes must be >= 1, got {n_episodes}")
     video_path = check_video_path(video) if video is not None else None
+    if not source.settings_known and "action_repeat" not in (env_overrides or {}):
+        raise ConfigError(
+            f"{source.origin} has no run record, so the env settings it was trained with are unknown; "
+            "state them with --env-kwargs action_repeat:K (and frame_stack/observation when not 1/the task's default)"
+        )
     env_kwargs = {**source.env_kwargs, **(env_overrides or {})}
     check_env_kwargs(source.task, env_kwargs)
     model = load_model(source, device) if source.algo not in BASELINES else None

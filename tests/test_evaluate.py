@@ -86,8 +86,13 @@ def test_bare_model_file_needs_algo_and_env(logs: Path, tmp_path: Path, capsys: 
     shutil.copy(run_dir(logs) / f"{TASK}.zip", bare)
     assert evaluate.main(["--model", str(bare)]) == 2
     assert "pass --algo and --env" in capsys.readouterr().err
-    # Without the run's settings the task preset applies (action repeat 1): same spaces, so it runs.
-    argv = ["--model", str(bare), "--algo", "td3", "--env", TASK, "-n", "1", "--env-kwargs", "action_repeat:2"]
+    # Without the run's settings nothing is guessed: the action repeat (invisible in the
+    # model's spaces) must be stated; a TD3 trained at 2 would otherwise run at 1.
+    argv = ["--model", str(bare), "--algo", "td3", "--env", TASK, "-n", "1"]
+    assert evaluate.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "has no run record" in err[0] and "--env-kwargs action_repeat:K" in err[0]
+    argv += ["--env-kwargs", "action_repeat:2"]
     assert evaluate.main(argv) == 0
     assert "(mean length 125)" in capsys.readouterr().out
 
