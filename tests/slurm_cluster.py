@@ -118,6 +118,9 @@ def slurm_cluster(folder: Path) -> Iterator[Path]:
     missing = [cmd for cmd in ("slurmctld", "slurmd", "munged", "sbatch") if shutil.which(cmd) is None]
     if missing:
         raise SlurmUnavailableError(f"missing {', '.join(missing)} (apt-get install slurm-wlm munge)")
+    running = subprocess.run(["pgrep", "-x", "slurmctld|slurmd"], capture_output=True, text=True).stdout.split()
+    if running:
+        raise SlurmUnavailableError(f"Slurm daemons already run here (pids {', '.join(running)}); stop them first")
     munged = _start_munge()
     conf = _write_conf(folder)
     previous = os.environ.get("SLURM_CONF")
