@@ -53,7 +53,8 @@ class AgentSource:
     :param trusted: whether unpickling the file is allowed.
     :param folder: the folder holding the model's config files, if any.
     :param record: the run's ``run.yml`` (empty for baselines and bare model files).
-    :param settings_known: whether ``env_kwargs`` come from a record (``False`` for a bare zip).
+    :param settings_source: where ``env_kwargs`` come from: ``run.yml``, rl-zoo's
+        ``env_kwargs.yml``/``config.yml``, ``protocol`` (baselines), or ``""`` (nothing recorded).
     """
 
     algo: str
@@ -64,7 +65,7 @@ class AgentSource:
     trusted: bool = True
     folder: Path | None = None
     record: dict[str, Any] = field(default_factory=dict)
-    settings_known: bool = True
+    settings_source: str = "run.yml"
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
@@ -111,6 +112,42 @@ def _source_from_run_record(model: Path, folder: Path, origin: str, trusted: boo
     )
 
 
+class _ZooLoader(yaml.SafeLoader):
+    """Reads rl-zoo's ``config.yml``, whose mappings are tagged ``OrderedDict`` lists of pairs."""
+
+
+def _ordered_dict(loader: yaml.SafeLoader, node: yaml.Node) -> dict[str, Any]:
+    # !!python/object/apply:collections.OrderedDict [[[key, value], ...]]: one argument, the pairs.
+    if not isinstance(node, yaml.SequenceNode) or not node.value or not isinstance(node.value[0], yaml.SequenceNode):
+        raise yaml.constructor.ConstructorError(None, None, "unexpected OrderedDict layout", node.start_mark)
+    pairs = loader.construct_sequence(node.value[0], deep=True)
+    return {str(k): v for k, v in pairs}
+
+
+_ZooLoader.add_constructor("tag:yaml.org,2002:python/object/apply:collections.OrderedDict", _ordered_dict)
+
+
+def _zoo_env_kwargs(model: Path) -> tuple[dict[str, Any], str] | None:
+    """Env settings from rl-zoo's ``env_kwargs.yml`` or ``config.yml`` beside the model (or one level in)."""
+    for name in ("env_kwargs.yml", "config.yml"):
+        candidates = [model.parent / name, *sorted(model.parent.glob(f"*/{name}"))]
+        for path in candidates:
+            if not path.is_file():
+                continue
+            try:
+                data = yaml.load(path.read_text(), Loader=_ZooLoader)  # a SafeLoader subclass
+            except yaml.YAMLError as exc:
+                raise ConfigError(f"cannot read {path}: {' '.join(str(exc).split())}") from None
+            if isinstance(data, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
+                data = {str(k): v for k, v in data}
+            if not isinstance(data, dict):
+                continue
+            settings = data if name == "env_kwargs.yml" else (data.get("env_kwargs") or {})
+            if isinstance(settings, dict):
+                return wrapper_kwargs(settings), path.name
+    return None
+
+
 def _find_config_folder(model: Path) -> Path | None:
     """The folder with the model's ``run.yml``: beside it (hub layout) or in ``<run>/<task>/`` (rl-zoo)."""
     if (model.parent / "run.yml").is_file():
@@ -139,11 +176,13 @@ def from_model_file(
             raise ConfigError(
                 f"no run.yml beside {str(model)!r} (nor in one sub-folder); pass --algo and --env to say what it is"
             )
-        # Nothing records the wrappers it was trained with; evaluate() refuses to guess the
-        # action repeat (invisible in the model's spaces) unless --env-kwargs states it.
-        return AgentSource(
-            algo, wrappers.resolve_task(task).name, {}, model, origin or str(model), trusted, settings_known=False
-        )
+        name = wrappers.resolve_task(task).name
+        zoo = _zoo_env_kwargs(model)
+        if zoo is not None:
+            kwargs, where = zoo
+            return AgentSource(algo, name, kwargs, model, origin or str(model), trusted, settings_source=where)
+        # Nothing records the wrappers it was trained with: evaluate() refuses to guess them.
+        return AgentSource(algo, name, {}, model, origin or str(model), trusted, settings_source="")
     if algo is not None and algo != source.algo:
         raise ConfigError(f"--algo {algo!r} does not match {str(model)!r}, which {source.algo!r} trained")
     if task is not None and wrappers.resolve_task(task).name != source.task:
@@ -233,7 +272,7 @@ def baseline_source(policy: str, task: str, env_kwargs: dict[str, Any] | None = 
     check_baseline(policy)
     name = wrappers.resolve_task(task).name
     settings = env_kwargs if env_kwargs is not None else protocol_env_kwargs(name)
-    return AgentSource(policy, name, dict(settings), origin=f"baseline:{policy}")
+    return AgentSource(policy, name, dict(settings), origin=f"baseline:{policy}", settings_source="protocol")
 
 
 def load_model(source: AgentSource, device: str = "auto") -> Any:
@@ -278,6 +317,7 @@ class Evaluation:
     :param deterministic: whether actions were the policy's mode.
     :param env_kwargs: the env settings used.
     :param video: the video written, if any, and its frame count.
+    :param overridden: whether ``--env-kwargs`` changed the recorded settings.
     """
 
     source: AgentSource
@@ -287,6 +327,7 @@ class Evaluation:
     env_kwargs: dict[str, Any]
     video: Path | None = None
     video_frames: int = 0
+    overridden: bool = False
 
     def as_dict(self) -> dict[str, Any]:
         """The machine-readable form written by ``--json``."""
@@ -296,6 +337,7 @@ class Evaluation:
             "origin": self.source.origin,
             "model": str(self.source.model_path) if self.source.model_path else None,
             "env_kwargs": self.env_kwargs,
+            "env_settings_from": self.source.settings_source or "--env-kwargs",
             "seed": self.seed,
             "deterministic": self.deterministic,
             "n_episodes": len(self.stats.returns),
@@ -328,10 +370,10 @@ def evaluate(
     if n_episodes < 1:
         raise ConfigError(f"-n/--n-episodes must be >= 1, got {n_episodes}")
     video_path = check_video_path(video) if video is not None else None
-    if not source.settings_known and "action_repeat" not in (env_overrides or {}):
+    if not source.settings_source and not env_overrides:
         raise ConfigError(
-            f"{source.origin} has no run record, so the env settings it was trained with are unknown; "
-            "state them with --env-kwargs action_repeat:K (and frame_stack/observation when not 1/the task's default)"
+            f"the env settings {source.origin} was trained with are unknown: no run.yml, no rl-zoo env_kwargs.yml "
+            "or config.yml beside it; state them with --env-kwargs (e.g. action_repeat:2 frame_stack:3)"
         )
     env_kwargs = {**source.env_kwargs, **(env_overrides or {})}
     check_env_kwargs(source.task, env_kwargs)
@@ -353,7 +395,7 @@ def evaluate(
     if video_path is not None and recorder is not None:
         write_video(recorder.frames, video_path, fps)
         frames = len(recorder.frames)
-    return Evaluation(source, stats, seed, deterministic, env_kwargs, video_path, frames)
+    return Evaluation(source, stats, seed, deterministic, env_kwargs, video_path, frames, bool(env_overrides))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -424,6 +466,8 @@ def report(result: Evaluation) -> str:
     lines = [
         f"{result.source.algo} on {result.source.task} ({result.source.origin}), "
         f"{mode}seeds {result.seed}..{result.seed + len(s.returns) - 1}",
+        f"env settings: {result.env_kwargs} (from {result.source.settings_source or '--env-kwargs'}"
+        + (", overridden by --env-kwargs)" if result.overridden else ")"),
         "returns: " + " ".join(f"{r:.2f}" for r in s.returns),
         f"mean {s.mean:.3f} std {s.std:.3f} over {len(s.returns)} episodes (mean length {np.mean(s.lengths):.0f})",
     ]

@@ -703,6 +703,16 @@ def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float,
 
 
 def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
+    """Write :func:`algo_bars_figure` to ``path``."""
+    import matplotlib.pyplot as plt
+
+    fig = algo_bars_figure(mer, baselines)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]]) -> Any:
     """The paper's Fig. 3: each algorithm's MER averaged over the tasks present, one bar each.
 
     Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2);
@@ -710,6 +720,9 @@ def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[st
     tasks and runs behind the bar. Random and zero-action lines average the baselines over all
     rows; when algorithms cover different tasks the figure says so.
     """
+    import matplotlib
+
+    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     stats = algo_means(mer)
@@ -742,9 +755,7 @@ def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[st
     if any(baselines.values()):
         ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:

@@ -81,7 +81,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--storage", default=None, help="Optuna RDB URL or .log journal (default: SQLite in the log folder)")
     g.add_argument("--study-name", default=None, help="study name (default: <algo>-<task>)")
     g.add_argument("--trial-id", type=int, default=None, help="train with the hyperparameters of this trial")
-    g.add_argument("--export-best", default=None, help="where to write the best trial's YAML entry")
+    g.add_argument("--export-best", default=None, help="where to write the best trial's YAML entry ('-': stdout)")
 
 
 def _check_choice(flag: str, value: str, choices: tuple[str, ...]) -> None:
@@ -111,7 +111,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError("--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize")
     if args.optimize_hyperparameters and args.trained_agent:
         raise ConfigError("-i/--trained-agent cannot be combined with -optimize: every trial trains from scratch")
-    if args.export_best is not None and Path(args.export_best).suffix not in (".yml", ".yaml"):
+    if args.export_best not in (None, "-") and Path(args.export_best).suffix not in (".yml", ".yaml"):
         raise ConfigError(f"--export-best takes a .yml/.yaml path, got {args.export_best!r}")
 
 
@@ -545,20 +545,24 @@ class Tuner:
 
     def report(self, study: optuna.Study) -> None:
         """Print the trials, export the best one and say how to inspect the study."""
-        print(trials_table(study))
+        # With --export-best -, the YAML alone goes to stdout and everything else to stderr.
+        out = sys.stderr if str(self.export_path) == "-" else sys.stdout
+        print(trials_table(study), file=out)
         completed = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
         if completed:
             best = study.best_trial
             export_best(study, best, self.export_path, self.task.name)
-            print(f"Best trial {best.number}: {best.value:.2f}; exported to {self.export_path}")
+            print(f"Best trial {best.number}: {best.value:.2f}; exported to {self.export_path}", file=out)
             print(
                 f"Train with it: python -m harness.train --algo {self.args.algo} --env {self.task.name} "
-                f"-conf {self.export_path}"
+                f"-conf {self.export_path}",
+                file=out,
             )
         else:
-            print("No trial completed: nothing exported")
+            print("No trial completed: nothing exported", file=out)
         if not self.storage_url.endswith(".log"):
-            print(f"Inspect: optuna-dashboard {self.storage_url if self.args.storage is None else '<storage URL>'}")
+            shown = self.storage_url if self.args.storage is None else "<storage URL>"
+            print(f"Inspect: optuna-dashboard {shown}", file=out)
 
 
 # --------------------------------------------------------------------------- results
@@ -601,9 +605,13 @@ def export_best(study: optuna.Study, trial: FrozenTrial, path: Path, task: str) 
         f"# Tuned at n_timesteps {entry.get('n_timesteps')} agent steps per seed (kept below; override with -n).",
         f"# Train: python -m harness.train --algo {setup.get('algo', '<algo>')} --env {task} -conf {path}",
     ]
-    path.parent.mkdir(parents=True, exist_ok=True)
     body = yaml.safe_dump({task: entry}, sort_keys=False, default_flow_style=None)
-    path.write_text("\n".join(header) + "\n" + body)
+    text = "\n".join(header) + "\n" + body
+    if str(path) == "-":
+        sys.stdout.write(text)  # "-": standard output, as Unix tools do
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
 
 
 def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:

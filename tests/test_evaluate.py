@@ -91,7 +91,8 @@ def test_bare_model_file_needs_algo_and_env(logs: Path, tmp_path: Path, capsys: 
     argv = ["--model", str(bare), "--algo", "td3", "--env", TASK, "-n", "1"]
     assert evaluate.main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "has no run record" in err[0] and "--env-kwargs action_repeat:K" in err[0]
+    assert len(err) == 1 and "no run.yml, no rl-zoo env_kwargs.yml or config.yml beside it" in err[0]
+    assert "state them with --env-kwargs" in err[0]
     argv += ["--env-kwargs", "action_repeat:2"]
     assert evaluate.main(argv) == 0
     assert "(mean length 125)" in capsys.readouterr().out
@@ -219,3 +220,20 @@ def test_json_dash_prints_json_on_stdout_and_the_summary_on_stderr(
     assert data["n_episodes"] == 2
     assert "mean " in captured.err
     assert not (tmp_path / "-").exists()
+
+
+def test_rl_zoo_config_beside_a_bare_model_gives_its_env_settings(logs: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "zoo" / f"{TASK}_1"
+    (folder / TASK).mkdir(parents=True)
+    shutil.copy(run_dir(logs) / f"{TASK}.zip", folder / f"{TASK}.zip")
+    # rl-zoo's config.yml: an OrderedDict written with Python tags.
+    (folder / TASK / "config.yml").write_text(
+        "!!python/object/apply:collections.OrderedDict\n- - - env_kwargs\n    - action_repeat: 2\n"
+        "  - - n_timesteps\n    - 1000\n"
+    )
+    out = tmp_path / "r.json"
+    argv = ["--model", str(folder / f"{TASK}.zip"), "--algo", "td3", "--env", TASK, "-n", "1", "--json", str(out)]
+    assert evaluate.main(argv) == 0
+    data = json.loads(out.read_text())
+    assert data["env_settings_from"] == "config.yml" and data["env_kwargs"] == {"action_repeat": 2}
+    assert data["lengths"] == [125]

@@ -368,3 +368,23 @@ def test_report_writes_algo_bars_and_the_paper_style_curves(tmp_path: Path) -> N
     for name in ("algo_bars.png", "curves.png", "bars.png", "report.md"):
         assert (tmp_path / "out" / name).is_file(), name
     assert "algo_bars.png" in (tmp_path / "out" / "report.md").read_text()
+
+
+def test_algo_bars_families_and_hatching_read_back_from_the_figure() -> None:
+    from matplotlib.colors import to_rgba
+
+    mer = {"a": {a: Cell(float(i), 0.0, 2) for i, a in enumerate(report.ALGO_ORDER)}, "b": {"td3": Cell(1.0, 0.0, 2)}}
+    baselines = {"a": {"random": Cell(3.0, 0.0, 10, unit="episodes"), "zero": Cell(1.0, 0.0, 10, unit="episodes")}}
+    fig = report.algo_bars_figure(mer, baselines)
+    ax = fig.axes[0]
+    bars = [p for p in ax.patches if p.get_height() >= 0 and p.get_width() > 0]
+    labels = [t.get_text() for t in ax.get_xticklabels()]
+    assert labels == ["VPG", "TRPO", "PPO", "DDPG", "TD3", "SAC", "DrQ-v2"]
+    green, blue = to_rgba("tab:green"), to_rgba("tab:blue")
+    for label, bar in zip(labels, bars, strict=True):
+        algo = "drqv2" if label == "DrQ-v2" else label.lower()
+        assert bar.get_facecolor() == (green if algo in ("vpg", "trpo", "ppo") else blue), label
+        assert bool(bar.get_hatch()) == (algo in ("vpg", "trpo", "ppo", "sac")), label
+    assert bars[4].get_height() == pytest.approx((4.0 + 1.0) / 2)  # td3: mean over its two tasks
+    assert sorted(line.get_ydata()[0] for line in ax.get_lines()) == [1.0, 3.0]  # zero and random
+    assert "tasks differ between algorithms" in ax.get_title()

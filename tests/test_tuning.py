@@ -129,6 +129,17 @@ def test_zero_trials_exports_from_an_existing_study(study_folder: Path, tmp_path
     assert load_yaml(target)[TASK] == load(study_folder).best_trial.user_attrs["hyperparams"]
 
 
+def test_export_best_dash_writes_the_yaml_alone_to_stdout(study_folder: Path, capsys: Any) -> None:
+    capsys.readouterr()
+    args = study_args(study_folder, "--n-seeds", "2", "--n-trials", "0", "--export-best", "-", *TINY)
+    assert main(args) == 0
+    captured = capsys.readouterr()
+    exported = yaml.safe_load(captured.out)
+    assert exported[TASK] == load(study_folder).best_trial.user_attrs["hyperparams"]
+    assert "Best trial" in captured.err
+    assert not (study_folder / "-").exists()
+
+
 # --------------------------------------------------------------------------- samplers and pruners
 
 

@@ -1,6 +1,8 @@
 # RMBench "paper" protocol, PPO. See vpg.yml for the shared settings and fixes.
 # Clip 0.2, up to 80 full-batch epochs per 2000-step rollout with early stop at KL 0.015
 # (SB3 stops at 1.5 * target_kl, as the original), GAE lambda 0.97 (the original code's value).
+# Paper text vs code: the paper says lambda 0.95 for VPG, TRPO and PPO; PPO's code uses 0.97 and we
+# follow the code.
 # SB3 shares one optimiser: lr 3e-4 for policy and value (the original: 3e-4 / 1e-3).
 default: &pixels
   n_timesteps: 400000

@@ -1,5 +1,5 @@
 # RMBench "paper" protocol, SAC. As ddpg.yml (same fixes), fixed entropy coefficient 0.2,
-# stochastic-policy exploration (no action noise).
+# stochastic-policy exploration (no action noise). ReLU as the original code (the paper text says tanh).
 # Fix: the original's lr was silently 1e-4 on lift_brick, lift_large_box, reach_site and
 # reassemble_5_bricks_random_order (leftover DrQ-v2 keys); here it is 1e-3 on every task.
 default: &pixels

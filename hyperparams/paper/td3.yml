@@ -1,5 +1,5 @@
 # RMBench "paper" protocol, TD3. As ddpg.yml (same fixes), plus policy delay 2 and target
-# smoothing noise N(0, 0.2) clipped at 0.5.
+# smoothing noise N(0, 0.2) clipped at 0.5. ReLU as the original code (the paper text says tanh).
 # Fix: the original's target noise was uniform in [0, 0.2) (always positive), not clipped Gaussian.
 default: &pixels
   n_timesteps: 400000
