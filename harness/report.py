@@ -614,9 +614,13 @@ def panel_order(rows: Sequence[str], style: str) -> list[tuple[str, str]]:
 
     out = []
     for row in sorted(rows, key=key):
-        title = titles.get(paper_task(row), row)
-        suffix = row[len(paper_task(row)) :]
-        out.append((row, title + suffix))
+        title = titles.get(paper_task(row))
+        if title is None:
+            out.append((row, row))
+            continue
+        if row_task(row).endswith("_features"):
+            title += " (state features)"
+        out.append((row, title + row[len(row_task(row)) :]))
     return out
 
 

@@ -341,11 +341,14 @@ def test_paper_panel_order_and_titles() -> None:
     order = report.panel_order(rows, "paper")
     assert order == [
         ("place_brick", "(a) place brick"),
-        ("lift_brick_features", "(b) lift brick_features"),
+        ("lift_brick_features", "(b) lift brick (state features)"),
         ("reach_site", "(f) reach site"),
         ("stack_3_bricks", "stack_3_bricks"),
     ]
     assert report.panel_order(rows, "default")[0] == ("reach_site", "reach_site")
+    assert report.panel_order(["reach_site [protocol=paper]"], "paper") == [
+        ("reach_site [protocol=paper]", "(f) reach site [protocol=paper]")
+    ]
 
 
 def test_algo_bars_average_mer_over_tasks_and_say_when_tasks_differ(tmp_path: Path) -> None:
