@@ -49,6 +49,7 @@ from stable_baselines3.common.type_aliases import TrainFrequencyUnit
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecTransposeImage
 
 from harness.errors import HarnessError
+from harness.run_record import atomic_write_bytes, fsync_dir, write_yaml
 
 RESUME_DIR = "resume"
 LATEST = "latest.yml"
@@ -61,38 +62,13 @@ class ResumeError(HarnessError, RuntimeError):
     """A run cannot be resumed exactly (unsupported wrapper, diverging replay, bad checkpoint)."""
 
 
-# --------------------------------------------------------------------------- atomic files
-
-
-def fsync_dir(path: Path) -> None:
-    """Flush a directory entry (a rename or a new file) to disk."""
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
+# --------------------------------------------------------------------------- files
 
 
 def fsync_file(path: Path) -> None:
     """Flush a file's contents to disk."""
     with path.open("rb") as handle:
         os.fsync(handle.fileno())
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` so that a crash leaves the old file or the new one, never a mix."""
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    with tmp.open("wb") as handle:
-        handle.write(data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
-    fsync_dir(path.parent)
-
-
-def atomic_write_yaml(path: Path, data: Any) -> None:
-    """Write plain YAML atomically and durably (see :func:`atomic_write_bytes`)."""
-    atomic_write_bytes(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=False).encode())
 
 
 # --------------------------------------------------------------------------- env state
@@ -451,7 +427,7 @@ class ResumeCallback(BaseCallback):
         now = time.time()
         self._last_heartbeat = now
         seconds = max(now - self._segment_start, 1e-9)
-        atomic_write_yaml(
+        write_yaml(
             self.run_folder / "progress.yml",
             {
                 "num_timesteps": int(self.model.num_timesteps),
@@ -501,9 +477,7 @@ class ResumeCallback(BaseCallback):
         for path in written:
             fsync_file(path)
         fsync_dir(folder)
-        atomic_write_yaml(
-            resume / LATEST, {"checkpoint": folder.name, "num_timesteps": steps, "written_at": time.time()}
-        )
+        write_yaml(resume / LATEST, {"checkpoint": folder.name, "num_timesteps": steps, "written_at": time.time()})
         clean_stale_checkpoints(self.run_folder)
         self.write_progress()
         return folder

@@ -87,8 +87,26 @@ def now() -> str:
     return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
 
 
-def write_yaml(path: Path, data: Any) -> None:
-    """Write plain YAML (no Python tags), atomically: a crash leaves the old file or none."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=False))
+def fsync_dir(path: Path) -> None:
+    """Flush a directory entry (a rename or a new file) to disk."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` durably and atomically: after a crash, the old file or the new one."""
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    with tmp.open("wb") as handle:
+        handle.write(data)
+        handle.flush()
+        os.fsync(handle.fileno())
     os.replace(tmp, path)
+    fsync_dir(path.parent)
+
+
+def write_yaml(path: Path, data: Any) -> None:
+    """Write plain YAML (no Python tags), durably and atomically (see :func:`atomic_write_bytes`)."""
+    atomic_write_bytes(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=False).encode())

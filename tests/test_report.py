@@ -389,5 +389,6 @@ def test_algo_bars_families_and_hatching_read_back_from_the_figure() -> None:
         assert bar.get_facecolor() == (green if algo in ("vpg", "trpo", "ppo") else blue), label
         assert bool(bar.get_hatch()) == (algo in ("vpg", "trpo", "ppo", "sac")), label
     assert bars[4].get_height() == pytest.approx((4.0 + 1.0) / 2)  # td3: mean over its two tasks
-    assert sorted(line.get_ydata()[0] for line in ax.get_lines()) == [1.0, 3.0]  # zero and random
+    baseline_lines = [line for line in ax.get_lines() if line.get_linestyle() in ("--", ":")]
+    assert sorted(line.get_ydata()[0] for line in baseline_lines) == [1.0, 3.0]  # zero and random
     assert "tasks differ between algorithms" in ax.get_title()

@@ -13,6 +13,7 @@ import zipfile
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 import yaml
 
@@ -238,24 +239,39 @@ def _checkpoints_loadable(root: Path) -> None:
             assert archive.testzip() is None
 
 
+def _checkpoint_marks(root: Path) -> dict[Path, float]:
+    return {p: p.stat().st_mtime for p in root.glob("*/*/resume/latest.yml")}
+
+
 @pytest.mark.slow
 def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Path) -> None:
-    """20 kills of workers (some mid-checkpoint: one every 25 steps), then every run completes exactly."""
-    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0, 1, 2], n_timesteps=500, checkpoint_freq=25)
+    """20 kill -9s of workers while they train (a checkpoint every 50 steps: some land mid-write).
+
+    Each trial starts the sweep, waits until a worker writes a new checkpoint (so it is past its
+    start-up and training), then kills a random worker 0-300 ms later, and stops the rest with
+    SIGINT or SIGKILL. Afterwards every checkpoint loads, no finished run was trained again, and
+    the completed runs equal uninterrupted ones exactly.
+    """
+    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0, 1, 2], n_timesteps=6000, checkpoint_freq=50)
     logs, reference = tmp_path / "logs", tmp_path / "reference"
     for seed in range(3):
         assert _worker(sweep, f"ppo/reach_site_features/{seed}", reference).wait(timeout=600) == 0
     rng = random.Random(0)
     done_records: dict[Path, bytes] = {}
-    kills = 0
-    for _ in range(20):
+    kills = trials = 0
+    while kills < 20 and trials < 60 and len(done_records) < 3:
+        trials += 1
+        before = _checkpoint_marks(logs / "tiny")
         parent = subprocess.Popen(
             sweep_cmd("run", str(sweep), "-f", str(logs), "--workers", "2"),
             cwd=ROOT,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-        time.sleep(rng.uniform(2.0, 7.0))
+        deadline = time.time() + 120
+        while _checkpoint_marks(logs / "tiny") == before and parent.poll() is None and time.time() < deadline:
+            time.sleep(0.01)
+        time.sleep(rng.uniform(0.0, 0.3))
         workers = _workers_of(sweep)
         if workers:
             _kill(rng.choice(workers))
@@ -273,14 +289,11 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
         for record in (logs / "tiny").glob("*/*/done.yml"):
             data = record.read_bytes()
             assert done_records.setdefault(record, data) == data, "a finished run was trained again"
-    assert kills >= 10
+    assert kills >= 20, f"only {kills} kills in {trials} trials: the runs ended too soon"
     run_sweep("run", str(sweep), "-f", str(logs), "--workers", "2")
     for seed in range(3):
-        assert_same_run(
-            reference / "ppo" / f"reach_site_features_{seed + 1}",
-            logs / "tiny" / "ppo" / f"reach_site_features_{seed + 1}",
-            "reach_site_features",
-        )
+        name = f"reach_site_features_{seed + 1}"
+        assert_same_run(reference / "ppo" / name, logs / "tiny" / "ppo" / name, "reach_site_features")
     status = json.loads(run_sweep("status", str(sweep), "-f", str(logs), "--json").stdout)
     assert status["totals"] == {"done": 3}
     # The report reads the sweep folder as any run folders, episodes in order across resumes.
@@ -288,7 +301,7 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
 
     runs, skipped = load_runs(logs / "tiny")
     assert sorted(r.seed for r in runs) == [0, 1, 2] and not skipped
-    assert all(len(r.returns) == 4 and (r.episode_end == [125, 250, 375, 500]).all() for r in runs)
+    assert all(len(r.returns) == 48 and (r.episode_end == np.arange(125, 6001, 125)).all() for r in runs)
 
 
 def _workers_of(sweep: Path) -> list[int]:
@@ -357,14 +370,15 @@ def test_ctrl_c_stops_runs_resumably(tmp_path: Path) -> None:
 
 
 def test_a_checkpoint_half_written_when_killed_is_ignored_and_cleaned(tmp_path: Path) -> None:
-    from harness.resume import atomic_write_yaml, clean_stale_checkpoints
+    from harness.resume import clean_stale_checkpoints
+    from harness.run_record import write_yaml
 
     folder = tmp_path / "run"
     complete = folder / "resume" / "ckpt-000000000100"
     complete.mkdir(parents=True)
     (complete / "model.zip").write_bytes(b"zip")
     (complete / "state.pkl").write_bytes(b"pkl")
-    atomic_write_yaml(folder / "resume" / "latest.yml", {"checkpoint": complete.name, "num_timesteps": 100})
+    write_yaml(folder / "resume" / "latest.yml", {"checkpoint": complete.name, "num_timesteps": 100})
     # A kill -9 during the next checkpoint: a folder without state.pkl, a temporary pointer.
     partial = folder / "resume" / "ckpt-000000000200"
     partial.mkdir()

@@ -330,7 +330,7 @@ def submit_slurm(
             lines = [line for line in str(exc).splitlines() if line.strip()] or ["no output"]
             raise SweepError(f"sbatch refused the sweep's jobs: {lines[-1].strip()}") from None
     # Which job trains which run (for scancel, and for reading a job's log).
-    from harness.resume import atomic_write_yaml
+    from harness.run_record import write_yaml
     from harness.sweeps.state import read_yaml
 
     index = sweep_root / "slurm" / "jobs.yml"
@@ -338,5 +338,5 @@ def submit_slurm(
     for chunk, submitted in zip(chunks, jobs, strict=True):
         for run_id in chunk:
             known[run_id] = str(submitted.job_id)
-    atomic_write_yaml(index, {"runs": known})
+    write_yaml(index, {"runs": known})
     return jobs

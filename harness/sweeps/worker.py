@@ -24,13 +24,13 @@ from harness import run_record
 from harness.resume import (
     RESUME_DIR,
     ResumeCallback,
-    atomic_write_yaml,
     clean_stale_checkpoints,
     latest_checkpoint,
     load_state,
     restore,
     restore_run_files,
 )
+from harness.run_record import atomic_write_bytes, write_yaml
 from harness.sweeps.spec import RunSpec, SweepError, load_sweep
 from harness.sweeps.state import CONSOLE, DONE, ERROR, FINGERPRINT, LOCK, RunLock, check_fingerprints, read_yaml
 
@@ -55,7 +55,7 @@ def _write_fingerprint(folder: Path, spec: RunSpec, log_folder: Path) -> None:
     if (folder / FINGERPRINT).is_file():
         return
     command = ["python", "-m", "harness.train", *spec.train_args(), "-f", str(log_folder)]
-    atomic_write_yaml(
+    write_yaml(
         folder / FINGERPRINT,
         {
             "sweep": spec.sweep,
@@ -88,7 +88,7 @@ def _append_segment(folder: Path, from_step: int) -> int:
             "pid": os.getpid(),
         }
     )
-    atomic_write_yaml(path, {"segments": segments})
+    write_yaml(path, {"segments": segments})
     return len(segments)
 
 
@@ -110,17 +110,10 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int) -
         except Exception:
             text = traceback.format_exc()
             print(text, file=sys.stderr)
-            atomic_write_yaml_text(folder / ERROR, text)
+            atomic_write_bytes(folder / ERROR, text.encode())
             return EXIT_FAILED
     finally:
         lock.release()
-
-
-def atomic_write_yaml_text(path: Path, text: str) -> None:
-    """Write a text file atomically (the traceback of a failed attempt)."""
-    from harness.resume import atomic_write_bytes
-
-    atomic_write_bytes(path, text.encode())
 
 
 def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int) -> int:
@@ -178,8 +171,8 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
     experiment.save_trained_model(model)
     record = experiment.run_record("finished", model)
     record["wall_time_s"] = round(resume_callback.elapsed(), 1)
-    run_record.write_yaml(Path(experiment.params_path) / "run.yml", record)
-    atomic_write_yaml(
+    write_yaml(Path(experiment.params_path) / "run.yml", record)
+    write_yaml(
         folder / DONE,
         {
             "run": spec.run_id,
