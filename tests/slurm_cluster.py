@@ -97,11 +97,55 @@ def _write_conf(folder: Path) -> Path:
     return conf
 
 
-def _stop(pid_file: Path) -> None:
-    if not pid_file.is_file():
-        return
-    with suppress(ProcessLookupError, ValueError):
-        os.kill(int(pid_file.read_text().strip()), signal.SIGTERM)
+def live_pids(names: set[str]) -> list[int]:
+    """Pids of running (not zombie) processes whose command name is in ``names``."""
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            text = stat.read_text()
+        except OSError:
+            continue
+        name = text[text.index("(") + 1 : text.rindex(")")]
+        state = text[text.rindex(")") + 2 :].split()[0]
+        if name in names and state != "Z":
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def _signal(pids: list[int], sig: int) -> None:
+    for pid in pids:
+        with suppress(ProcessLookupError):
+            os.kill(pid, sig)
+
+
+def _wait_gone(names: set[str], timeout: float) -> list[int]:
+    deadline = time.time() + timeout
+    while (left := live_pids(names)) and time.time() < deadline:
+        time.sleep(0.2)
+    return left
+
+
+#: Everything the cluster's jobs and daemons run as (srun and submitit are the jobs' own steps).
+CLUSTER_PROCESSES = {"slurmd", "slurmctld", "slurmscriptd", "slurmstepd", "srun"}
+
+
+def _stop_cluster(folder: Path) -> None:
+    """Cancel every job, wait for the queue to drain, then stop the daemons and their job steps."""
+    subprocess.run(["scancel", "--full", "--user", "root"], capture_output=True)
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        queue = subprocess.run(["squeue", "-h"], capture_output=True, text=True)
+        if queue.returncode != 0 or not queue.stdout.strip():
+            break
+        time.sleep(0.5)
+    for pid_file in (folder / "slurmd.pid", folder / "slurmctld.pid"):
+        text = pid_file.read_text().strip() if pid_file.is_file() else ""
+        if text.isdigit():
+            _signal([int(text)], signal.SIGTERM)
+    _signal(_wait_gone({"slurmd", "slurmctld"}, 15), signal.SIGKILL)
+    # Job steps whose daemons are gone would linger; this cluster was the only one (checked at start).
+    _signal(live_pids(CLUSTER_PROCESSES), signal.SIGKILL)
+    _wait_gone(CLUSTER_PROCESSES, 15)
 
 
 @contextmanager
@@ -118,9 +162,9 @@ def slurm_cluster(folder: Path) -> Iterator[Path]:
     missing = [cmd for cmd in ("slurmctld", "slurmd", "munged", "sbatch") if shutil.which(cmd) is None]
     if missing:
         raise SlurmUnavailableError(f"missing {', '.join(missing)} (apt-get install slurm-wlm munge)")
-    running = subprocess.run(["pgrep", "-x", "slurmctld|slurmd"], capture_output=True, text=True).stdout.split()
+    running = live_pids({"slurmctld", "slurmd", "slurmstepd"})
     if running:
-        raise SlurmUnavailableError(f"Slurm daemons already run here (pids {', '.join(running)}); stop them first")
+        raise SlurmUnavailableError(f"Slurm processes already run here (pids {running}); stop them first")
     munged = _start_munge()
     conf = _write_conf(folder)
     previous = os.environ.get("SLURM_CONF")
@@ -139,9 +183,7 @@ def slurm_cluster(folder: Path) -> Iterator[Path]:
             time.sleep(0.5)
         yield conf
     finally:
-        subprocess.run(["scancel", "--full", "--user", "root"], capture_output=True)
-        _stop(folder / "slurmd.pid")
-        _stop(folder / "slurmctld.pid")
+        _stop_cluster(folder)
         if munged is not None:
             with suppress(ProcessLookupError):
                 os.kill(munged, signal.SIGTERM)

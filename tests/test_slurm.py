@@ -84,6 +84,12 @@ def test_smoke_sweep_on_slurm_survives_scancel_and_matches_local_runs(cluster: P
     assert list((root / "slurm").glob("*/*_log.out")) and list((root / "slurm").glob("*/*_log.err"))
 
 
+def test_the_cluster_runs_only_its_own_daemons(cluster: Path) -> None:
+    from tests.slurm_cluster import live_pids
+
+    assert len(live_pids({"slurmctld"})) == 1 and len(live_pids({"slurmd"})) == 1
+
+
 def test_slurm_dry_run_lists_runs_without_submitting(cluster: Path, tmp_path: Path) -> None:
     result = subprocess.run(
         sweep_cmd("run", str(SMOKE), "-f", str(tmp_path), "--backend", "slurm", "--dry-run"),
@@ -121,3 +127,6 @@ def test_preempted_job_checkpoints_requeues_itself_and_resumes(cluster: Path, tm
     logs_text = "".join(p.read_text() for p in (root / "slurm").glob("*/*_log.*"))
     assert "Caught signal SIGUSR2" in logs_text and "Calling checkpoint method" in logs_text
     assert_same_run(local / "tiny" / "sac" / "reach_site_features_1", folder, "reach_site_features")
+    while not _queue_empty():  # the job ends just after the run's completion record
+        assert time.time() < deadline + 400
+        time.sleep(0.5)
