@@ -321,7 +321,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "worker":
         from harness.sweeps.worker import worker_main
 
-        return worker_main(args.sweep, args.run, "", args.threads, sweep_root=args.sweep_root)
+        return worker_main(args.sweep, args.run, args.sweep_root, args.threads)
     handlers = {"run": command_run, "status": command_status, "plan": command_plan, "collect": command_collect}
     result: dict[str, int] = {}
 

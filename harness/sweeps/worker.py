@@ -199,11 +199,11 @@ def _install_stop_handlers(callback: ResumeCallback) -> None:
         signal.signal(sig, handler)
 
 
-def worker_main(sweep_file: str, run_id: str, log_folder: str, threads: int, sweep_root: str | None = None) -> int:
+def worker_main(sweep_file: str, run_id: str, sweep_root: str, threads: int) -> int:
     """``python -m harness.sweep worker``: train one run; return its exit code."""
     sweep = load_sweep(sweep_file)
     spec = find_run(sweep.runs, run_id)
-    root = Path(sweep_root) if sweep_root else Path(log_folder) / sweep.name
+    root = Path(sweep_root)
     started = time.time()
     code = train_run(spec, Path(sweep_file), root, threads)
     print(f"{run_id}: exit {code} after {time.time() - started:.0f} s", flush=True)
