@@ -1,0 +1,257 @@
+"""Where the time of a pixel training step goes: DrQ-v2 and pixel SAC (prints figures; asserts nothing).
+
+    python benchmarks/drqv2_profile.py [--algos drqv2 sac] [--device cpu|cuda] [--seed-steps 300]
+        [--train-steps 120] [--task reach_duplo] [--torch-threads 1] [--out results/benchmarks/...]
+
+Each algorithm trains its real ``default``-protocol entry (networks, batch, update cadence,
+env settings, replay buffer) through the same code path as ``harness.train``, in two timed
+phases: the seed phase (uniform actions, no updates: ``learning_starts`` = ``--seed-steps``)
+and training (after a short untimed warm-up). Methods on the path are wrapped with timers;
+nested ones are subtracted, so every row is exclusive and the rows add up to the wall time:
+
+- physics: ``composer.Environment.step`` (MuJoCo steps and the state observables);
+- episode resets: ``composer.Environment.reset`` (the task's episode initialisation);
+- rendering: the camera observation (``wrappers.factory._render_camera``);
+- wrappers + vec env: the rest of ``VecEnv.step`` (copies, frame stack, action repeat, monitor);
+- action selection: ``_sample_action`` (the policy forward once training, uniform before);
+- replay add: ``_store_transition`` (SB3's copy of the transition and the buffer's ``add``);
+- replay sample: ``replay_buffer.sample`` minus its host-to-device copy;
+- host-to-device: the buffer's ``to_torch``;
+- update math: ``train`` minus sampling (augmentation, forward, backward, optimiser steps);
+- callbacks: the outermost ``CallbackList.on_step`` (evaluation is off here);
+- SB3 loop: what is left (``collect_rollouts``' own bookkeeping, logging).
+
+On CUDA every timed block synchronises the device first and last, so asynchronous kernels are
+charged to the block that launched them (it slows the loop a little; the split is what counts).
+The thread settings (torch threads, ``OMP_NUM_THREADS``, ``LP_NUM_THREADS`` for llvmpipe,
+``MUJOCO_GL``) are printed with the figures. Compare figures only within one run: this kind of
+machine varies up to 2x between days.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+from collections import defaultdict
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import wrappers  # noqa: F401  (chooses the GL backend before dm_control is imported)
+
+ROOT = Path(__file__).resolve().parent.parent
+#: Rows in print order: (label, key). "sb3_loop" is the remainder.
+ROWS = [
+    ("physics", "physics"),
+    ("episode resets", "reset"),
+    ("rendering", "render"),
+    ("wrappers + vec env", "wrappers"),
+    ("action selection", "action"),
+    ("replay add", "store"),
+    ("replay sample", "sample"),
+    ("host-to-device", "to_device"),
+    ("update math", "update"),
+    ("callbacks", "callbacks"),
+    ("SB3 loop", "sb3_loop"),
+]
+
+
+class Timers:
+    """Inclusive seconds per key, from wrapped callables; ``sync`` runs before and after each."""
+
+    def __init__(self, sync: Callable[[], None] | None = None) -> None:
+        self.seconds: dict[str, float] = defaultdict(float)
+        self.calls: dict[str, int] = defaultdict(int)
+        self._sync = sync or (lambda: None)
+        self._depth: dict[str, int] = defaultdict(int)
+
+    def wrap(self, owner: Any, attr: str, key: str, outermost_only: bool = False) -> None:
+        """Replace ``owner.attr`` (an instance, class or module) by a timed version."""
+        original = getattr(owner, attr)
+
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            if outermost_only and self._depth[key]:
+                return original(*args, **kwargs)
+            self._depth[key] += 1
+            self._sync()
+            start = time.perf_counter()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                self._sync()
+                self.seconds[key] += time.perf_counter() - start
+                self.calls[key] += 1
+                self._depth[key] -= 1
+
+        setattr(owner, attr, timed)
+
+    def snapshot(self) -> tuple[dict[str, float], dict[str, int]]:
+        """Copies of the current totals."""
+        return dict(self.seconds), dict(self.calls)
+
+
+def exclusive(inclusive: dict[str, float], wall: float) -> dict[str, float]:
+    """Turn inclusive totals of nested blocks into exclusive rows that sum to ``wall``."""
+    get = inclusive.get
+    rows = {
+        "physics": get("physics", 0.0),
+        "reset": get("reset", 0.0),
+        "render": get("render", 0.0),
+        "action": get("action", 0.0),
+        "store": get("store", 0.0),
+        "to_device": get("to_device", 0.0),
+        "callbacks": get("callbacks", 0.0),
+    }
+    rows["wrappers"] = get("env_step", 0.0) - rows["physics"] - rows["reset"] - rows["render"]
+    rows["sample"] = get("sample", 0.0) - rows["to_device"]
+    rows["update"] = get("train", 0.0) - get("sample", 0.0)
+    rows["sb3_loop"] = wall - sum(rows.values())
+    return rows
+
+
+def diff(after: dict[str, Any], before: dict[str, Any]) -> dict[str, Any]:
+    """Per-key ``after - before``."""
+    return {key: after[key] - before.get(key, 0) for key in after}
+
+
+def build(algo: str, task: str, seed_steps: int, device: str, folder: Path) -> tuple[Any, Any]:
+    """The model and Experiment of the default-protocol entry, as ``harness.train`` builds them."""
+    from harness.algos import register_with_rl_zoo
+    from harness.experiment import Experiment
+    from harness.train import build_parser, prepare
+
+    argv = ["--algo", algo, "--env", task, "--protocol", "default", "-n", "1000000", "--seed", "0"]
+    argv += ["--eval-freq", "-1", "--verbose", "0", "--device", device, "-f", str(folder)]
+    argv += ["-params", f"learning_starts:{seed_steps}"]
+    args = build_parser().parse_args(argv)
+    kwargs = prepare(args)
+    register_with_rl_zoo()
+    experiment = Experiment(args, **kwargs)
+    setup = experiment.setup_experiment()
+    if setup is None:
+        raise RuntimeError(f"{algo}: setup_experiment returned nothing")
+    return setup[0], experiment
+
+
+def instrument(model: Any, timers: Timers) -> None:
+    """Wrap every timed block of the loop (see the module docstring)."""
+    from dm_control import composer
+    from stable_baselines3.common.callbacks import CallbackList
+
+    timers.wrap(composer.Environment, "step", "physics")
+    timers.wrap(composer.Environment, "reset", "reset")
+    timers.wrap(model.env, "step", "env_step")
+    # The first learn() resets the vec env outside step(); its resets and renders belong here too.
+    timers.wrap(model.env, "reset", "env_step")
+    timers.wrap(model, "_sample_action", "action")
+    timers.wrap(model, "_store_transition", "store")
+    timers.wrap(model, "train", "train")
+    timers.wrap(model.replay_buffer, "sample", "sample")
+    timers.wrap(model.replay_buffer, "to_torch", "to_device")
+    timers.wrap(CallbackList, "on_step", "callbacks", outermost_only=True)
+
+
+def profile(algo: str, args: argparse.Namespace) -> list[dict[str, Any]]:
+    """Train ``algo`` through both phases; one result row per phase."""
+    import torch as th
+
+    import wrappers.factory
+
+    cuda = args.device.startswith("cuda")
+    timers = Timers(sync=th.cuda.synchronize if cuda else None)
+    # The camera callable is captured when the env is built, so it is wrapped before.
+    timers.wrap(wrappers.factory, "_render_camera", "render")
+    model, experiment = build(algo, args.task, args.seed_steps, args.device, args.folder / algo)
+    instrument(model, timers)
+    results = []
+    phases = [("seed phase", args.seed_steps, True), ("warm-up", args.warmup_steps, False)]
+    phases.append(("training", args.train_steps, True))
+    first = True
+    for phase, steps, keep in phases:
+        before, calls_before = timers.snapshot()
+        start_steps, start = model.num_timesteps, time.perf_counter()
+        model.learn(steps, reset_num_timesteps=first, callback=experiment.callbacks or None)
+        first = False
+        wall = time.perf_counter() - start
+        after, calls_after = timers.snapshot()
+        if not keep:
+            continue
+        agent_steps = model.num_timesteps - start_steps
+        calls = diff(calls_after, calls_before)
+        results.append(
+            {
+                "algo": algo,
+                "phase": phase,
+                "agent_steps": agent_steps,
+                "wall_s": wall,
+                "updates": calls.get("train", 0),
+                "rows": exclusive(diff(after, before), wall),
+            }
+        )
+    if model.env is not None:
+        model.env.close()
+    return results
+
+
+def report(results: list[dict[str, Any]], header: list[str]) -> str:
+    """The text table: ms per agent step and share of the wall time, per phase."""
+    lines = [*header, ""]
+    for result in results:
+        steps, wall = result["agent_steps"], result["wall_s"]
+        lines.append(
+            f"## {result['algo']}, {result['phase']}: {steps} agent steps in {wall:.1f} s = "
+            f"{steps / wall:.2f} agent steps/s, {result['updates']} update calls"
+        )
+        lines.append(f"{'block':<22}{'ms/agent step':>15}{'share':>8}")
+        for label, key in ROWS:
+            seconds = result["rows"][key]
+            lines.append(f"{label:<22}{1000 * seconds / max(steps, 1):>15.2f}{100 * seconds / wall:>7.1f}%")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    """Profile each algorithm, print the tables and write them to ``--out``."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--algos", nargs="+", default=["drqv2", "sac"])
+    p.add_argument("--task", default="reach_duplo")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--seed-steps", type=int, default=300, help="agent steps of the seed phase")
+    p.add_argument("--warmup-steps", type=int, default=10, help="untimed training steps before the timed ones")
+    p.add_argument("--train-steps", type=int, default=120, help="timed training agent steps")
+    p.add_argument("--torch-threads", type=int, default=0, help="0: torch's default")
+    p.add_argument("--folder", type=Path, default=Path("/tmp") / f"drqv2-profile-{os.getpid()}")
+    p.add_argument("--out", type=Path, help="also write the report here")
+    args = p.parse_args()
+    import torch as th
+
+    from harness import run_record
+
+    if args.torch_threads > 0:
+        th.set_num_threads(args.torch_threads)
+    results = []
+    for algo in args.algos:
+        results += profile(algo, args)
+    machine = run_record.machine()
+    card = th.cuda.get_device_name() if args.device.startswith("cuda") else "no GPU used"
+    header = [
+        f"# Command: python benchmarks/drqv2_profile.py {' '.join(sys.argv[1:])}",
+        f"# Date: {run_record.now()}, commit {run_record.git_state()['commit']}",
+        f"# {machine['hostname']}: {machine['cpus']} CPUs ({platform.processor() or platform.machine()}), {card}",
+        f"# torch {th.__version__}, {th.get_num_threads()} torch threads, device {args.device}; "
+        + ", ".join(f"{k}={os.environ.get(k, '(unset)')}" for k in ("OMP_NUM_THREADS", "LP_NUM_THREADS", "MUJOCO_GL")),
+        f"# task {args.task}, default protocol entries; seed phase {args.seed_steps} agent steps, "
+        f"training {args.train_steps} timed after {args.warmup_steps} untimed",
+    ]
+    text = report(results, header)
+    print(text)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()
