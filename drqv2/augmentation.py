@@ -19,7 +19,7 @@ import torch as th
 from torch import nn
 from torch.nn import functional
 
-from harness.errors import ConfigError
+from drqv2.errors import DrQV2ConfigError, did_you_mean
 
 #: How the shift is applied: the reference's bilinear ``grid_sample``, or the exact integer crop.
 AUGMENTATION_MODES = ("grid_sample", "crop")
@@ -28,20 +28,21 @@ AUGMENTATION_MODES = ("grid_sample", "crop")
 def check_mode(mode: object) -> str:
     """Validate an augmentation mode.
 
-    :raises ConfigError: naming the value and the allowed ones.
+    :raises DrQV2ConfigError: naming the value and the allowed ones.
     """
     if mode not in AUGMENTATION_MODES:
-        raise ConfigError(f"augmentation_mode must be one of {list(AUGMENTATION_MODES)}, got {mode!r}")
+        hint = did_you_mean(str(mode), AUGMENTATION_MODES)
+        raise DrQV2ConfigError(f"augmentation_mode must be one of {list(AUGMENTATION_MODES)}, got {mode!r}.{hint}")
     return str(mode)
 
 
 def check_pad(pad: object) -> int:
     """Validate an augmentation pad (an integer >= 0).
 
-    :raises ConfigError: naming the value.
+    :raises DrQV2ConfigError: naming the value.
     """
     if isinstance(pad, bool) or not isinstance(pad, int) or pad < 0:
-        raise ConfigError(f"augmentation_pad must be an integer >= 0, got {pad!r}")
+        raise DrQV2ConfigError(f"augmentation_pad must be an integer >= 0, got {pad!r}")
     return pad
 
 

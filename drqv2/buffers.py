@@ -46,7 +46,7 @@ from stable_baselines3.common.preprocessing import is_image_space_channels_first
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from stable_baselines3.common.vec_env import VecNormalize
 
-from harness.errors import ConfigError
+from drqv2.errors import DrQV2ConfigError, did_you_mean
 
 #: Rejection rounds before :meth:`FrameStackReplayBuffer.sample` falls back to listing every
 #: valid index (only when valid transitions are rare, e.g. in a nearly empty buffer).
@@ -55,8 +55,45 @@ _REJECTION_ROUNDS = 8
 
 def _positive_int(name: str, value: object, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        raise ConfigError(f"replay_buffer_kwargs {name} must be an integer >= {minimum}, got {value!r}")
+        raise DrQV2ConfigError(f"replay_buffer_kwargs {name} must be an integer >= {minimum}, got {value!r}")
     return int(value)
+
+
+#: The keyword arguments a ``replay_buffer_kwargs`` mapping may give the frame-stack buffer (the
+#: algorithm passes the others: sizes, spaces, device, number of envs).
+BUFFER_KWARGS = ("handle_timeout_termination", "frame_stack", "n_steps", "gamma", "stack_axis", "extra_frames")
+
+
+def check_buffer_kwargs(kwargs: object) -> dict[str, object]:
+    """Validate ``replay_buffer_kwargs`` for :class:`FrameStackReplayBuffer` before anything is built.
+
+    Checks the names and the values that need no spaces (the rest is checked on construction).
+
+    :raises DrQV2ConfigError: for a non-mapping, an unknown key (with "did you mean") or a bad value.
+    """
+    if not isinstance(kwargs, dict):
+        raise DrQV2ConfigError(f"replay_buffer_kwargs must be a mapping, got {kwargs!r}")
+    for key, value in kwargs.items():
+        if key not in BUFFER_KWARGS:
+            raise DrQV2ConfigError(
+                f"unknown replay_buffer_kwargs key {key!r} for FrameStackReplayBuffer."
+                f"{did_you_mean(str(key), BUFFER_KWARGS)} Allowed: {', '.join(BUFFER_KWARGS)}"
+            )
+        if key in ("frame_stack", "n_steps"):
+            _positive_int(key, value)
+        elif key == "extra_frames" and value is not None:
+            _positive_int(key, value, minimum=0)
+        elif key == "handle_timeout_termination" and not isinstance(value, bool):
+            raise DrQV2ConfigError(f"replay_buffer_kwargs {key} must be true or false, got {value!r}")
+        elif key == "stack_axis" and value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+            raise DrQV2ConfigError(f"replay_buffer_kwargs stack_axis must be an integer, got {value!r}")
+        elif key == "gamma" and value is not None and not _is_discount(value):
+            raise DrQV2ConfigError(f"replay_buffer_kwargs gamma must be a number in (0, 1], got {value!r}")
+    return kwargs
+
+
+def _is_discount(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and 0.0 < value <= 1.0
 
 
 def _available_memory() -> int | None:
@@ -102,7 +139,7 @@ class FrameStackReplayBuffer(ReplayBuffer):
     :param extra_frames: frame slots beyond one per transition, for episode starts (default
         ``buffer_size // 32``: enough for episodes of 32+ steps). When episodes are shorter, the
         oldest transitions lose their frames before their slot is reused and are not sampled.
-    :raises ConfigError: for unsupported spaces or settings.
+    :raises DrQV2ConfigError: for unsupported spaces or settings.
     """
 
     frames: np.ndarray
@@ -126,9 +163,11 @@ class FrameStackReplayBuffer(ReplayBuffer):
         extra_frames: int | None = None,
     ) -> None:
         if not isinstance(observation_space, spaces.Box):
-            raise ConfigError(f"FrameStackReplayBuffer needs Box observations, got {observation_space}")
+            raise DrQV2ConfigError(f"FrameStackReplayBuffer needs Box observations, got {observation_space}")
         if optimize_memory_usage:
-            raise ConfigError("FrameStackReplayBuffer already stores each frame once; set optimize_memory_usage=False")
+            raise DrQV2ConfigError(
+                "FrameStackReplayBuffer already stores each frame once; set optimize_memory_usage=False"
+            )
         # ReplayBuffer.__init__ would allocate two full-stack arrays; only the base is needed.
         BaseBuffer.__init__(self, buffer_size, observation_space, action_space, device, n_envs=n_envs)
         self.buffer_size = max(_positive_int("buffer_size", buffer_size) // n_envs, 1)
@@ -137,7 +176,7 @@ class FrameStackReplayBuffer(ReplayBuffer):
         self.frame_stack = _positive_int("frame_stack", frame_stack)
         self.n_steps = _positive_int("n_steps", n_steps)
         if self.n_steps > 1 and (gamma is None or not 0.0 < gamma <= 1.0):
-            raise ConfigError(f"replay_buffer_kwargs gamma must be in (0, 1] when n_steps > 1, got {gamma!r}")
+            raise DrQV2ConfigError(f"replay_buffer_kwargs gamma must be in (0, 1] when n_steps > 1, got {gamma!r}")
         self.gamma = gamma
 
         shape = self.obs_shape
@@ -145,11 +184,11 @@ class FrameStackReplayBuffer(ReplayBuffer):
             channel_first = len(shape) == 3 and is_image_space_channels_first(observation_space)
             stack_axis = 0 if channel_first else len(shape) - 1
         if not -len(shape) <= stack_axis < len(shape):
-            raise ConfigError(f"stack_axis {stack_axis} is out of range for observations of shape {shape}")
+            raise DrQV2ConfigError(f"stack_axis {stack_axis} is out of range for observations of shape {shape}")
         self.stack_axis = stack_axis % len(shape)
         stacked = shape[self.stack_axis]
         if stacked % self.frame_stack:
-            raise ConfigError(
+            raise DrQV2ConfigError(
                 f"observations have {stacked} entries on axis {self.stack_axis}, not divisible into "
                 f"frame_stack={self.frame_stack} frames; set replay_buffer_kwargs frame_stack to the env's"
             )

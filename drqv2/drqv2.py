@@ -38,11 +38,12 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayB
 from stable_baselines3.common.utils import polyak_update
 from torch.nn import functional
 
-from drqv2.augmentation import RandomShiftsAug, check_mode, check_pad
+from drqv2.augmentation import RandomShiftsAug
 from drqv2.buffers import FrameStackReplayBuffer
-from drqv2.policies import CnnPolicy, DrQV2Actor, DrQV2Critic, DrQV2Policy, check_compute_dtype, sample_action
+from drqv2.config import HYPERPARAM_CHECKS
+from drqv2.errors import DrQV2ConfigError
+from drqv2.policies import CnnPolicy, DrQV2Actor, DrQV2Critic, DrQV2Policy, sample_action
 from drqv2.schedules import ScheduleSpec, parse_schedule
-from harness.errors import ConfigError
 
 SelfDrQV2 = TypeVar("SelfDrQV2", bound="DrQV2")
 
@@ -81,7 +82,7 @@ class DrQV2(OffPolicyAlgorithm):
     :param seed: the random seed.
     :param device: the torch device.
     :param _init_setup_model: build the networks now (SB3's loading sets False).
-    :raises ConfigError: for invalid settings.
+    :raises DrQV2ConfigError: for invalid settings.
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"CnnPolicy": CnnPolicy}
@@ -160,17 +161,11 @@ class DrQV2(OffPolicyAlgorithm):
     def _check_settings(self) -> None:
         # Run on construction *and* on load (SB3's load and rl-zoo's resume overwrite
         # attributes with raw values, e.g. a schedule string, before calling _setup_model).
+        for key, check in HYPERPARAM_CHECKS.items():
+            setattr(self, key, check(getattr(self, key)))
         self.stddev_schedule = parse_schedule(self.stddev_schedule)
-        clip = self.stddev_clip
-        if isinstance(clip, bool) or not isinstance(clip, int | float) or not clip >= 0:
-            raise ConfigError(f"stddev_clip must be a number >= 0, got {clip!r}")
-        self.augmentation_pad = check_pad(self.augmentation_pad)
-        self.augmentation_mode = check_mode(self.augmentation_mode)
-        self.compute_dtype = check_compute_dtype(self.compute_dtype)
-        if not isinstance(self.channels_last, bool):
-            raise ConfigError(f"channels_last must be true or false, got {self.channels_last!r}")
         if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int) or self.n_steps < 1:
-            raise ConfigError(f"n_steps must be an integer >= 1, got {self.n_steps!r}")
+            raise DrQV2ConfigError(f"n_steps must be an integer >= 1, got {self.n_steps!r}")
 
     def _replay_buffer_setup(self) -> tuple[type[ReplayBuffer], dict[str, Any]]:
         buffer_class = self.replay_buffer_class or FrameStackReplayBuffer
@@ -179,12 +174,12 @@ class DrQV2(OffPolicyAlgorithm):
             # The buffer computes the n-step return, so it must use this algorithm's n and gamma.
             for key, value in (("n_steps", self.n_steps), ("gamma", self.gamma)):
                 if kwargs.setdefault(key, value) != value:
-                    raise ConfigError(
+                    raise DrQV2ConfigError(
                         f"replay_buffer_kwargs {key}={kwargs[key]!r} differs from the algorithm's {key}={value!r}; "
                         f"set {key} once"
                     )
         elif self.n_steps > 1:
-            raise ConfigError(
+            raise DrQV2ConfigError(
                 f"replay_buffer_class {buffer_class.__name__} has no n-step returns; use FrameStackReplayBuffer "
                 f"or NStepReplayBuffer, or n_steps=1"
             )

@@ -27,7 +27,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
-from harness.errors import ConfigError, did_you_mean
+from drqv2.errors import DrQV2ConfigError, did_you_mean
 
 #: Precisions for the convolutions (``compute_dtype``): ``bfloat16`` runs them under autocast.
 COMPUTE_DTYPES = ("float32", "bfloat16")
@@ -39,11 +39,11 @@ _CLAMP_EPS = 1e-6
 def check_compute_dtype(value: object) -> str:
     """Validate a ``compute_dtype`` setting.
 
-    :raises ConfigError: naming the value and the allowed ones.
+    :raises DrQV2ConfigError: naming the value and the allowed ones.
     """
     if value not in COMPUTE_DTYPES:
         hint = did_you_mean(str(value), COMPUTE_DTYPES)
-        raise ConfigError(f"compute_dtype must be one of {list(COMPUTE_DTYPES)}, got {value!r}.{hint}")
+        raise DrQV2ConfigError(f"compute_dtype must be one of {list(COMPUTE_DTYPES)}, got {value!r}.{hint}")
     return str(value)
 
 
@@ -95,20 +95,22 @@ class DrQV2Encoder(BaseFeaturesExtractor):
     :param observation_space: a channel-first image ``Box`` ``(C, H, W)``.
     :param n_filters: channels of every conv layer (32 in the reference).
     :param n_layers: conv layers: one with stride 2, the rest stride 1 (4 in the reference).
-    :raises ConfigError: for a non-image space or an image too small for the layers.
+    :raises DrQV2ConfigError: for a non-image space or an image too small for the layers.
     """
 
     def __init__(self, observation_space: spaces.Space[Any], n_filters: int = 32, n_layers: int = 4) -> None:
         if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 3:
-            raise ConfigError(f"DrQV2Encoder needs a (C, H, W) image Box, got {observation_space}")
+            raise DrQV2ConfigError(f"DrQV2Encoder needs a (C, H, W) image Box, got {observation_space}")
         channels, height, width = observation_space.shape
         if channels > min(height, width):
-            raise ConfigError(f"DrQV2Encoder needs channel-first images (C, H, W), got shape {observation_space.shape}")
+            raise DrQV2ConfigError(
+                f"DrQV2Encoder needs channel-first images (C, H, W), got shape {observation_space.shape}"
+            )
         for name, value in (("n_filters", n_filters), ("n_layers", n_layers)):
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ConfigError(f"features_extractor_kwargs {name} must be an integer >= 1, got {value!r}")
+                raise DrQV2ConfigError(f"features_extractor_kwargs {name} must be an integer >= 1, got {value!r}")
         if min(_conv_output_size(height, n_layers), _conv_output_size(width, n_layers)) < 1:
-            raise ConfigError(f"images of {height}x{width} are too small for {n_layers} conv layers")
+            raise DrQV2ConfigError(f"images of {height}x{width} are too small for {n_layers} conv layers")
         layers: list[nn.Module] = [nn.Conv2d(channels, n_filters, 3, stride=2), nn.ReLU()]
         for _ in range(n_layers - 1):
             layers += [nn.Conv2d(n_filters, n_filters, 3, stride=1), nn.ReLU()]
@@ -198,7 +200,7 @@ class DrQV2Policy(BasePolicy):
     :param normalize_images: must stay False: the encoder scales pixels itself.
     :param optimizer_class: the optimizer of each part (Adam, as the reference).
     :param optimizer_kwargs: extra optimizer arguments (the reference uses Adam's defaults).
-    :raises ConfigError: for ``normalize_images=True`` or a bad width.
+    :raises DrQV2ConfigError: for ``normalize_images=True`` or a bad width.
     """
 
     features_extractor: BaseFeaturesExtractor
@@ -217,13 +219,15 @@ class DrQV2Policy(BasePolicy):
         optimizer_kwargs: dict[str, Any] | None = None,
     ) -> None:
         if normalize_images:
-            raise ConfigError("normalize_images must be False for DrQ-v2: its encoder computes obs / 255 - 0.5 itself")
+            raise DrQV2ConfigError(
+                "normalize_images must be False for DrQ-v2: its encoder computes obs / 255 - 0.5 itself"
+            )
         if not isinstance(action_space, spaces.Box):
-            raise ConfigError(f"DrQ-v2 needs a continuous Box action space, got {action_space}")
+            raise DrQV2ConfigError(f"DrQ-v2 needs a continuous Box action space, got {action_space}")
         net_arch = [1024, 1024] if net_arch is None else list(net_arch)
         for width in [feature_dim, *net_arch]:
             if isinstance(width, bool) or not isinstance(width, int) or width < 1:
-                raise ConfigError(f"policy_kwargs feature_dim and net_arch need integers >= 1, got {width!r}")
+                raise DrQV2ConfigError(f"policy_kwargs feature_dim and net_arch need integers >= 1, got {width!r}")
         super().__init__(
             observation_space,
             action_space,
@@ -274,7 +278,7 @@ class DrQV2Policy(BasePolicy):
         :param compute_dtype: ``float32`` or ``bfloat16`` (autocast around the convolutions).
         :param channels_last: keep conv inputs and weights in NHWC memory format (faster with
             oneDNN on CPU, including AMX bfloat16 kernels).
-        :raises ConfigError: for an unknown ``compute_dtype``.
+        :raises DrQV2ConfigError: for an unknown ``compute_dtype``.
         """
         encoder = self.features_extractor
         if not isinstance(encoder, DrQV2Encoder):

@@ -16,7 +16,7 @@ import re
 from collections.abc import Callable
 from typing import Any
 
-from harness.errors import ConfigError
+from drqv2.errors import DrQV2ConfigError
 
 _NUMBER = r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*"
 _LINEAR = re.compile(rf"linear\({_NUMBER},{_NUMBER},{_NUMBER}\)")
@@ -24,7 +24,7 @@ _LINEAR = re.compile(rf"linear\({_NUMBER},{_NUMBER},{_NUMBER}\)")
 
 def _check_std(value: float, spec: object) -> float:
     if not math.isfinite(value) or value < 0.0:
-        raise ConfigError(f"stddev_schedule values must be finite and >= 0, got {value} in {spec!r}")
+        raise DrQV2ConfigError(f"stddev_schedule values must be finite and >= 0, got {value} in {spec!r}")
     return value
 
 
@@ -32,7 +32,7 @@ class ConstantSchedule:
     """A constant standard deviation.
 
     :param value: the standard deviation, >= 0.
-    :raises ConfigError: for a negative or non-finite value.
+    :raises DrQV2ConfigError: for a negative or non-finite value.
     """
 
     def __init__(self, value: float) -> None:
@@ -61,7 +61,7 @@ class LinearSchedule:
     :param initial: the value at step 0, >= 0.
     :param final: the value from step ``duration`` on, >= 0.
     :param duration: the number of agent steps of the decay, > 0.
-    :raises ConfigError: for negative values or a non-positive duration.
+    :raises DrQV2ConfigError: for negative values or a non-positive duration.
     """
 
     def __init__(self, initial: float, final: float, duration: float) -> None:
@@ -69,7 +69,7 @@ class LinearSchedule:
         self.initial = _check_std(float(initial), spec)
         self.final = _check_std(float(final), spec)
         if not math.isfinite(duration) or duration <= 0:
-            raise ConfigError(f"stddev_schedule duration must be > 0 agent steps, got {duration} in {spec!r}")
+            raise DrQV2ConfigError(f"stddev_schedule duration must be > 0 agent steps, got {duration} in {spec!r}")
         self.duration = float(duration)
 
     def __call__(self, step: int) -> float:
@@ -104,10 +104,10 @@ def parse_schedule(spec: Any) -> Callable[[int], float]:
 
     :param spec: the value from the constructor or a YAML file.
     :return: a picklable schedule (or the callable that was given).
-    :raises ConfigError: naming the value and the accepted forms.
+    :raises DrQV2ConfigError: naming the value and the accepted forms.
     """
     if isinstance(spec, bool):
-        raise ConfigError(f"stddev_schedule must be a number or 'linear(init,final,duration)', got {spec!r}")
+        raise DrQV2ConfigError(f"stddev_schedule must be a number or 'linear(init,final,duration)', got {spec!r}")
     if isinstance(spec, int | float):
         return ConstantSchedule(spec)
     if isinstance(spec, str):
@@ -120,7 +120,7 @@ def parse_schedule(spec: Any) -> Callable[[int], float]:
             return ConstantSchedule(float(text))
         except ValueError:
             pass  # not a number either: fall through to the error naming both forms
-        raise ConfigError(f"stddev_schedule must be a number or 'linear(init,final,duration)', got {spec!r}")
+        raise DrQV2ConfigError(f"stddev_schedule must be a number or 'linear(init,final,duration)', got {spec!r}")
     if callable(spec):
         return spec  # type: ignore[no-any-return]
-    raise ConfigError(f"stddev_schedule must be a number or 'linear(init,final,duration)', got {spec!r}")
+    raise DrQV2ConfigError(f"stddev_schedule must be a number or 'linear(init,final,duration)', got {spec!r}")

@@ -16,20 +16,20 @@ import ast
 import inspect
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import yaml
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.buffers import DictRolloutBuffer, ReplayBuffer, RolloutBuffer
 
-from drqv2.augmentation import AUGMENTATION_MODES, check_pad
-from drqv2.buffers import FrameStackReplayBuffer
-from drqv2.policies import COMPUTE_DTYPES
-from drqv2.schedules import parse_schedule
+from drqv2 import DrQV2
+from drqv2.buffers import FrameStackReplayBuffer, check_buffer_kwargs
+from drqv2.config import HYPERPARAM_CHECKS
 from harness.algos import get_algo
-from harness.errors import ConfigError, did_you_mean
+from harness.errors import ConfigError, as_config_error, did_you_mean
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
 
@@ -63,6 +63,12 @@ REPLAY_BUFFER_CLASSES: dict[str, type[ReplayBuffer]] = {
     "FrameStackReplayBuffer": FrameStackReplayBuffer,
 }
 REPLAY_BUFFERS = tuple(REPLAY_BUFFER_CLASSES)
+#: Rollout buffers a file may name in ``rollout_buffer_class``.
+ROLLOUT_BUFFER_CLASSES: dict[str, type[RolloutBuffer]] = {
+    "RolloutBuffer": RolloutBuffer,
+    "DictRolloutBuffer": DictRolloutBuffer,
+}
+ROLLOUT_BUFFERS = tuple(ROLLOUT_BUFFER_CLASSES)
 
 
 # --------------------------------------------------------------------------- parsing
@@ -207,10 +213,25 @@ def _schedule(key: str, value: Any, open_low: bool = True) -> Any:
     return _as_float(key, value, 0.0, None, open_low=open_low)
 
 
-def _ent_coef(key: str, value: Any) -> Any:
-    if isinstance(value, str) and re.fullmatch(r"auto(_[0-9.eE+-]+)?", value):
+def _auto_or_number(key: str, value: Any) -> Any:
+    # SAC's ent_coef: "auto" or "auto_<initial value>" (learned, SB3 needs the value > 0), or a fixed number.
+    if isinstance(value, str):
+        match = re.fullmatch(r"auto(?:_([0-9.eE+-]+))?", value)
+        if match is None:
+            raise ConfigError(f"hyperparameter {key} must be a number, 'auto' or 'auto_<number>', got {value!r}")
+        if match.group(1) is not None:
+            try:
+                initial = float(match.group(1))
+            except ValueError:
+                raise ConfigError(f"hyperparameter {key} must be 'auto_<number>', got {value!r}") from None
+            _as_float(key, initial, 0.0, open_low=True)
         return value
     return _as_float(key, value, 0.0)
+
+
+def _target_entropy(key: str, value: Any) -> Any:
+    # SAC's target_entropy: "auto" (minus the action dimension) or a number.
+    return value if value == "auto" else _as_float(key, value)
 
 
 def _train_freq(key: str, value: Any) -> Any:
@@ -219,57 +240,6 @@ def _train_freq(key: str, value: Any) -> Any:
             raise ConfigError(f"hyperparameter {key} must be an int or [n, 'step'|'episode'], got {value!r}")
         return [_as_int(key, value[0], 1), value[1]]
     return _as_int(key, value, 1)
-
-
-def _std_schedule(value: Any) -> Any:
-    # DrQ-v2's "linear(init,final,duration)" or a number; kept as written, for config.yml.
-    parse_schedule(value)
-    return value
-
-
-def _optional_positive(key: str, value: Any) -> Any:
-    return None if value is None else _as_float(key, value, 0.0, open_low=True)
-
-
-_RULES: dict[str, Any] = {
-    "learning_rate": lambda k, v: _schedule(k, v, open_low=False),
-    "clip_range": _schedule,
-    "clip_range_vf": lambda k, v: None if v is None else _schedule(k, v),
-    "gamma": lambda k, v: _as_float(k, v, 0.0, 1.0, open_low=True),
-    "gae_lambda": lambda k, v: _as_float(k, v, 0.0, 1.0),
-    "tau": lambda k, v: _as_float(k, v, 0.0, 1.0),
-    "ent_coef": _ent_coef,
-    "vf_coef": lambda k, v: _as_float(k, v, 0.0),
-    "max_grad_norm": lambda k, v: _as_float(k, v, 0.0, open_low=True),
-    "batch_size": lambda k, v: _as_int(k, v, 2),
-    "buffer_size": lambda k, v: _as_int(k, v, 1),
-    "n_steps": lambda k, v: _as_int(k, v, 1),
-    "n_epochs": lambda k, v: _as_int(k, v, 1),
-    "learning_starts": lambda k, v: _as_int(k, v, 0),
-    "gradient_steps": lambda k, v: _as_int(k, v, -1),
-    "train_freq": _train_freq,
-    "policy_delay": lambda k, v: _as_int(k, v, 1),
-    "target_policy_noise": lambda k, v: _as_float(k, v, 0.0),
-    "target_noise_clip": lambda k, v: _as_float(k, v, 0.0),
-    "target_kl": _optional_positive,
-    "n_critic_updates": lambda k, v: _as_int(k, v, 1),
-    "cg_max_steps": lambda k, v: _as_int(k, v, 1),
-    "cg_damping": lambda k, v: _as_float(k, v, 0.0),
-    "line_search_shrinking_factor": lambda k, v: _as_float(k, v, 0.0, 1.0, open_low=True),
-    "line_search_max_iter": lambda k, v: _as_int(k, v, 1),
-    "target_update_interval": lambda k, v: _as_int(k, v, 1),
-    "n_timesteps": lambda k, v: _as_int(k, v, 1),
-    "n_envs": lambda k, v: _as_int(k, v, 1),
-    "noise_std": lambda k, v: _as_float(k, v, 0.0),
-    "replay_buffer_class": lambda k, v: _choice(k, v, REPLAY_BUFFERS),
-    "replay_buffer_kwargs": lambda k, v: _mapping(k, v),
-    # DrQ-v2's own keys: checked here too, so a bad value stops before a run folder exists.
-    "stddev_schedule": lambda k, v: _std_schedule(v),
-    "stddev_clip": lambda k, v: _as_float(k, v, 0.0),
-    "augmentation_pad": lambda k, v: check_pad(v),
-    "augmentation_mode": lambda k, v: _choice(k, v, AUGMENTATION_MODES),
-    "compute_dtype": lambda k, v: _choice(k, v, COMPUTE_DTYPES),
-}
 
 
 def _choice(key: str, value: Any, choices: tuple[str, ...]) -> str:
@@ -286,8 +256,129 @@ def _mapping(key: str, value: Any) -> dict[str, Any]:
     return value
 
 
+#: A rule checks one hyperparameter: called with the key and the value, it returns the value
+#: normalised (``4e5`` to ``400000``) or raises ConfigError naming the key, the value and what is allowed.
+Rule = Callable[[str, Any], Any]
+
+
+def _int(minimum: int | None = None) -> Rule:
+    return lambda k, v: _as_int(k, v, minimum)
+
+
+def _float(low: float | None = None, high: float | None = None, open_low: bool = False) -> Rule:
+    return lambda k, v: _as_float(k, v, low, high, open_low=open_low)
+
+
+def _one_of(choices: tuple[str, ...]) -> Rule:
+    return lambda k, v: _choice(k, v, choices)
+
+
+def _optional(rule: Rule) -> Rule:
+    # For keys whose SB3 default is None and means "off" (clip_range_vf, target_kl).
+    return lambda k, v: None if v is None else rule(k, v)
+
+
+def _lower(check: Callable[[Any], Any]) -> Rule:
+    # A check of drqv2 (its own error type, message unchanged) as a rule.
+    def rule(key: str, value: Any) -> Any:
+        with as_config_error():
+            return check(value)
+
+    return rule
+
+
+#: Keys every algorithm has (or the harness reads for every algorithm).
+_COMMON: dict[str, Rule] = {
+    "n_timesteps": _int(1),
+    "n_envs": _int(1),
+    "noise_type": _one_of(NOISE_TYPES),
+    "noise_std": _float(0.0),
+    "env_kwargs": _optional(_mapping),  # its keys are checked by wrappers.factory.check_env_kwargs
+    "learning_rate": lambda k, v: _schedule(k, v, open_low=False),
+    "gamma": _float(0.0, 1.0, open_low=True),
+}
+
+#: SB3's OnPolicyAlgorithm's keys that A2C, PPO and TRPO all take.
+_ON_POLICY: dict[str, Rule] = {
+    **_COMMON,
+    "n_steps": _int(1),
+    "gae_lambda": _float(0.0, 1.0),
+    "rollout_buffer_class": _one_of(ROLLOUT_BUFFERS),
+    "rollout_buffer_kwargs": _mapping,
+}
+
+#: SB3's OffPolicyAlgorithm's keys (DDPG, TD3, SAC, DrQ-v2).
+_OFF_POLICY: dict[str, Rule] = {
+    **_COMMON,
+    "batch_size": _int(2),
+    "buffer_size": _int(1),
+    "learning_starts": _int(0),
+    "tau": _float(0.0, 1.0),
+    "train_freq": _train_freq,
+    "gradient_steps": _int(-1),
+    "replay_buffer_class": _one_of(REPLAY_BUFFERS),
+    "replay_buffer_kwargs": _mapping,  # and by FrameStackReplayBuffer's own check, see _check_replay_buffer
+}
+
+#: Each algorithm's rules, by ``--algo`` name. A constructor argument without a rule is checked
+#: against the type of its default (a bool, int, float or string); one whose default is None
+#: must have a rule here, as None says nothing about the type (tests/test_config.py checks both).
+ALGO_RULES: dict[str, dict[str, Rule]] = {
+    "vpg": {
+        **_ON_POLICY,
+        # A2C takes a float: "auto" is SAC's learned coefficient.
+        "ent_coef": _float(0.0),
+        "vf_coef": _float(0.0),
+        "max_grad_norm": _float(0.0, open_low=True),
+    },
+    "ppo": {
+        **_ON_POLICY,
+        "batch_size": _int(2),
+        "n_epochs": _int(1),
+        "clip_range": _schedule,
+        "clip_range_vf": _optional(_schedule),
+        "ent_coef": _float(0.0),  # a float, as A2C's
+        "vf_coef": _float(0.0),
+        "max_grad_norm": _float(0.0, open_low=True),
+        "target_kl": _optional(_float(0.0, open_low=True)),
+    },
+    "trpo": {
+        **_ON_POLICY,
+        "batch_size": _int(2),
+        "n_critic_updates": _int(1),
+        "cg_max_steps": _int(1),
+        "cg_damping": _float(0.0),
+        "line_search_shrinking_factor": _float(0.0, 1.0, open_low=True),
+        "line_search_max_iter": _int(1),
+        "target_kl": _float(0.0, open_low=True),  # TRPO's trust region: required, unlike PPO's early stop
+    },
+    "ddpg": dict(_OFF_POLICY),
+    "td3": {
+        **_OFF_POLICY,
+        "policy_delay": _int(1),
+        "target_policy_noise": _float(0.0),
+        "target_noise_clip": _float(0.0),
+    },
+    "sac": {
+        **_OFF_POLICY,
+        "ent_coef": _auto_or_number,
+        "target_update_interval": _int(1),
+        "target_entropy": _target_entropy,
+    },
+    "drqv2": {
+        **_OFF_POLICY,
+        "n_steps": _int(1),
+        # DrQ-v2's own keys: its checks, run here so a bad value stops before a run folder exists.
+        **{key: _lower(check) for key, check in HYPERPARAM_CHECKS.items()},
+    },
+}
+
+
 def _generic(key: str, value: Any, default: Any) -> Any:
     # Keys without a rule are checked against the type of the constructor's default.
+    if default is None:
+        # None gives no type to check against; every such key needs a rule in ALGO_RULES.
+        raise ConfigError(f"hyperparameter {key} cannot be set from a hyperparameter file (no check for it)")
     if isinstance(default, bool):
         if not isinstance(value, bool):
             raise ConfigError(f"hyperparameter {key} must be true or false, got {value!r}")
@@ -369,9 +460,12 @@ class ResolvedHyperparams:
 def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> dict[str, Any]:
     """Check every key, type and range; return the entry with numbers normalised.
 
+    The same check for every source: bundled and ``-conf`` files, ``-params``, tuning trials.
+
     :raises ConfigError: for the first bad key, naming it, with a "did you mean" for typos.
     """
     algo_cls = get_algo(algo)
+    rules = ALGO_RULES[algo]
     defaults = constructor_defaults(algo_cls)
     allowed = set(defaults) | HARNESS_KEYS
     out: dict[str, Any] = {}
@@ -380,12 +474,12 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
             raise ConfigError(f"hyperparameter {key!r} is not supported here: {REJECTED_KEYS[key]}")
         if key not in allowed:
             raise ConfigError(f"unknown hyperparameter {key!r} for {algo}.{did_you_mean(key, allowed)}")
-        if key in _RULES:
-            out[key] = _RULES[key](key, value)
-        elif key in defaults:
-            out[key] = _generic(key, value, defaults[key])
-        else:
+        if key in rules:
+            out[key] = rules[key](key, value)
+        elif key in _CHECKED_AFTER:
             out[key] = value
+        else:
+            out[key] = _generic(key, value, defaults[key])
     if "n_timesteps" not in out:
         raise ConfigError(f"hyperparameters for {algo} on {task.name} lack n_timesteps")
     policy = out.get("policy")
@@ -395,13 +489,23 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
         )
     if "policy_kwargs" in out:
         out["policy_kwargs"] = _check_policy_kwargs(algo, algo_cls, policy, out["policy_kwargs"])
-    if "noise_type" in out and out["noise_type"] not in NOISE_TYPES:
-        raise ConfigError(f"noise_type must be one of {list(NOISE_TYPES)}, got {out['noise_type']!r}")
-    env_kwargs = out.get("env_kwargs") or {}
-    if not isinstance(env_kwargs, dict):
-        raise ConfigError(f"env_kwargs must be a mapping, got {env_kwargs!r}")
-    check_env_kwargs(task.name, env_kwargs)
+    _check_replay_buffer(algo_cls, out)
+    with as_config_error():
+        check_env_kwargs(task.name, out.get("env_kwargs") or {})
     return out
+
+
+#: Keys checked after the per-key rules, because their check depends on another key (the policy).
+_CHECKED_AFTER = frozenset({"policy", "policy_kwargs"})
+
+
+def _check_replay_buffer(algo_cls: type[BaseAlgorithm], out: dict[str, Any]) -> None:
+    # FrameStackReplayBuffer's kwargs are its own (frame_stack, ...); DrQ-v2 uses it by default.
+    named = out.get("replay_buffer_class")
+    frame_stack = named == "FrameStackReplayBuffer" or (named is None and issubclass(algo_cls, DrQV2))
+    if frame_stack and "replay_buffer_kwargs" in out:
+        with as_config_error():
+            check_buffer_kwargs(out["replay_buffer_kwargs"])
 
 
 def hyperparams_file(algo: str, protocol: str) -> Path:
@@ -488,6 +592,8 @@ def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
         out["policy_kwargs"] = kwargs
     if isinstance(out.get("replay_buffer_class"), str):
         out["replay_buffer_class"] = REPLAY_BUFFER_CLASSES[out["replay_buffer_class"]]
+    if isinstance(out.get("rollout_buffer_class"), str):
+        out["rollout_buffer_class"] = ROLLOUT_BUFFER_CLASSES[out["rollout_buffer_class"]]
     if isinstance(out.get("train_freq"), list):
         out["train_freq"] = tuple(out["train_freq"])
     return out

@@ -1,14 +1,19 @@
-"""Typed exceptions shared by the harness and the env wrappers.
+"""Typed exceptions of the harness, and how its command-line entry points report them.
 
 Every message is one line that names the bad value, the allowed values and, where it helps,
 the closest allowed value ("did you mean"). CLIs print ``str(error)`` and exit non-zero.
+
+``wrappers`` and ``drqv2`` have their own errors (``wrappers.errors``, ``drqv2.errors``): they
+may not import the harness. :func:`run_cli` reports theirs as it reports the harness's, and
+:func:`as_config_error` turns theirs into :class:`ConfigError` where a harness function promises one.
 """
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 import sys
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 
 
 def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
@@ -26,35 +31,59 @@ def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
 
 
 class HarnessError(Exception):
-    """Base class of every error this project raises on purpose."""
+    """Base class of every error the harness raises on purpose (``wrappers`` and ``drqv2`` have their own)."""
 
 
 class ConfigError(HarnessError, ValueError):
     """A configuration value (env kwarg, hyperparameter, CLI flag) is invalid."""
 
 
-class UnknownTaskError(HarnessError, ValueError):
-    """A task name is not in the task registry."""
-
-    def __init__(self, name: str, known: Iterable[str]) -> None:
-        known = sorted(known)
-        super().__init__(f"unknown task {name!r}.{did_you_mean(name, known)} Known tasks: {', '.join(known)}")
-        self.name = name
+#: The lower packages' error bases, by module: exceptions the user can fix, like HarnessError.
+_LOWER_ERRORS = (("wrappers.errors", "WrappersError"), ("drqv2.errors", "DrQV2Error"))
 
 
-class RenderingUnavailableError(HarnessError, RuntimeError):
-    """No headless OpenGL backend works, so pixel observations cannot be rendered."""
+def user_error_types() -> tuple[type[Exception], ...]:
+    """The base classes of errors that mean bad input (the user can fix it), not a bug.
+
+    :class:`HarnessError`, plus the bases of ``wrappers.errors`` and ``drqv2.errors`` when those
+    are imported. They are looked up, not imported: importing ``wrappers`` picks a GL backend and
+    loads torch, which CLIs such as ``harness.report`` never need, and an error of a package that
+    was never imported cannot have been raised.
+    """
+    types: list[type[Exception]] = [HarnessError]
+    for module_name, class_name in _LOWER_ERRORS:
+        module = sys.modules.get(module_name)
+        if module is not None:
+            types.append(getattr(module, class_name))
+    return tuple(types)
+
+
+@contextlib.contextmanager
+def as_config_error() -> Iterator[None]:
+    """Re-raise a ``wrappers`` or ``drqv2`` configuration error as :class:`ConfigError`, message unchanged.
+
+    For harness functions documented to raise ``ConfigError`` (callers such as the sweep loader
+    catch it to say which run is wrong) that call checks of the lower packages.
+    """
+    try:
+        yield
+    except user_error_types() as exc:
+        # Only bad values become ConfigError; a harness error or a missing GL library stays what it is.
+        if isinstance(exc, HarnessError) or not isinstance(exc, ValueError):
+            raise
+        raise ConfigError(str(exc)) from None
 
 
 def run_cli(body: Callable[[], object]) -> int:
     """Run a command-line entry point's body and return its exit code.
 
-    A :class:`HarnessError` (bad input the user can fix) becomes one ``error: ...`` line on
-    stderr and exit code 2, with no traceback; anything else is a bug and propagates.
+    An error of :func:`user_error_types` (bad input the user can fix, from the harness or from
+    ``wrappers``/``drqv2``) becomes one ``error: ...`` line on stderr and exit code 2, with no
+    traceback; anything else is a bug and propagates.
     """
     try:
         body()
-    except HarnessError as exc:
+    except user_error_types() as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -26,11 +26,11 @@ from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from drqv2 import DrQV2
 from drqv2.augmentation import RandomShiftsAug
 from drqv2.buffers import FrameStackReplayBuffer
+from drqv2.errors import DrQV2ConfigError
 from drqv2.policies import DrQV2Encoder, DrQV2Policy, sample_action
 from drqv2.schedules import ConstantSchedule, LinearSchedule, parse_schedule
 from harness.algos import ALGOS
 from harness.config import resolve_hyperparams
-from harness.errors import ConfigError
 from harness.train import main
 from wrappers import PAPER_TASKS, resolve_task
 from wrappers.transforms import FrameStack
@@ -154,11 +154,11 @@ def test_encoder_scales_pixels_itself() -> None:
     encoder.convnet[0].register_forward_hook(lambda m, args, out: captured.append(args[0]))
     encoder(th.full((1, 3, 16, 16), 255, dtype=th.uint8))
     assert th.allclose(captured[0], th.full_like(captured[0], 0.5))  # 255 / 255 - 0.5, scaled once
-    with pytest.raises(ConfigError, match="normalize_images must be False"):
+    with pytest.raises(DrQV2ConfigError, match="normalize_images must be False"):
         DrQV2Policy(
             spaces.Box(0, 255, (9, 16, 16), np.uint8), spaces.Box(-1, 1, (2,)), lambda _: 1e-4, normalize_images=True
         )
-    with pytest.raises(ConfigError, match="too small"):
+    with pytest.raises(DrQV2ConfigError, match="too small"):
         DrQV2Encoder(spaces.Box(0, 255, (9, 12, 12), np.uint8))
 
 
@@ -284,7 +284,7 @@ def test_crop_mode_is_grid_sample_exactly_on_uint8() -> None:
     crop = RandomShiftsAug(4, "crop")(x)
     assert crop.dtype == th.uint8 and grid.dtype == th.float32, "crop keeps uint8 until the encoder"
     assert (grid - crop.float()).abs().max().item() < 0.01  # the same shifts; grid_sample only rounds
-    with pytest.raises(ConfigError, match="augmentation_mode must be one of"):
+    with pytest.raises(DrQV2ConfigError, match="augmentation_mode must be one of"):
         RandomShiftsAug(4, "bilinear")
 
 
@@ -329,7 +329,7 @@ def test_schedule_endpoints_and_parsing() -> None:
     assert parse_schedule(0.2) == ConstantSchedule(0.2) == parse_schedule(" 0.2 ")
     assert parse_schedule("0.2")(10**9) == 0.2
     for bad in ("linear(1,0.1)", "exp(1,2,3)", "linear(1,0.1,0)", "-0.5", True):
-        with pytest.raises(ConfigError, match="stddev_schedule"):
+        with pytest.raises(DrQV2ConfigError, match="stddev_schedule"):
             parse_schedule(bad)
 
 
@@ -432,7 +432,7 @@ def test_bfloat16_channels_last_match_fp32_numerically() -> None:
     fast = model.encoder(x)
     assert fast.dtype == th.float32
     assert (fast - reference).abs().max().item() < 0.05 * reference.abs().max().item()
-    with pytest.raises(ConfigError, match="compute_dtype must be one of"):
+    with pytest.raises(DrQV2ConfigError, match="compute_dtype must be one of"):
         tiny_model(compute_dtype="float16")
     bf16 = filled_model(compute_dtype="bfloat16", channels_last=True)
     bf16.train(gradient_steps=2, batch_size=16)
@@ -555,7 +555,7 @@ def test_frame_buffer_serves_sb3_off_policy_algorithms(algo: type[SAC | TD3]) ->
             "stddev_schedule must be a number or 'linear(init,final,duration)'",
         ),
         (["-params", "compute_dtype:bfloat"], "compute_dtype must be one of ['float32', 'bfloat16'], got 'bfloat'"),
-        (["-params", "stddev_clip:-1"], "hyperparameter stddev_clip must be in [0.0, inf]"),
+        (["-params", "stddev_clip:-1"], "stddev_clip must be a finite number >= 0, got -1"),
         (["-params", "augmentation_mode:bilinear"], "augmentation_mode must be one of ['grid_sample', 'crop']"),
         (["-params", "replay_buffer_class:FrameReplay"], "Did you mean: 'FrameStackReplayBuffer'"),
     ],

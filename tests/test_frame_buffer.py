@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from stable_baselines3.common.buffers import NStepReplayBuffer, ReplayBuffer
 
 from drqv2.buffers import FrameStackReplayBuffer
-from harness.errors import ConfigError
+from drqv2.errors import DrQV2ConfigError
 
 TERMINATED, TRUNCATED, INTERRUPTED = "terminated", "truncated", "interrupted"
 
@@ -338,11 +338,11 @@ def test_wrong_frame_stack_is_refused() -> None:
     buffer = frame_buffer(10, (9, 4, 4), frame_stack=9)  # declares 9 one-channel frames
     with pytest.raises(ValueError, match="next_obs is not obs shifted by one frame"):
         feed(steps, buffer)
-    with pytest.raises(ConfigError, match="not divisible into frame_stack=2 frames"):
+    with pytest.raises(DrQV2ConfigError, match="not divisible into frame_stack=2 frames"):
         frame_buffer(10, (9, 4, 4), frame_stack=2)
-    with pytest.raises(ConfigError, match="gamma must be in"):
+    with pytest.raises(DrQV2ConfigError, match="gamma must be in"):
         frame_buffer(10, (9, 4, 4), n_steps=3)
-    with pytest.raises(ConfigError, match="already stores each frame once"):
+    with pytest.raises(DrQV2ConfigError, match="already stores each frame once"):
         frame_buffer(10, (9, 4, 4), optimize_memory_usage=True)
 
 

@@ -8,8 +8,8 @@ import gymnasium as gym
 import pytest
 
 import wrappers
-from harness.errors import ConfigError, RenderingUnavailableError, UnknownTaskError
 from wrappers import rendering
+from wrappers.errors import EnvConfigError, RenderingUnavailableError, UnknownTaskError
 from wrappers.registry import PAPER_TASKS, TASKS, Modality, resolve_task, tasks
 
 
@@ -83,19 +83,19 @@ def test_every_task_is_a_gym_id() -> None:
     ],
 )
 def test_bad_env_kwargs_fail_before_building(kwargs: dict[str, Any], message: str) -> None:
-    with pytest.raises(ConfigError) as info:
+    with pytest.raises(EnvConfigError) as info:
         wrappers.make_env("reach_site", **kwargs)
     assert isinstance(info.value, ValueError)
     assert message in str(info.value)
 
 
 def test_features_task_rejects_pixel_modes() -> None:
-    with pytest.raises(ConfigError, match="allowed: \\['features'\\]"):
+    with pytest.raises(EnvConfigError, match="allowed: \\['features'\\]"):
         wrappers.make_env("reach_site_features", observation="pixels")
 
 
 def test_gym_make_passes_kwargs_through() -> None:
-    with pytest.raises(ConfigError, match="frame_stack"):
+    with pytest.raises(EnvConfigError, match="frame_stack"):
         gym.make("rmbench/reach_site-v0", frame_stack=0)
 
 

@@ -10,9 +10,9 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
 import wrappers  # noqa: F401  (import order: wrappers before anything touching dm_control)
-from harness.errors import ConfigError
 from tests.fake_dm_env import HEIGHT, HIGH, LOW, WIDTH, FakeDmEnv
 from wrappers.dm_env_adapter import DmEnvAdapter, LazyObservation
+from wrappers.errors import EnvConfigError
 from wrappers.observations import FlatFeaturesObservation, PixelObservation, PixelsProprioObservation
 from wrappers.transforms import ActionRepeat, FrameStack, ScaleAction
 
@@ -220,5 +220,5 @@ def test_action_repeat_returns_the_final_control_step_frame() -> None:
 @pytest.mark.parametrize("bad", [0, -1, 1.5, "2", True])
 def test_bad_counts_are_rejected(wrapper: Any, name: str, bad: Any) -> None:
     env = PixelObservation(DmEnvAdapter(Factory()), "camera")
-    with pytest.raises(ConfigError, match=f"{name} must be an integer >= 1, got {bad!r}"):
+    with pytest.raises(EnvConfigError, match=f"{name} must be an integer >= 1, got {bad!r}"):
         wrapper(env, bad)

@@ -14,8 +14,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from harness.errors import ConfigError, did_you_mean
 from wrappers.dm_env_adapter import DmEnvAdapter, LazyObservation
+from wrappers.errors import EnvConfigError, did_you_mean
 from wrappers.observations import FlatFeaturesObservation, PixelObservation, PixelsProprioObservation
 from wrappers.registry import Modality, TaskSpec, resolve_task
 from wrappers.rendering import RenderQuality, apply_render_quality, require_rendering
@@ -65,7 +65,7 @@ def _parse_mode(value: str | ObservationMode | None, task: TaskSpec) -> Observat
         return _MODES_FOR[task.modality][0]
     name = value.value if isinstance(value, ObservationMode) else value
     if name not in allowed:
-        raise ConfigError(
+        raise EnvConfigError(
             f"observation={name!r} is not available for task {task.name!r}; allowed: {allowed}."
             f"{did_you_mean(str(name), allowed)}"
         )
@@ -78,7 +78,7 @@ def _parse_render_size(value: Any) -> tuple[int, int]:
         or len(value) != 2
         or not all(isinstance(v, int) and not isinstance(v, bool) and 16 <= v <= 480 for v in value)
     ):
-        raise ConfigError(f"render_size must be (height, width) with integers in [16, 480], got {value!r}")
+        raise EnvConfigError(f"render_size must be (height, width) with integers in [16, 480], got {value!r}")
     return int(value[0]), int(value[1])
 
 
@@ -98,7 +98,7 @@ def resolve_settings(
     """Validate env options and return them resolved, without building anything.
 
     :raises UnknownTaskError: for a task that is not registered.
-    :raises ConfigError: for an invalid value, naming the allowed values.
+    :raises EnvConfigError: for an invalid value, naming the allowed values.
     """
     spec = resolve_task(task)
     return EnvSettings(
@@ -113,17 +113,17 @@ def resolve_settings(
 
 def _check_render_mode(render_mode: object) -> None:
     if render_mode not in (None, "rgb_array"):
-        raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        raise EnvConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
 
 
 def check_env_kwargs(task: str, env_kwargs: dict[str, Any]) -> EnvSettings:
     """Validate a dict of env kwargs (from YAML or ``--env-kwargs``) for ``task``.
 
-    :raises ConfigError: for an unknown key (with "did you mean") or an invalid value.
+    :raises EnvConfigError: for an unknown key (with "did you mean") or an invalid value.
     """
     for key in env_kwargs:
         if key not in ENV_KWARGS:
-            raise ConfigError(
+            raise EnvConfigError(
                 f"unknown env kwarg {key!r}.{did_you_mean(key, ENV_KWARGS)} Allowed: {', '.join(ENV_KWARGS)}"
             )
     render_mode = env_kwargs.get("render_mode")
@@ -177,7 +177,7 @@ def make_env(
     :param render_mode: ``None`` or ``rgb_array`` (frames for videos from ``env.render()``).
     :param render_size: ``(height, width)`` of ``render()`` frames, at most 480.
     :raises UnknownTaskError: for a task that is not registered.
-    :raises ConfigError: for an invalid keyword argument, naming the allowed values.
+    :raises EnvConfigError: for an invalid keyword argument, naming the allowed values.
     """
     settings = resolve_settings(
         task,

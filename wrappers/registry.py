@@ -13,7 +13,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from harness.errors import UnknownTaskError
+from wrappers.errors import UnknownTaskError
 
 GYM_NAMESPACE = "rmbench"
 

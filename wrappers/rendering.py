@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
-from harness.errors import ConfigError, RenderingUnavailableError, did_you_mean
+from wrappers.errors import EnvConfigError, RenderingUnavailableError, did_you_mean
 
 #: Debian packages that provide each backend (checked on Debian 12 with Mesa llvmpipe).
 APT_PACKAGES: dict[str, tuple[str, ...]] = {
@@ -154,13 +154,13 @@ class RenderQuality(str, enum.Enum):
     def parse(cls, value: str | RenderQuality) -> RenderQuality:
         """Return the profile named ``value``.
 
-        :raises ConfigError: naming the allowed profiles when ``value`` is not one.
+        :raises EnvConfigError: naming the allowed profiles when ``value`` is not one.
         """
         if isinstance(value, RenderQuality):
             return value
         allowed = [q.value for q in cls]
         if value not in allowed:
-            raise ConfigError(
+            raise EnvConfigError(
                 f"render_quality must be one of {allowed}, got {value!r}.{did_you_mean(str(value), allowed)}"
             )
         return cls(value)

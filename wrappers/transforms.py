@@ -9,16 +9,16 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from harness.errors import ConfigError
+from wrappers.errors import EnvConfigError
 
 
 def check_positive_int(name: str, value: object) -> int:
     """Return ``value`` if it is an integer >= 1.
 
-    :raises ConfigError: naming ``name`` and the allowed values otherwise.
+    :raises EnvConfigError: naming ``name`` and the allowed values otherwise.
     """
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
-        raise ConfigError(f"{name} must be an integer >= 1, got {value!r}")
+        raise EnvConfigError(f"{name} must be an integer >= 1, got {value!r}")
     return int(value)
 
 
