@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -9,10 +11,25 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
+from drqv2.errors import DrQV2ConfigError
 from harness.algos import ALGOS
-from harness.config import PROTOCOLS, materialize, parse_value, resolve_hyperparams
-from harness.errors import ConfigError
+from harness.config import (
+    _CHECKED_AFTER,
+    ALGO_RULES,
+    HARNESS_KEYS,
+    HYPERPARAMS_DIR,
+    PROTOCOLS,
+    REJECTED_KEYS,
+    constructor_defaults,
+    load_yaml,
+    materialize,
+    parse_value,
+    resolve_hyperparams,
+    validate_hyperparams,
+)
+from harness.errors import ConfigError, as_config_error, run_cli
 from wrappers import PAPER_TASKS, resolve_task
+from wrappers.errors import EnvConfigError, RenderingUnavailableError
 from wrappers.factory import check_env_kwargs
 
 
@@ -176,3 +193,155 @@ def test_default_protocol_pixel_settings() -> None:
 def test_overrides_merge_env_kwargs_key_by_key() -> None:
     resolved = resolve_hyperparams("sac", resolve_task("reach_site"), env_kwargs={"render_quality": "fast"})
     assert resolved.env_kwargs == {"frame_stack": 3, "action_repeat": 2, "render_quality": "fast"}
+
+
+# --------------------------------------------------------------------------- the rule tables
+
+
+def test_every_algorithm_has_a_rule_table_that_matches_its_constructor() -> None:
+    assert set(ALGO_RULES) == set(ALGOS)
+    for algo, algo_cls in ALGOS.items():
+        defaults = constructor_defaults(algo_cls)
+        rules = ALGO_RULES[algo]
+        assert set(rules) <= set(defaults) | HARNESS_KEYS, f"{algo}: rules for keys it does not take"
+        # A None default gives no type to check a value against, so such keys need a rule.
+        untyped = {k for k, v in defaults.items() if v is None} - set(rules) - _CHECKED_AFTER - set(REJECTED_KEYS)
+        assert not untyped, f"{algo}: no rule for {sorted(untyped)}"
+        assert set(rules) | _CHECKED_AFTER >= HARNESS_KEYS, f"{algo}: harness keys without a rule"
+
+
+def _shipped_entries() -> list[tuple[str, str, str]]:
+    return [
+        (path.parent.name, path.stem, key)
+        for path in sorted(HYPERPARAMS_DIR.glob("*/*.yml"))
+        for key in load_yaml(path)
+    ]
+
+
+def test_shipped_files_are_all_found() -> None:
+    entries = _shipped_entries()
+    assert {(p, a) for p, a, _ in entries} == {(p, a) for p in PROTOCOLS for a in ALGOS}
+    assert ("paper", "drqv2", "reach_site") in entries
+
+
+@pytest.mark.parametrize(("protocol", "algo", "key"), _shipped_entries())
+def test_every_entry_of_every_shipped_file_validates(protocol: str, algo: str, key: str) -> None:
+    # Each entry on its own, including those no paper task resolves to (the default of a file
+    # whose tasks all have entries).
+    entry = load_yaml(HYPERPARAMS_DIR / protocol / f"{algo}.yml")[key]
+    task = resolve_task({"default": "reach_site", "default_features": "reach_site_features"}.get(key, key))
+    out = validate_hyperparams(algo, task, entry)
+    assert set(out) == set(entry)
+    materialize(out)
+
+
+@pytest.mark.parametrize("algo", ["ppo", "vpg"])
+@pytest.mark.parametrize("value", ["auto", "auto_0.1"])
+def test_ent_coef_must_be_a_number_for_ppo_and_vpg(algo: str, value: str) -> None:
+    # PPO and A2C take a float; "auto" is SAC's learned coefficient and would fail in training.
+    with pytest.raises(ConfigError) as info:
+        resolve_hyperparams(algo, resolve_task("reach_site_features"), overrides={"ent_coef": value})
+    assert str(info.value) == f"hyperparameter ent_coef must be a number, got {value!r} (str)"
+
+
+def test_sac_ent_coef_takes_auto_or_a_number() -> None:
+    task = resolve_task("reach_site_features")
+    for good in ("auto", "auto_0.1", 0.2):
+        assert resolve_hyperparams("sac", task, overrides={"ent_coef": good}).hyperparams["ent_coef"] == good
+    for bad, message in [
+        ("automatic", "must be a number, 'auto' or 'auto_<number>', got 'automatic'"),
+        ("auto_0", "must be in (0.0, inf], got 0.0"),
+        ("auto_1e", "must be 'auto_<number>', got 'auto_1e'"),
+        (-0.1, "must be in [0.0, inf], got -0.1"),
+    ]:
+        with pytest.raises(ConfigError, match=re.escape(f"hyperparameter ent_coef {message}")):
+            resolve_hyperparams("sac", task, overrides={"ent_coef": bad})
+
+
+NONE_DEFAULT_CASES = [
+    ("ppo", "rollout_buffer_kwargs: [1, 2]", "hyperparameter rollout_buffer_kwargs must be a mapping, got [1, 2]"),
+    (
+        "vpg",
+        "rollout_buffer_class: RollBuffer",
+        "hyperparameter rollout_buffer_class must be one of ['RolloutBuffer', 'DictRolloutBuffer'], got 'RollBuffer'."
+        " Did you mean: 'RolloutBuffer', 'DictRolloutBuffer'?",
+    ),
+    ("trpo", "rollout_buffer_kwargs: big", "hyperparameter rollout_buffer_kwargs must be a mapping, got 'big'"),
+    ("ppo", "target_kl: small", "hyperparameter target_kl must be a number, got 'small' (str)"),
+    ("ppo", "clip_range_vf: wide", "hyperparameter clip_range_vf must be a number or 'lin_<number>', got 'wide'"),
+    ("sac", "replay_buffer_kwargs: 3", "hyperparameter replay_buffer_kwargs must be a mapping, got 3"),
+    (
+        "drqv2",
+        "replay_buffer_kwargs: {frame_stak: 3}",
+        "unknown replay_buffer_kwargs key 'frame_stak' for FrameStackReplayBuffer. Did you mean: 'frame_stack'?",
+    ),
+    ("drqv2", "replay_buffer_kwargs: {frame_stack: 0}", "replay_buffer_kwargs frame_stack must be an integer >= 1"),
+]
+
+
+@pytest.mark.parametrize(("algo", "line", "message"), NONE_DEFAULT_CASES)
+def test_keys_whose_default_is_none_are_type_checked_at_load(
+    algo: str, line: str, message: str, tmp_path: Path
+) -> None:
+    task = "reach_site" if algo == "drqv2" else "reach_site_features"
+    policy = "CnnPolicy" if algo == "drqv2" else "MlpPolicy"
+    conf = tmp_path / "conf.yml"
+    conf.write_text(f"{task}:\n  policy: {policy}\n  n_timesteps: 1000\n  {line}\n")
+    with pytest.raises(ConfigError) as info:
+        resolve_hyperparams(algo, resolve_task(task), conf_file=str(conf))
+    assert "\n" not in str(info.value) and message in str(info.value)
+
+
+def test_rollout_buffer_class_is_resolved_from_a_whitelist() -> None:
+    from stable_baselines3.common.buffers import RolloutBuffer
+
+    hp = resolve_hyperparams(
+        "ppo", resolve_task("reach_site_features"), overrides={"rollout_buffer_class": "RolloutBuffer"}
+    ).hyperparams
+    assert materialize(hp)["rollout_buffer_class"] is RolloutBuffer
+
+
+def test_drqv2_checks_are_its_own_and_reach_the_harness_unchanged() -> None:
+    task = resolve_task("reach_site")
+    with pytest.raises(ConfigError) as info:
+        resolve_hyperparams("drqv2", task, overrides={"augmentation_mode": "crops"})
+    assert (
+        str(info.value)
+        == "augmentation_mode must be one of ['grid_sample', 'crop'], got 'crops'. Did you mean: 'crop'?"
+    )
+    with pytest.raises(DrQV2ConfigError, match="got 'crops'"):
+        ALGOS["drqv2"]("CnnPolicy", "Pendulum-v1", augmentation_mode="crops", _init_setup_model=False)._check_settings()
+
+
+# --------------------------------------------------------------------------- errors of the lower packages
+
+
+def _raise(error: Exception) -> None:
+    raise error
+
+
+@pytest.mark.parametrize(
+    "error",
+    [
+        ConfigError("bad flag"),
+        EnvConfigError("bad env kwarg"),
+        DrQV2ConfigError("bad drqv2 setting"),
+        RenderingUnavailableError("no GL"),
+    ],
+)
+def test_run_cli_reports_every_packages_errors_in_one_line(error: Exception, capsys: Any) -> None:
+    assert run_cli(lambda: _raise(error)) == 2
+    assert capsys.readouterr().err == f"error: {error}\n"
+
+
+def test_run_cli_lets_bugs_through() -> None:
+    with pytest.raises(ValueError, match="a bug"):
+        run_cli(lambda: _raise(ValueError("a bug")))
+
+
+def test_as_config_error_keeps_the_message_and_only_converts_bad_values() -> None:
+    with pytest.raises(ConfigError) as info, as_config_error():
+        raise EnvConfigError("frame_stack must be an integer >= 1, got 0")
+    assert str(info.value) == "frame_stack must be an integer >= 1, got 0"
+    with pytest.raises(RenderingUnavailableError), as_config_error():
+        raise RenderingUnavailableError("no GL")

@@ -1,0 +1,102 @@
+"""The import rules between packages: the lower packages import neither the harness nor each other.
+
+``wrappers`` and ``drqv2`` import nothing from ``harness``, and neither imports the other; the
+harness may import both.
+
+Two checks, as each misses what the other finds: importing every module in a fresh interpreter
+shows what really loads (also through third-party code), and reading every file with ``ast``
+finds imports inside functions, which run only when the function does.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: Each lower package and the packages it may not import.
+FORBIDDEN: dict[str, tuple[str, ...]] = {
+    "wrappers": ("harness", "drqv2"),
+    "drqv2": ("harness", "wrappers"),
+}
+
+
+def _modules(package: str) -> list[str]:
+    return sorted(
+        ".".join(path.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__")
+        for path in (ROOT / package).rglob("*.py")
+    )
+
+
+def _top_level(name: str) -> str:
+    return name.split(".", 1)[0]
+
+
+def _imported_names(tree: ast.AST, module: str) -> list[tuple[int, str]]:
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found += [(node.lineno, alias.name) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:  # relative: resolve against the module's package
+                base = module.split(".")[: -node.level]
+                found.append((node.lineno, ".".join([*base, node.module or ""])))
+            elif node.module is not None:
+                found.append((node.lineno, node.module))
+        elif (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Attribute | ast.Name)
+            and (node.func.attr if isinstance(node.func, ast.Attribute) else node.func.id)
+            in ("import_module", "__import__")
+            and node.args
+            and isinstance(node.args[0], ast.Constant)
+            and isinstance(node.args[0].value, str)
+        ):
+            found.append((node.lineno, node.args[0].value))
+    return found
+
+
+@pytest.mark.parametrize("package", sorted(FORBIDDEN))
+def test_no_forbidden_import_statements(package: str) -> None:
+    files = sorted((ROOT / package).rglob("*.py"))
+    assert files, f"no modules found under {package}/"
+    bad = []
+    for path in files:
+        module = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+        for line, name in _imported_names(ast.parse(path.read_text(), str(path)), module):
+            if _top_level(name) in FORBIDDEN[package]:
+                bad.append(f"{path.relative_to(ROOT)}:{line} imports {name}")
+    assert not bad, "; ".join(bad)
+
+
+def test_the_static_check_sees_lazy_and_dynamic_imports() -> None:
+    # The check above must be able to fail: imports inside functions and by name count too.
+    source = (
+        "def f():\n    from harness.errors import ConfigError\n"
+        "def g():\n    import wrappers.factory\n"
+        "def h():\n    importlib.import_module('harness.config')\n"
+    )
+    names = {name for _, name in _imported_names(ast.parse(source), "drqv2.x")}
+    assert names == {"harness.errors", "wrappers.factory", "harness.config"}
+
+
+@pytest.mark.parametrize("package", sorted(FORBIDDEN))
+def test_importing_every_module_loads_no_forbidden_package(package: str) -> None:
+    modules = _modules(package)
+    assert package in modules and len(modules) > 3
+    code = (
+        "import importlib, sys\n"
+        f"for name in {modules!r}:\n"
+        "    importlib.import_module(name)\n"
+        f"print(sorted(m for m in sys.modules if m.split('.')[0] in {FORBIDDEN[package]!r}))\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300, check=False
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]", f"importing {package} loaded {result.stdout.strip()}"
