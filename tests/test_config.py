@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
+from drqv2.config import HYPERPARAM_CHECKS
 from drqv2.errors import DrQV2ConfigError
 from harness.algos import ALGOS
 from harness.config import (
@@ -310,7 +311,7 @@ def test_drqv2_checks_are_its_own_and_reach_the_harness_unchanged() -> None:
         == "augmentation_mode must be one of ['grid_sample', 'crop'], got 'crops'. Did you mean: 'crop'?"
     )
     with pytest.raises(DrQV2ConfigError, match="got 'crops'"):
-        ALGOS["drqv2"]("CnnPolicy", "Pendulum-v1", augmentation_mode="crops", _init_setup_model=False)._check_settings()
+        HYPERPARAM_CHECKS["augmentation_mode"]("crops")  # the table DrQV2 checks its own settings with
 
 
 # --------------------------------------------------------------------------- errors of the lower packages
