@@ -53,7 +53,8 @@ def run_baseline(
     """Play ``n_episodes`` of ``task`` with a baseline policy; episode i is seeded ``seed + i``.
 
     :param policy: ``random`` or ``zero``.
-    :raises ConfigError: for an unknown policy or invalid env kwargs.
+    :raises ConfigError: for an unknown policy.
+    :raises wrappers.errors.EnvConfigError: for invalid env kwargs.
     """
     check_baseline(policy)  # before the (slow) env is built
     env = wrappers.make_env(task, **(env_kwargs or {}))
