@@ -46,6 +46,7 @@ def test_aliases_resolve(name: str, expected: str) -> None:
 def test_unknown_task_suggests_close_names() -> None:
     with pytest.raises(UnknownTaskError) as info:
         resolve_task("reach_sight")
+    assert isinstance(info.value, LookupError) and isinstance(info.value, ValueError)
     message = str(info.value)
     assert "\n" not in message
     assert message.startswith("unknown task 'reach_sight'. Did you mean: 'reach_site'")
