@@ -8,8 +8,8 @@ import gymnasium as gym
 import pytest
 
 import wrappers
-from harness.errors import ConfigError, RenderingUnavailableError, UnknownTaskError
 from wrappers import rendering
+from wrappers.errors import EnvConfigError, RenderingUnavailableError, UnknownTaskError
 from wrappers.registry import PAPER_TASKS, TASKS, Modality, resolve_task, tasks
 
 
@@ -46,6 +46,7 @@ def test_aliases_resolve(name: str, expected: str) -> None:
 def test_unknown_task_suggests_close_names() -> None:
     with pytest.raises(UnknownTaskError) as info:
         resolve_task("reach_sight")
+    assert isinstance(info.value, LookupError) and isinstance(info.value, ValueError)
     message = str(info.value)
     assert "\n" not in message
     assert message.startswith("unknown task 'reach_sight'. Did you mean: 'reach_site'")
@@ -83,19 +84,19 @@ def test_every_task_is_a_gym_id() -> None:
     ],
 )
 def test_bad_env_kwargs_fail_before_building(kwargs: dict[str, Any], message: str) -> None:
-    with pytest.raises(ConfigError) as info:
+    with pytest.raises(EnvConfigError) as info:
         wrappers.make_env("reach_site", **kwargs)
     assert isinstance(info.value, ValueError)
     assert message in str(info.value)
 
 
 def test_features_task_rejects_pixel_modes() -> None:
-    with pytest.raises(ConfigError, match="allowed: \\['features'\\]"):
+    with pytest.raises(EnvConfigError, match="allowed: \\['features'\\]"):
         wrappers.make_env("reach_site_features", observation="pixels")
 
 
 def test_gym_make_passes_kwargs_through() -> None:
-    with pytest.raises(ConfigError, match="frame_stack"):
+    with pytest.raises(EnvConfigError, match="frame_stack"):
         gym.make("rmbench/reach_site-v0", frame_stack=0)
 
 
