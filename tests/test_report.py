@@ -11,7 +11,23 @@ import pytest
 import yaml
 
 from harness import report
-from harness.report import Cell
+from harness.errors import ConfigError
+from harness.report.build import build_report
+from harness.report.curves import block_returns, moving_average, panel_order, paper_band, seed_band
+from harness.report.plots import algo_bars_figure, plot_algo_bars
+from harness.report.reference import load_paper
+from harness.report.runs import ALGO_ORDER, group, load_runs, paper_task
+from harness.report.stats import (
+    Cell,
+    aggregates,
+    algo_means,
+    beats,
+    final_scores,
+    iqm_with_ci,
+    mean_interval,
+    mer_cells,
+    ranks,
+)
 
 ENV = {"task": "reach_site_features", "observation": "features", "frame_stack": 1, "action_repeat": 2}
 
@@ -69,9 +85,9 @@ def make_run(
 def test_mer_is_the_mean_of_training_episodes_then_mean_and_population_std_over_seeds(tmp_path: Path) -> None:
     make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10), (2.0, 10), (3.0, 10)])
     make_run(tmp_path, "sac", "reach_site_features", 1, [(4.0, 10), (5.0, 10)])
-    runs, skipped = report.load_runs(tmp_path)
+    runs, skipped = load_runs(tmp_path)
     assert skipped == []
-    mer = report.mer_cells(report.group(runs))
+    mer = mer_cells(group(runs))
     c = mer["reach_site_features"]["sac"]
     # seed MERs 2.0 and 4.5 -> mean 3.25, population std 1.25
     assert c.mean == pytest.approx(3.25)
@@ -82,7 +98,7 @@ def test_mer_is_the_mean_of_training_episodes_then_mean_and_population_std_over_
 def test_several_monitor_files_are_merged_in_time_order(tmp_path: Path) -> None:
     # env 0 ends episodes at t=0,1; env 1 at t=0.1,1.1 -> order r=1,10,2,20
     make_run(tmp_path, "ppo", "reach_site_features", 0, [[(1.0, 5), (2.0, 5)], [(10.0, 7), (20.0, 7)]])
-    (run,), _ = report.load_runs(tmp_path)
+    (run,), _ = load_runs(tmp_path)
     np.testing.assert_array_equal(run.returns, [1.0, 10.0, 2.0, 20.0])
     np.testing.assert_array_equal(run.episode_end, [5, 12, 17, 24])
     assert run.mer == pytest.approx(8.25)
@@ -92,7 +108,7 @@ def test_unfinished_and_empty_runs_are_skipped_with_a_reason(tmp_path: Path) -> 
     make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10)], status="running")
     make_run(tmp_path, "sac", "reach_site_features", 1, [])
     make_run(tmp_path, "td3", "reach_site_features", 0, [(1.0, 10)])
-    runs, skipped = report.load_runs(tmp_path)
+    runs, skipped = load_runs(tmp_path)
     assert [r.algo for r in runs] == ["td3"]
     assert len(skipped) == 2
     assert any("status 'running'" in s for s in skipped)
@@ -101,13 +117,13 @@ def test_unfinished_and_empty_runs_are_skipped_with_a_reason(tmp_path: Path) -> 
 
 def test_ranks_mark_the_best_three_and_ties_share_a_rank() -> None:
     cells = {a: Cell(m, 0.0, 1) for a, m in {"a": 1.0, "b": 5.0, "c": 3.0, "d": 5.0, "e": 0.5}.items()}
-    assert report.ranks(cells) == {"b": 1, "d": 1, "c": 3}
+    assert ranks(cells) == {"b": 1, "d": 1, "c": 3}
 
 
 def test_final_performance_uses_the_matched_budget(tmp_path: Path) -> None:
     make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10)], evals=[(1000, [1.0, 3.0]), (2000, [10.0, 10.0])])
     make_run(tmp_path, "td3", "reach_site_features", 0, [(1.0, 10)], evals=[(1000, [4.0, 6.0])])
-    finals = report.final_scores(report.group(report.load_runs(tmp_path)[0]))
+    finals = final_scores(group(load_runs(tmp_path)[0]))
     budget, scores = finals["reach_site_features"]
     assert budget == 1000  # td3 stopped evaluating at 1000, so sac is compared there too
     assert scores == {"sac": [2.0], "td3": [5.0]}
@@ -115,11 +131,11 @@ def test_final_performance_uses_the_matched_budget(tmp_path: Path) -> None:
 
 def test_iqm_matches_the_hand_computed_trimmed_mean_and_a_naive_stratified_bootstrap() -> None:
     scores = np.array([[1.0, 5.0], [2.0, 6.0], [3.0, 7.0], [4.0, 8.0]])  # 4 runs x 2 tasks
-    assert report.iqm_with_ci(scores, reps=100)[0] == pytest.approx(4.5)  # 1..8 less 2 at each end: mean(3,4,5,6)
+    assert iqm_with_ci(scores, reps=100)[0] == pytest.approx(4.5)  # 1..8 less 2 at each end: mean(3,4,5,6)
     # A smoother case for the interval: 10 runs x 3 tasks, compared with the bootstrap done by
     # hand (resample runs within each task, IQM = mean of the middle 16 of 30, 2.5/97.5 percentiles).
     scores = np.random.default_rng(0).normal(size=(10, 3)) * [1.0, 2.0, 4.0] + [0.0, 5.0, 10.0]
-    point, low, high = report.iqm_with_ci(scores, reps=4000, seed=0)
+    point, low, high = iqm_with_ci(scores, reps=4000, seed=0)
     assert point == pytest.approx(np.sort(scores.ravel())[7:23].mean())
     rng = np.random.default_rng(1)
     draws = []
@@ -133,7 +149,7 @@ def test_iqm_matches_the_hand_computed_trimmed_mean_and_a_naive_stratified_boots
 
 
 def test_iqm_interval_collapses_when_every_run_scores_the_same() -> None:
-    point, low, high = report.iqm_with_ci(np.full((3, 2), 7.0), reps=200)
+    point, low, high = iqm_with_ci(np.full((3, 2), 7.0), reps=200)
     assert point == low == high == pytest.approx(7.0)
 
 
@@ -142,25 +158,25 @@ def test_aggregates_use_the_smallest_seed_count_and_requested_tasks() -> None:
         "a": (100, {"sac": [1.0, 2.0, 3.0], "td3": [1.0]}),
         "b": (100, {"sac": [4.0, 5.0]}),
     }
-    aggs = {a.algo: a for a in report.aggregates(finals, reps=200)}
+    aggs = {a.algo: a for a in aggregates(finals, reps=200)}
     assert aggs["sac"].tasks == ("a", "b")
     assert aggs["sac"].runs_per_task == 2
     assert aggs["sac"].iqm == pytest.approx(3.0)  # IQM of [1, 2, 4, 5] = mean(2, 4)
     assert aggs["td3"].tasks == ("a",)
-    only = report.aggregates(finals, tasks=["a", "b"], reps=200)
+    only = aggregates(finals, tasks=["a", "b"], reps=200)
     assert [a.algo for a in only] == ["sac"]  # td3 lacks task b
 
 
 def test_moving_average_has_no_zero_padding_dip() -> None:
-    np.testing.assert_allclose(report.moving_average(np.array([10.0, 10.0, 10.0]), window=10), [10.0, 10.0, 10.0])
-    np.testing.assert_allclose(report.moving_average(np.array([0.0, 2.0, 4.0, 6.0]), window=2), [0.0, 1.0, 3.0, 5.0])
+    np.testing.assert_allclose(moving_average(np.array([10.0, 10.0, 10.0]), window=10), [10.0, 10.0, 10.0])
+    np.testing.assert_allclose(moving_average(np.array([0.0, 2.0, 4.0, 6.0]), window=2), [0.0, 1.0, 3.0, 5.0])
 
 
 def test_seed_band_counts_only_seeds_that_reached_a_step(tmp_path: Path) -> None:
     make_run(tmp_path, "sac", "reach_site_features", 0, [(2.0, 10)] * 10)  # ends at step 100
     make_run(tmp_path, "sac", "reach_site_features", 1, [(4.0, 10)] * 5)  # ends at step 50
-    runs, _ = report.load_runs(tmp_path)
-    grid, mean, std, count = report.seed_band(runs, points=11)
+    runs, _ = load_runs(tmp_path)
+    grid, mean, std, count = seed_band(runs, points=11)
     # x is in control steps: 100 agent steps at action repeat 2 are 200 control steps.
     np.testing.assert_array_equal(grid, np.arange(0, 201, 20))
     assert count[0] == 0 and np.isnan(mean[0])  # before any episode ended
@@ -169,7 +185,7 @@ def test_seed_band_counts_only_seeds_that_reached_a_step(tmp_path: Path) -> None
 
 
 def test_bundled_paper_table_is_the_papers_table_ii() -> None:
-    paper = report.load_paper()
+    paper = load_paper()
     assert len(paper) == 9
     assert all(len(v) == 7 for v in paper.values())
     assert paper["reach_site"]["sac"].mean == pytest.approx(4.519)
@@ -184,7 +200,7 @@ def test_report_on_partial_data_labels_it_and_writes_every_file(tmp_path: Path) 
     make_run(logs, "td3", "reach_site_features", 0, [(9.0, 100)] * 4, evals=[(200, [2.0]), (400, [4.0])])
     make_run(logs, "sac", "reach_duplo_features", 0, [(0.5, 100)] * 4, evals=[(400, [0.5])])
     out = tmp_path / "out"
-    path = report.build_report(logs, out, baseline_episodes=0, command="python -m harness.report -f logs -o out")
+    path = build_report(logs, out, baseline_episodes=0, command="python -m harness.report -f logs -o out")
     text = path.read_text()
     for name in ("report.md", "mer.md", "mer.csv", "final.md", "final.csv", "iqm.csv", "curves.png", "bars.png"):
         assert (out / name).stat().st_size > 0, name
@@ -210,7 +226,7 @@ def test_report_on_partial_data_labels_it_and_writes_every_file(tmp_path: Path) 
 def test_report_plays_baselines_with_the_runs_env_settings(tmp_path: Path) -> None:
     logs = tmp_path / "logs"
     make_run(logs, "sac", "reach_site_features", 0, [(1.0, 125)], evals=[(125, [1.0])])
-    report.build_report(logs, tmp_path / "out", baseline_episodes=2)
+    build_report(logs, tmp_path / "out", baseline_episodes=2)
     rows = list(csv.DictReader((tmp_path / "out" / "mer.csv").open()))
     from harness.baselines import run_baseline
 
@@ -243,10 +259,10 @@ def test_paper_rows_appear_once_per_paper_task(tmp_path: Path) -> None:
     logs = tmp_path / "logs"
     make_run(logs, "sac", "reach_site_features", 0, [(1.0, 10)], evals=[(10, [1.0])])
     make_run(logs, "sac", "reach_site", 0, [(1.0, 10)], evals=[(10, [1.0])])
-    report.build_report(logs, tmp_path / "out", baseline_episodes=0)
+    build_report(logs, tmp_path / "out", baseline_episodes=0)
     rows = list(csv.DictReader((tmp_path / "out" / "mer.csv").open()))
     paper = [r for r in rows if r["source"] == "paper"]
-    assert sorted(r["algo"] for r in paper) == sorted(report.ALGO_ORDER)  # reach_site's 7, not 14
+    assert sorted(r["algo"] for r in paper) == sorted(ALGO_ORDER)  # reach_site's 7, not 14
 
 
 def _set_record(folder: Path, task: str, **changes: Any) -> None:
@@ -268,30 +284,30 @@ def test_unlike_runs_are_split_into_labelled_rows_never_pooled(tmp_path: Path) -
     _set_record(a, task, protocol="default", action_repeat=2)
     _set_record(b, task, protocol="default", action_repeat=1)
     _set_record(c, task, protocol="default", action_repeat=2)
-    grouped = report.group(report.load_runs(tmp_path)[0])
+    grouped = group(load_runs(tmp_path)[0])
     assert sorted(grouped) == [f"{task} [action_repeat=1]", f"{task} [action_repeat=2]"]
     assert sorted(grouped[f"{task} [action_repeat=2]"]) == ["sac", "td3"]
     assert [r.seed for r in grouped[f"{task} [action_repeat=1]"]["sac"]] == [1]
-    assert report.paper_task(f"{task} [action_repeat=1]") == "reach_site"
-    with pytest.raises(report.ConfigError, match=r"reach_site_features/sac: runs differ in action_repeat \(1, 2\)"):
-        report.group(report.load_runs(tmp_path)[0], refuse_mixed=True)
+    assert paper_task(f"{task} [action_repeat=1]") == "reach_site"
+    with pytest.raises(ConfigError, match=r"reach_site_features/sac: runs differ in action_repeat \(1, 2\)"):
+        group(load_runs(tmp_path)[0], refuse_mixed=True)
 
 
 def test_protocol_and_budget_split_rows_too(tmp_path: Path) -> None:
     task = "reach_site_features"
     _set_record(make_run(tmp_path, "sac", task, 0, [(1.0, 10)]), task, protocol="paper", n_timesteps=100)
     _set_record(make_run(tmp_path, "sac", task, 1, [(2.0, 10)]), task, protocol="default", n_timesteps=200)
-    rows = sorted(report.group(report.load_runs(tmp_path)[0]))
+    rows = sorted(group(load_runs(tmp_path)[0]))
     assert rows == [f"{task} [protocol=default, budget=200]", f"{task} [protocol=paper, budget=100]"]
 
 
 def test_beats_random_needs_the_seed_interval_above_the_baseline_interval() -> None:
     baseline = Cell(mean=5.0, std=10.0, n=100, unit="episodes")  # 95% interval up to 6.96
-    assert report.beats([20.0, 21.0, 22.0], baseline) == "yes"
+    assert beats([20.0, 21.0, 22.0], baseline) == "yes"
     # Mean above the baseline, but the t-interval of 3 spread seeds reaches below 6.96.
-    assert report.beats([2.0, 20.0, 38.0], baseline) == "no"
-    assert report.beats([50.0], baseline) == "n/a"
-    low, high = report.mean_interval([2.0, 20.0, 38.0])
+    assert beats([2.0, 20.0, 38.0], baseline) == "no"
+    assert beats([50.0], baseline) == "n/a"
+    low, high = mean_interval([2.0, 20.0, 38.0])
     # t(0.975, 2) = 4.303; sample std 18 -> half width 4.303 * 18 / sqrt(3) = 44.72
     assert (low, high) == pytest.approx((20.0 - 44.72, 20.0 + 44.72), abs=0.01)
 
@@ -302,7 +318,7 @@ def test_report_states_what_beats_the_baselines(tmp_path: Path) -> None:
         make_run(tmp_path, "td3", task, seed, [(value, 125)], evals=[(125, [value])])
     for seed, value in enumerate([0.0, 30.0, 1.0]):
         make_run(tmp_path, "ppo", task, seed, [(value, 125)], evals=[(125, [value])])
-    path = report.build_report(tmp_path, tmp_path / "out", baseline_episodes=5)
+    path = build_report(tmp_path, tmp_path / "out", baseline_episodes=5)
     text = path.read_text()
     assert f"- {task} at 125 agent steps: beat both: td3; do not: ppo" in text
     assert "| td3 | 42.000 ± 1.633 |" in text and "| yes | yes |" in text
@@ -314,9 +330,9 @@ def test_curves_share_one_axis_of_control_steps_whatever_the_action_repeat(tmp_p
     sac = make_run(tmp_path, "sac", task, 0, [(1.0, 250)] * 4)  # action repeat 1: 1000 agent steps
     _set_record(drq, task, action_repeat=2)
     _set_record(sac, task, action_repeat=1)
-    runs = {r.algo: r for r in report.load_runs(tmp_path)[0]}
+    runs = {r.algo: r for r in load_runs(tmp_path)[0]}
     np.testing.assert_array_equal(runs["drqv2"].control_end, runs["sac"].control_end)
-    assert report.seed_band([runs["drqv2"]])[0][-1] == report.seed_band([runs["sac"]])[0][-1] == 1000
+    assert seed_band([runs["drqv2"]])[0][-1] == seed_band([runs["sac"]])[0][-1] == 1000
 
 
 def test_paper_style_curve_is_2000_step_blocks_smoothed_over_ten(tmp_path: Path) -> None:
@@ -324,11 +340,11 @@ def test_paper_style_curve_is_2000_step_blocks_smoothed_over_ten(tmp_path: Path)
     returns = [float(i) for i in range(24)]
     make_run(tmp_path, "sac", "reach_site_features", 0, [(r, 125) for r in returns])
     make_run(tmp_path, "sac", "reach_site_features", 1, [(r + 2.0, 125) for r in returns[:16]])
-    runs = sorted(report.load_runs(tmp_path)[0], key=lambda r: r.seed)
-    blocks, values = report.block_returns(runs[0])
+    runs = sorted(load_runs(tmp_path)[0], key=lambda r: r.seed)
+    blocks, values = block_returns(runs[0])
     np.testing.assert_array_equal(blocks, [1, 2, 3])
     np.testing.assert_allclose(values, [3.5, 11.5, 19.5])  # means of 0..7, 8..15, 16..23
-    grid, mean, std, count = report.paper_band(runs)
+    grid, mean, std, count = paper_band(runs)
     np.testing.assert_array_equal(grid, [1, 2, 3])
     # Seed 0 smoothed: 3.5, 7.5, 11.5; seed 1: 5.5, 9.5 (two blocks only).
     np.testing.assert_allclose(mean, [4.5, 8.5, 11.5])
@@ -338,15 +354,15 @@ def test_paper_style_curve_is_2000_step_blocks_smoothed_over_ten(tmp_path: Path)
 
 def test_paper_panel_order_and_titles() -> None:
     rows = ["reach_site", "lift_brick_features", "place_brick", "stack_3_bricks"]
-    order = report.panel_order(rows, "paper")
+    order = panel_order(rows, "paper")
     assert order == [
         ("place_brick", "(a) place brick"),
         ("lift_brick_features", "(b) lift brick (state features)"),
         ("reach_site", "(f) reach site"),
         ("stack_3_bricks", "stack_3_bricks"),
     ]
-    assert report.panel_order(rows, "default")[0] == ("reach_site", "reach_site")
-    assert report.panel_order(["reach_site [protocol=paper]"], "paper") == [
+    assert panel_order(rows, "default")[0] == ("reach_site", "reach_site")
+    assert panel_order(["reach_site [protocol=paper]"], "paper") == [
         ("reach_site [protocol=paper]", "(f) reach site [protocol=paper]")
     ]
 
@@ -356,10 +372,10 @@ def test_algo_bars_average_mer_over_tasks_and_say_when_tasks_differ(tmp_path: Pa
         "a": {"td3": Cell(10.0, 1.0, 3), "ppo": Cell(2.0, 0.0, 3)},
         "b": {"td3": Cell(20.0, 1.0, 2)},
     }
-    stats = report.algo_means(mer)
+    stats = algo_means(mer)
     assert stats["td3"] == (15.0, 5.0, 2, 5)
     assert stats["ppo"] == (2.0, 0.0, 1, 3)
-    path = report.plot_algo_bars(mer, {"a": {"random": Cell(1.0, 0.0, 10, unit="episodes")}}, tmp_path / "bars.png")
+    path = plot_algo_bars(mer, {"a": {"random": Cell(1.0, 0.0, 10, unit="episodes")}}, tmp_path / "bars.png")
     assert path.stat().st_size > 1000
 
 
@@ -376,9 +392,9 @@ def test_report_writes_algo_bars_and_the_paper_style_curves(tmp_path: Path) -> N
 def test_algo_bars_families_and_hatching_read_back_from_the_figure() -> None:
     from matplotlib.colors import to_rgba
 
-    mer = {"a": {a: Cell(float(i), 0.0, 2) for i, a in enumerate(report.ALGO_ORDER)}, "b": {"td3": Cell(1.0, 0.0, 2)}}
+    mer = {"a": {a: Cell(float(i), 0.0, 2) for i, a in enumerate(ALGO_ORDER)}, "b": {"td3": Cell(1.0, 0.0, 2)}}
     baselines = {"a": {"random": Cell(3.0, 0.0, 10, unit="episodes"), "zero": Cell(1.0, 0.0, 10, unit="episodes")}}
-    fig = report.algo_bars_figure(mer, baselines)
+    fig = algo_bars_figure(mer, baselines)
     ax = fig.axes[0]
     bars = [p for p in ax.patches if p.get_height() >= 0 and p.get_width() > 0]
     labels = [t.get_text() for t in ax.get_xticklabels()]

@@ -297,7 +297,7 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
     status = json.loads(run_sweep("status", str(sweep), "-f", str(logs), "--json").stdout)
     assert status["totals"] == {"done": 3}
     # The report reads the sweep folder as any run folders, episodes in order across resumes.
-    from harness.report import load_runs
+    from harness.report.runs import load_runs
 
     runs, skipped = load_runs(logs / "tiny")
     assert sorted(r.seed for r in runs) == [0, 1, 2] and not skipped

@@ -1,0 +1,80 @@
+"""Turn run folders into the paper's table and figures, with baselines and honest aggregates.
+
+    python -m harness.report -f logs -o results/my_benchmark [--baseline-episodes 30]
+
+Writes into the output folder:
+
+- ``mer.md`` / ``mer.csv``: the paper's Table II metric, MER: for each run the mean return of
+  all its *training* episodes (``*.monitor.csv``), then mean and population std over seeds; the
+  best three algorithms per task are marked; random and zero-action baselines beside them and
+  the paper's own numbers (``harness/data/rmbench_paper_mer.csv``) below.
+- ``final.md`` / ``final.csv``: final performance, the mean evaluation return (``evaluations.npz``)
+  at the largest env-step budget every run of the task reached (matched budgets), mean and std
+  over seeds; and across tasks the interquartile mean with 95% stratified-bootstrap confidence
+  intervals (rliable).
+- ``curves.png``: training episode return vs agent steps, one panel per task, a trailing moving
+  average over 10 episodes (over fewer at the start, never zero-padded), mean and one std over
+  seeds; ``bars.png``: MER per algorithm, one panel per task.
+- ``report.md``: all of the above with the runs' commits, machines and budgets.
+
+Partial data is labelled rather than hidden: seed counts are printed with every number, runs of
+different lengths say so, and unfinished or empty runs are listed as skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from harness.errors import ConfigError, run_cli
+from harness.report.build import build_report
+from harness.report.curves import CURVE_STYLES
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI flags."""
+    p = argparse.ArgumentParser(prog="python -m harness.report", description=__doc__.splitlines()[0])
+    p.add_argument("-f", "--log-folder", required=True, help="root of the run folders")
+    p.add_argument("-o", "--output", required=True, help="folder to write the report into")
+    p.add_argument("--baseline-episodes", type=int, default=30, help="episodes per baseline and task (0: none)")
+    p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
+    p.add_argument("--iqm-tasks", nargs="+", default=None, help="aggregate over exactly these tasks")
+    p.add_argument("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
+    p.add_argument(
+        "--curve-style",
+        default="default",
+        choices=CURVE_STYLES,
+        help="curves.png: default (every episode, control steps) or paper (Fig. 2: 2000-step blocks)",
+    )
+    p.add_argument(
+        "--refuse-mixed",
+        action="store_true",
+        help="fail when the runs of a cell differ in protocol, env settings or budget (default: split the row)",
+    )
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: exit code 2 with one line on bad input."""
+    args = build_parser().parse_args(argv)
+
+    def body() -> None:
+        folder = Path(args.log_folder)
+        if not folder.is_dir():
+            raise ConfigError(f"log folder {args.log_folder!r} does not exist")
+        command = "python -m harness.report " + " ".join(argv if argv is not None else sys.argv[1:])
+        path = build_report(
+            folder,
+            Path(args.output),
+            baseline_episodes=args.baseline_episodes,
+            baseline_seed=args.baseline_seed,
+            iqm_tasks=args.iqm_tasks,
+            paper_csv=Path(args.paper_csv) if args.paper_csv else None,
+            command=command,
+            refuse_mixed=args.refuse_mixed,
+            curve_style=args.curve_style,
+        )
+        print(f"wrote {path}")
+
+    return run_cli(body)

@@ -1,0 +1,165 @@
+"""The report's figures (matplotlib, Agg backend): learning curves and MER bars."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from harness.report.curves import MOVING_AVERAGE, PAPER_BLOCK, panel_order, paper_band, seed_band
+from harness.report.reference import BASELINE_ROWS
+from harness.report.runs import ALGO_ORDER, Run
+from harness.report.stats import Cell, algo_means
+
+
+def _panels(n: int) -> tuple[Any, list[Any]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.8 * rows), squeeze=False)
+    flat = list(axes.ravel())
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
+
+
+def _colors() -> dict[str, Any]:
+    import matplotlib
+
+    cmap = matplotlib.colormaps["tab10"]
+    return {algo: cmap(i) for i, algo in enumerate(ALGO_ORDER)}
+
+
+def plot_curves(
+    grouped: dict[str, dict[str, list[Run]]],
+    baselines: dict[str, dict[str, Cell]],
+    path: Path,
+    style: str = "default",
+) -> Path:
+    """The learning-curves figure, one panel per table row, x in simulated time.
+
+    ``default``: every episode at its control step, a 10-episode trailing mean, one std over
+    seeds. ``paper``: Fig. 2 of the paper: x = 2000-control-step blocks, the block's mean
+    episode return smoothed over ten blocks, one std over seeds, the paper's panel order.
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = _panels(len(grouped))
+    colors = _colors()
+    for ax, (row, title) in zip(axes, panel_order(list(grouped), style), strict=True):
+        for algo, seeds in grouped[row].items():
+            grid, mean, std, _ = paper_band(seeds) if style == "paper" else seed_band(seeds)
+            color = colors.get(algo)
+            ax.plot(grid, mean, color=color, label=f"{algo} (n={len(seeds)})")
+            ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
+        for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+            if policy in baselines.get(row, {}):
+                ax.axhline(baselines[row][policy].mean, color="gray", linestyle=line, label=policy)
+        ax.set_title(title)
+        if style == "paper":
+            ax.set_xlabel(f"training episode ({PAPER_BLOCK} control steps)")
+            ax.set_ylabel("episode reward (10-episode average)")
+        else:
+            ax.set_xlabel("control steps (0.04 s of simulated time each)")
+            ax.set_ylabel(f"episode return ({MOVING_AVERAGE}-episode moving average)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+#: Fig. 3's encoding: colour by family, hatching for stochastic policies.
+POLICY_OPTIMIZATION = ("vpg", "trpo", "ppo")
+STOCHASTIC = ("vpg", "trpo", "ppo", "sac")
+
+
+def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
+    """Write :func:`algo_bars_figure` to ``path``."""
+    import matplotlib.pyplot as plt
+
+    fig = algo_bars_figure(mer, baselines)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]]) -> Any:
+    """The paper's Fig. 3: each algorithm's MER averaged over the tasks present, one bar each.
+
+    Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2);
+    hatched: stochastic policy. Error bars: std of the per-task means; each label states the
+    tasks and runs behind the bar. Random and zero-action lines average the baselines over all
+    rows; when algorithms cover different tasks the figure says so.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    stats = algo_means(mer)
+    algos = list(stats)
+    fig, ax = plt.subplots(figsize=(1.3 * len(algos) + 2.5, 4.2))
+    for i, algo in enumerate(algos):
+        mean, std, n_tasks, n_runs = stats[algo]
+        ax.bar(
+            i,
+            mean,
+            yerr=std,
+            capsize=4,
+            color="tab:green" if algo in POLICY_OPTIMIZATION else "tab:blue",
+            hatch="///" if algo in STOCHASTIC else None,
+            edgecolor="black",
+        )
+        ax.text(i, 0, f"{n_tasks} tasks\n{n_runs} runs", ha="center", va="bottom", fontsize=7, color="white")
+    ax.set_xticks(range(len(algos)), [a.upper() if a != "drqv2" else "DrQ-v2" for a in algos])
+    for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+        values = [b[policy].mean for b in baselines.values() if policy in b]
+        if values:
+            ax.axhline(float(np.mean(values)), color="gray", linestyle=line, label=f"{policy} (mean over tasks)")
+    tasks = {algo: {row for row, cells in mer.items() if algo in cells} for algo in algos}
+    title = "MER averaged over tasks (error bar: std over tasks of the seed means)"
+    if len({frozenset(t) for t in tasks.values()}) > 1:
+        counts = ", ".join(f"{a}: {len(t)}" for a, t in tasks.items())
+        title += f"\ntasks differ between algorithms ({counts} of {len(mer)})"
+    ax.set_title(title, fontsize=9)
+    ax.set_ylabel("MER")
+    if any(baselines.values()):
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
+    """MER per algorithm with one-std error bars, one panel per task, baselines as lines."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = _panels(len(mer))
+    colors = _colors()
+    for ax, (task, cells) in zip(axes, mer.items(), strict=True):
+        algos = list(cells)
+        ax.bar(
+            range(len(algos)),
+            [cells[a].mean for a in algos],
+            yerr=[cells[a].std for a in algos],
+            color=[colors.get(a, "C9") for a in algos],
+            capsize=3,
+        )
+        ax.set_xticks(range(len(algos)), [f"{a}\nn={cells[a].n}" for a in algos], fontsize=8)
+        for policy, style in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+            if policy in baselines.get(task, {}):
+                ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=policy)
+        ax.set_title(task)
+        ax.set_ylabel("MER")
+        if baselines.get(task):
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,191 @@
+"""Finished run folders: reading their logs and records, and grouping seeds into table cells."""
+
+from __future__ import annotations
+
+import csv
+from collections import defaultdict
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from harness.errors import ConfigError
+
+#: The order of the paper's columns.
+ALGO_ORDER = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2")
+
+
+@dataclass
+class Run:
+    """One finished run folder, reduced to what the report needs.
+
+    :param folder: the run folder (``<log folder>/<algo>/<task>_<N>``).
+    :param algo: algorithm.
+    :param task: task name.
+    :param seed: training seed.
+    :param steps: agent steps trained (``num_timesteps``).
+    :param returns: return of every training episode, in order of completion.
+    :param episode_end: agent steps at the end of each training episode.
+    :param eval_steps: agent steps of each evaluation.
+    :param eval_returns: mean evaluation return at each evaluation.
+    :param record: the run's ``run.yml``.
+    """
+
+    folder: Path
+    algo: str
+    task: str
+    seed: int
+    steps: int
+    returns: np.ndarray
+    episode_end: np.ndarray
+    eval_steps: np.ndarray
+    eval_returns: np.ndarray
+    record: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def action_repeat(self) -> int:
+        """Control steps per agent step (from the run's env settings)."""
+        return int((self.record.get("env") or {}).get("action_repeat") or 1)
+
+    @property
+    def control_end(self) -> np.ndarray:
+        """Control steps (simulated time, 0.04 s each) at the end of each training episode."""
+        return self.episode_end * self.action_repeat
+
+    @property
+    def mer(self) -> float:
+        """Mean training-episode return over the whole run (the paper's per-seed MER)."""
+        return float(np.mean(self.returns))
+
+    def final_eval(self, budget: int) -> float | None:
+        """Mean evaluation return of the last evaluation at or before ``budget`` steps."""
+        done = self.eval_steps <= budget
+        return float(self.eval_returns[done][-1]) if done.any() else None
+
+
+def read_monitor(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Returns and end steps of the training episodes in ``folder``'s ``*.monitor.csv`` files.
+
+    With several envs, episodes are ordered by wall time and their lengths summed, as
+    Stable-Baselines3's ``results_plotter`` does.
+    """
+    rows: list[tuple[float, float, int]] = []
+    for path in sorted(folder.glob("*.monitor.csv")):
+        with path.open() as handle:
+            handle.readline()  # the JSON header line
+            for row in csv.DictReader(handle):
+                rows.append((float(row["t"]), float(row["r"]), int(row["l"])))
+    rows.sort(key=lambda r: r[0])
+    returns = np.array([r[1] for r in rows], dtype=np.float64)
+    ends = np.cumsum([r[2] for r in rows]).astype(np.int64)
+    return returns, ends
+
+
+def load_runs(root: Path) -> tuple[list[Run], list[str]]:
+    """Every finished run under ``root`` (rl-zoo layout), and a note for every folder skipped."""
+    runs: list[Run] = []
+    skipped: list[str] = []
+    for record_path in sorted(root.rglob("run.yml")):
+        folder = record_path.parent.parent
+        if not any(folder.glob("*.monitor.csv")):
+            continue  # not a run folder (a hub export, say)
+        record = yaml.safe_load(record_path.read_text()) or {}
+        if record.get("status") != "finished":
+            skipped.append(f"{folder}: status {record.get('status')!r}")
+            continue
+        returns, ends = read_monitor(folder)
+        if len(returns) == 0:
+            skipped.append(f"{folder}: no finished training episode")
+            continue
+        eval_steps, eval_returns = np.empty(0, np.int64), np.empty(0)
+        if (folder / "evaluations.npz").is_file():
+            data = np.load(folder / "evaluations.npz")
+            eval_steps, eval_returns = data["timesteps"].astype(np.int64), data["results"].mean(axis=1)
+        runs.append(
+            Run(
+                folder=folder,
+                algo=str(record["algo"]),
+                task=str(record["task"]),
+                seed=int(record["seed"]),
+                steps=int(record.get("num_timesteps", ends[-1])),
+                returns=returns,
+                episode_end=ends,
+                eval_steps=eval_steps,
+                eval_returns=eval_returns,
+                record=record,
+            )
+        )
+    return runs, skipped
+
+
+def algo_key(algo: str) -> tuple[int, str]:
+    """Sort algorithms in the paper's order, others after them."""
+    return (ALGO_ORDER.index(algo) if algo in ALGO_ORDER else len(ALGO_ORDER), algo)
+
+
+#: What must be equal for runs to be seeds of one cell (besides task and algorithm).
+SETTING_KEYS = ("protocol", "observation", "frame_stack", "action_repeat", "render_quality", "budget")
+
+
+def settings_of(run: Run) -> dict[str, Any]:
+    """The settings that make two runs comparable: protocol, env wrappers, render quality, budget."""
+    env = run.record.get("env") or {}
+    return {
+        "protocol": run.record.get("protocol"),
+        "observation": env.get("observation"),
+        "frame_stack": env.get("frame_stack"),
+        "action_repeat": env.get("action_repeat"),
+        "render_quality": env.get("render_quality", run.record.get("render_quality")),
+        "budget": run.record.get("n_timesteps"),
+    }
+
+
+def row_task(row: str) -> str:
+    """The task of a table row (a split row is ``task [key=value, ...]``)."""
+    return row.split(" [", 1)[0]
+
+
+def paper_task(task: str) -> str:
+    """The paper task a task (or table row) of ours corresponds to (features variants share their base task)."""
+    return row_task(task).removesuffix("_features")
+
+
+def group(runs: Iterable[Run], refuse_mixed: bool = False) -> dict[str, dict[str, list[Run]]]:
+    """Runs by table row, then algorithm, seeds sorted; unlike runs are never pooled.
+
+    A row is a task. When the runs of one (task, algorithm) differ in any of
+    :data:`SETTING_KEYS`, the task is split into one row per combination of the keys that
+    differ, labelled ``task [key=value, ...]``, so a cell only pools runs made alike.
+
+    :raises ConfigError: with ``refuse_mixed``, naming the first cell whose runs differ.
+    """
+    by_task: dict[str, list[Run]] = defaultdict(list)
+    for run in runs:
+        by_task[run.task].append(run)
+    table: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
+    for task, task_runs in by_task.items():
+        cells: dict[str, list[Run]] = defaultdict(list)
+        for run in task_runs:
+            cells[run.algo].append(run)
+        varying = [
+            key
+            for key in SETTING_KEYS
+            if any(len({str(settings_of(r)[key]) for r in cell_runs}) > 1 for cell_runs in cells.values())
+        ]
+        if varying and refuse_mixed:
+            algo, cell_runs = next(
+                (a, c) for a, c in cells.items() if len({str(settings_of(r)[varying[0]]) for r in c}) > 1
+            )
+            values = sorted({str(settings_of(r)[varying[0]]) for r in cell_runs})
+            raise ConfigError(f"{task}/{algo}: runs differ in {varying[0]} ({', '.join(values)}); not pooled")
+        for run in task_runs:
+            settings = settings_of(run)
+            row = task if not varying else f"{task} [" + ", ".join(f"{k}={settings[k]}" for k in varying) + "]"
+            table[row][run.algo].append(run)
+    for by_algo in table.values():
+        for seeds in by_algo.values():
+            seeds.sort(key=lambda r: r.seed)
+    return {t: dict(sorted(a.items(), key=lambda kv: algo_key(kv[0]))) for t, a in sorted(table.items())}

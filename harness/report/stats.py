@@ -1,0 +1,189 @@
+"""Statistics over seeds and tasks: cells (mean, std), ranks, matched budgets, IQM and intervals."""
+
+from __future__ import annotations
+
+import warnings
+from collections import defaultdict
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from harness.report.runs import Run, algo_key
+
+#: Bootstrap replications of the confidence intervals.
+BOOTSTRAP_REPS = 5000
+
+
+@dataclass(frozen=True)
+class Cell:
+    """Mean and population std over seeds of one (task, algorithm).
+
+    :param mean: mean over seeds.
+    :param std: population std over seeds (0 for one seed).
+    :param n: number of seeds.
+    :param steps: the distinct budgets (agent steps) of the runs.
+    :param unit: what ``n`` counts: ``seeds`` or ``episodes`` (baselines).
+    """
+
+    mean: float
+    std: float
+    n: int
+    steps: tuple[int, ...] = ()
+    unit: str = "seeds"
+
+    def text(self, digits: int = 3) -> str:
+        """``mean ± std (n=k)`` (``k ep.`` for episodes), with the budgets when they differ."""
+        count = f"n={self.n}" if self.unit == "seeds" else f"{self.n} ep."
+        label = f"{self.mean:.{digits}f} ± {self.std:.{digits}f} ({count})"
+        if len(self.steps) > 1:
+            label += f" [budgets differ: {min(self.steps)}-{max(self.steps)}]"
+        return label
+
+
+def cell(values: Sequence[float], steps: Iterable[int] = (), unit: str = "seeds") -> Cell:
+    """Summarise per-seed (or per-episode) values."""
+    arr = np.asarray(values, dtype=np.float64)
+    return Cell(float(arr.mean()), float(arr.std()), len(arr), tuple(sorted(set(steps))), unit)
+
+
+def ranks(cells: dict[str, Cell]) -> dict[str, int]:
+    """Rank 1, 2, 3 of the algorithms of one task by mean (ties share the better rank)."""
+    order = sorted(cells.values(), key=lambda c: -c.mean)
+    means = [c.mean for c in order]
+    return {algo: 1 + means.index(c.mean) for algo, c in cells.items() if 1 + means.index(c.mean) <= 3}
+
+
+def mer_cells(grouped: dict[str, dict[str, list[Run]]]) -> dict[str, dict[str, Cell]]:
+    """MER per task and algorithm."""
+    return {
+        task: {algo: cell([r.mer for r in seeds], [r.steps for r in seeds]) for algo, seeds in by_algo.items()}
+        for task, by_algo in grouped.items()
+    }
+
+
+def matched_budget(by_algo: dict[str, list[Run]]) -> int | None:
+    """The largest step count every run of a task has an evaluation at (``None``: some run has none)."""
+    lasts = [int(r.eval_steps[-1]) if len(r.eval_steps) else None for seeds in by_algo.values() for r in seeds]
+    return None if any(v is None for v in lasts) else min(v for v in lasts if v is not None)
+
+
+def final_scores(grouped: dict[str, dict[str, list[Run]]]) -> dict[str, tuple[int | None, dict[str, list[float]]]]:
+    """Per task: the matched budget and, per algorithm, each seed's evaluation return at it."""
+    out: dict[str, tuple[int | None, dict[str, list[float]]]] = {}
+    for task, by_algo in grouped.items():
+        budget = matched_budget(by_algo)
+        scores: dict[str, list[float]] = {}
+        if budget is not None:
+            for algo, seeds in by_algo.items():
+                values = [r.final_eval(budget) for r in seeds]
+                scores[algo] = [v for v in values if v is not None]
+        out[task] = (budget, scores)
+    return out
+
+
+@dataclass(frozen=True)
+class Aggregate:
+    """An across-task IQM with its confidence interval.
+
+    :param algo: algorithm.
+    :param iqm: interquartile mean of the (runs x tasks) score matrix.
+    :param low: lower end of the 95% stratified-bootstrap interval.
+    :param high: upper end.
+    :param tasks: the tasks it covers.
+    :param runs_per_task: the runs per task used (the smallest seed count over its tasks).
+    """
+
+    algo: str
+    iqm: float
+    low: float
+    high: float
+    tasks: tuple[str, ...]
+    runs_per_task: int
+
+
+def iqm_with_ci(scores: np.ndarray, reps: int = BOOTSTRAP_REPS, seed: int = 0) -> tuple[float, float, float]:
+    """IQM of a (runs x tasks) matrix and its 95% stratified-bootstrap (percentile) interval.
+
+    Runs are resampled with replacement within each task (rliable's ``StratifiedBootstrap``).
+    """
+    from rliable import library as rly
+    from rliable import metrics
+
+    def iqm(x: np.ndarray) -> np.ndarray:
+        return np.array([metrics.aggregate_iqm(x)])
+
+    with warnings.catch_warnings():
+        # rliable passes arch a RandomState, which arch deprecates; the draws are the same.
+        warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
+        point, interval = rly.get_interval_estimates(
+            {"x": scores}, iqm, reps=reps, random_state=np.random.RandomState(seed)
+        )
+    return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
+
+
+def aggregates(
+    finals: dict[str, tuple[int | None, dict[str, list[float]]]],
+    tasks: Sequence[str] | None = None,
+    reps: int = BOOTSTRAP_REPS,
+) -> list[Aggregate]:
+    """Across-task IQM per algorithm, over ``tasks`` (default: every task the algorithm has).
+
+    The score matrix needs the same number of runs on every task, so an algorithm with more
+    seeds on one task uses its first ``k`` seeds everywhere, ``k`` being its smallest count.
+    """
+    per_algo: dict[str, dict[str, list[float]]] = defaultdict(dict)
+    for task, (_, scores) in finals.items():
+        if tasks is not None and task not in tasks:
+            continue
+        for algo, values in scores.items():
+            if values:
+                per_algo[algo][task] = values
+    result = []
+    for algo in sorted(per_algo, key=algo_key):
+        by_task = per_algo[algo]
+        if tasks is not None and set(by_task) != set(tasks):
+            continue  # not comparable: it lacks some of the requested tasks
+        names = tuple(sorted(by_task))
+        k = min(len(v) for v in by_task.values())
+        matrix = np.array([by_task[t][:k] for t in names], dtype=np.float64).T
+        point, low, high = iqm_with_ci(matrix, reps)
+        result.append(Aggregate(algo, point, low, high, names, k))
+    return result
+
+
+def mean_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+    """Student-t interval of the mean of ``values`` (``(mean, mean)`` for one value)."""
+    from scipy import stats
+
+    arr = np.asarray(values, dtype=np.float64)
+    if len(arr) < 2:
+        return float(arr.mean()), float(arr.mean())
+    half = float(stats.t.ppf(0.5 + level / 2, len(arr) - 1) * arr.std(ddof=1) / np.sqrt(len(arr)))
+    return float(arr.mean()) - half, float(arr.mean()) + half
+
+
+def beats(values: Sequence[float], baseline: Cell | None) -> str:
+    """``yes`` when the 95% interval of the seed mean lies above the baseline's 95% interval.
+
+    Non-overlapping intervals: stricter than lying above the baseline's mean. ``n/a`` for one
+    seed (no interval) or when the baseline was not played.
+    """
+    if baseline is None or len(values) < 2:
+        return "n/a"
+    low, _ = mean_interval(values)
+    base_high = baseline.mean + 1.96 * baseline.std / np.sqrt(max(baseline.n, 1))
+    return "yes" if low > base_high else "no"
+
+
+def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, int, int]]:
+    """Per algorithm: MER averaged over the rows it has, the std of its row means, rows, runs."""
+    per_algo: dict[str, list[Cell]] = defaultdict(list)
+    for cells in mer.values():
+        for algo, c in cells.items():
+            per_algo[algo].append(c)
+    out = {}
+    for algo in sorted(per_algo, key=algo_key):
+        means = np.array([c.mean for c in per_algo[algo]])
+        out[algo] = (float(means.mean()), float(means.std()), len(means), sum(c.n for c in per_algo[algo]))
+    return out
