@@ -20,6 +20,7 @@ import yaml
 from optuna.trial import TrialState
 
 import wrappers
+from harness import run_record
 from harness.config import load_yaml, resolve_hyperparams
 from harness.tuning import trials_table
 
@@ -35,7 +36,7 @@ ARMS = {
 def _fresh_runs(folder: Path) -> list[dict[str, Any]]:
     runs = []
     for run in sorted((folder / "sac").glob(f"{TASK}_*")):
-        record = yaml.safe_load((run / TASK / "run.yml").read_text())
+        record = run_record.read_mapping(run / TASK / "run.yml")
         evaluations = np.load(run / "evaluations.npz")
         last = evaluations["results"][-1]
         runs.append(

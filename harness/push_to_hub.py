@@ -24,8 +24,9 @@ from typing import Any
 import yaml
 
 from harness import run_record
+from harness.agents import AgentSource, check_repo_id, from_run_folder
 from harness.errors import ConfigError, HarnessError, run_cli
-from harness.evaluate import DEFAULT_SEED, AgentSource, check_repo_id, evaluate, from_run_folder
+from harness.evaluate import DEFAULT_SEED, evaluate
 
 #: The files this command writes; earlier copies are removed first so nothing stale remains.
 HUB_FILES = (
@@ -154,8 +155,8 @@ def write_hub_folder(
     results = {**result.as_dict(), "model": f"{source.algo}-{source.task}.zip", "eval_datetime": run_record.now()}
     results["video"] = "replay.mp4" if video_length else None
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
-    hyperparams = yaml.safe_load((out / "config.yml").read_text()) if (out / "config.yml").is_file() else {}
-    (out / "README.md").write_text(model_card(source, repo_id, results, hyperparams or {}))
+    hyperparams = run_record.read_mapping(out / "config.yml", missing_ok=True)
+    (out / "README.md").write_text(model_card(source, repo_id, results, hyperparams))
     return out
 
 

@@ -40,7 +40,6 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch
-import yaml
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
@@ -49,7 +48,7 @@ from stable_baselines3.common.type_aliases import TrainFrequencyUnit
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecTransposeImage
 
 from harness.errors import HarnessError
-from harness.run_record import atomic_write_bytes, fsync_dir, write_yaml
+from harness.run_record import atomic_write_bytes, fsync_dir, read_mapping, write_yaml
 
 RESUME_DIR = "resume"
 LATEST = "latest.yml"
@@ -316,7 +315,7 @@ def latest_checkpoint(run_folder: Path) -> Path | None:
     pointer = run_folder / RESUME_DIR / LATEST
     if not pointer.is_file():
         return None
-    record = yaml.safe_load(pointer.read_text()) or {}
+    record = read_mapping(pointer)
     folder = run_folder / RESUME_DIR / str(record.get("checkpoint"))
     if not (folder / "model.zip").is_file() or not (folder / "state.pkl").is_file():
         raise ResumeError(f"{pointer} names {folder.name!r}, which is missing or incomplete")

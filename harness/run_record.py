@@ -1,4 +1,9 @@
-"""What every run folder records about itself: seed, protocol, budget, versions, commit, machine."""
+"""What every run folder records about itself: seed, protocol, budget, versions, commit, machine.
+
+Also the one place records are read and written as YAML: :func:`write_yaml` writes plain YAML,
+:func:`read_yaml` reads it back (and every other YAML record: ``done.yml``, ``latest.yml``, a
+run's ``config.yml``), :func:`read_zoo_yaml` reads rl-zoo's Python-tagged ``config.yml``.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from harness.errors import ConfigError
 
 #: Distributions whose versions decide a result.
 VERSIONED = (
@@ -110,3 +117,64 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 def write_yaml(path: Path, data: Any) -> None:
     """Write plain YAML (no Python tags), durably and atomically (see :func:`atomic_write_bytes`)."""
     atomic_write_bytes(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=False).encode())
+
+
+def _load(path: Path, loader: type[yaml.SafeLoader]) -> Any:
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"cannot read {path}: {exc.strerror or exc}") from None
+    try:
+        return yaml.load(text, Loader=loader)  # a SafeLoader (sub)class: no arbitrary Python objects
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"cannot read {path}: {' '.join(str(exc).split())}") from None
+
+
+def read_yaml(path: Path) -> Any:
+    """Read a YAML record with the safe loader.
+
+    :raises ConfigError: one line naming ``path`` when it is missing, unreadable or not valid YAML.
+    """
+    return _load(path, yaml.SafeLoader)
+
+
+def read_mapping(path: Path, *, missing_ok: bool = False) -> dict[str, Any]:
+    """Read a YAML record that must hold a mapping (an empty file is ``{}``).
+
+    :param missing_ok: return ``{}`` for a missing file instead of raising.
+    :raises ConfigError: naming ``path`` when it is unreadable, invalid or not a mapping.
+    """
+    if missing_ok and not path.is_file():
+        return {}
+    data = read_yaml(path)
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path} does not hold a mapping")
+    return data
+
+
+class _ZooLoader(yaml.SafeLoader):
+    """The safe loader plus rl-zoo's one tag: ``config.yml`` mappings written as tagged ``OrderedDict``."""
+
+
+def _ordered_dict(loader: yaml.SafeLoader, node: yaml.Node) -> dict[str, Any]:
+    # !!python/object/apply:collections.OrderedDict [[[key, value], ...]]: one argument, the pairs.
+    if not isinstance(node, yaml.SequenceNode) or not node.value or not isinstance(node.value[0], yaml.SequenceNode):
+        raise yaml.constructor.ConstructorError(None, None, "unexpected OrderedDict layout", node.start_mark)
+    pairs = loader.construct_sequence(node.value[0], deep=True)
+    return {str(k): v for k, v in pairs}
+
+
+_ZooLoader.add_constructor("tag:yaml.org,2002:python/object/apply:collections.OrderedDict", _ordered_dict)
+
+
+def read_zoo_yaml(path: Path) -> Any:
+    """Read a file rl-zoo wrote (``config.yml``, ``env_kwargs.yml``): :func:`read_yaml` plus ``OrderedDict`` tags.
+
+    rl-zoo dumps its hyperparameters with ``yaml.dump``, which tags ordered mappings; only that
+    tag is accepted, every other Python tag is still refused.
+
+    :raises ConfigError: as :func:`read_yaml`.
+    """
+    return _load(path, _ZooLoader)

@@ -11,7 +11,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from harness import evaluate, push_to_hub
+from harness import agents, evaluate, push_to_hub
 from harness.baselines import run_baseline
 from harness.train import main as train_main
 from tests.hub_cache import fill_hub_cache
@@ -35,7 +35,7 @@ def run_dir(logs: Path) -> Path:
 
 
 def test_run_folder_paths_load_the_final_best_and_checkpoint_models(logs: Path) -> None:
-    final = evaluate.from_run_folder("td3", TASK, logs)
+    final = agents.from_run_folder("td3", TASK, logs)
     assert final.model_path == run_dir(logs) / f"{TASK}.zip"
     assert final.env_kwargs == {
         "observation": "features",
@@ -43,10 +43,10 @@ def test_run_folder_paths_load_the_final_best_and_checkpoint_models(logs: Path) 
         "action_repeat": 2,
         "render_quality": "default",
     }
-    assert evaluate.from_run_folder("td3", TASK, logs, load_best=True).model_path == run_dir(logs) / "best_model.zip"
-    ckpt = evaluate.from_run_folder("td3", TASK, logs, 1, load_checkpoint=100)
+    assert agents.from_run_folder("td3", TASK, logs, load_best=True).model_path == run_dir(logs) / "best_model.zip"
+    ckpt = agents.from_run_folder("td3", TASK, logs, 1, load_checkpoint=100)
     assert ckpt.model_path == run_dir(logs) / "rl_model_100_steps.zip"
-    last = evaluate.from_run_folder("td3", TASK, logs, load_last_checkpoint=True)
+    last = agents.from_run_folder("td3", TASK, logs, load_last_checkpoint=True)
     assert last.model_path == run_dir(logs) / "rl_model_200_steps.zip"  # 200 > 100, not sorted as text
     result = evaluate.evaluate(final, 2, seed=5)
     assert len(result.stats.returns) == 2
@@ -54,7 +54,7 @@ def test_run_folder_paths_load_the_final_best_and_checkpoint_models(logs: Path) 
 
 
 def test_evaluation_is_deterministic_and_episode_seeds_are_seed_plus_i(logs: Path) -> None:
-    source = evaluate.from_run_folder("td3", TASK, logs)
+    source = agents.from_run_folder("td3", TASK, logs)
     two = evaluate.evaluate(source, 2, seed=10)
     again = evaluate.evaluate(source, 2, seed=10)
     second = evaluate.evaluate(source, 1, seed=11)
@@ -76,7 +76,7 @@ def test_cli_prints_returns_and_writes_json(logs: Path, tmp_path: Path, capsys: 
 
 
 def test_model_file_path_reads_the_run_settings_beside_it(logs: Path) -> None:
-    source = evaluate.from_model_file(run_dir(logs) / "best_model.zip")
+    source = agents.from_model_file(run_dir(logs) / "best_model.zip")
     assert (source.algo, source.task) == ("td3", TASK)
     assert source.env_kwargs["action_repeat"] == 2
 
@@ -99,7 +99,7 @@ def test_bare_model_file_needs_algo_and_env(logs: Path, tmp_path: Path, capsys: 
 
 
 def test_video_has_one_frame_per_step_plus_the_reset_at_the_requested_size(logs: Path, tmp_path: Path) -> None:
-    source = evaluate.from_run_folder("td3", TASK, logs)
+    source = agents.from_run_folder("td3", TASK, logs)
     fast = {"render_quality": "fast"}  # rendering is the cost here; quality does not change the spaces
     mp4 = evaluate.evaluate(source, 2, env_overrides=fast, video=tmp_path / "a.mp4", video_episodes=1, video_size=64)
     frames = iio.imread(tmp_path / "a.mp4")

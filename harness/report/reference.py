@@ -29,8 +29,8 @@ def baseline_cells(
     grouped: dict[str, dict[str, list[Run]]], n_episodes: int, seed: int
 ) -> tuple[dict[str, dict[str, Cell]], list[str]]:
     """Random and zero-action returns per task, played with the env settings of its runs."""
+    from harness.agents import wrapper_kwargs
     from harness.baselines import run_baseline
-    from harness.evaluate import wrapper_kwargs
 
     out: dict[str, dict[str, Cell]] = {}
     notes: list[str] = []

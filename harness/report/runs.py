@@ -10,8 +10,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
+from harness import run_record
 from harness.errors import ConfigError
 
 #: The order of the paper's columns.
@@ -92,7 +92,7 @@ def load_runs(root: Path) -> tuple[list[Run], list[str]]:
         folder = record_path.parent.parent
         if not any(folder.glob("*.monitor.csv")):
             continue  # not a run folder (a hub export, say)
-        record = yaml.safe_load(record_path.read_text()) or {}
+        record = run_record.read_mapping(record_path)
         if record.get("status") != "finished":
             skipped.append(f"{folder}: status {record.get('status')!r}")
             continue

@@ -25,8 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from harness import run_record
 from harness.resume import LATEST, RESUME_DIR
 from harness.sweeps.spec import RunSpec, SweepError
 
@@ -81,10 +80,14 @@ def is_locked(folder: Path) -> bool:
 
 
 def read_yaml(path: Path) -> dict[str, Any]:
-    """A YAML mapping from ``path`` (``{}`` when missing or empty)."""
+    """A YAML mapping from ``path`` (``{}`` when missing, empty or not a mapping).
+
+    :raises ConfigError: naming ``path`` when it is unreadable or not valid YAML (see
+        :func:`harness.run_record.read_yaml`).
+    """
     if not path.is_file():
         return {}
-    data = yaml.safe_load(path.read_text())
+    data = run_record.read_yaml(path)
     return data if isinstance(data, dict) else {}
 
 
