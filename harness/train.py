@@ -15,10 +15,10 @@ from pathlib import Path
 from typing import Any
 
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
+from harness import tuning
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, run_cli
-from harness.tuning import add_arguments as add_tuning_arguments
 from wrappers.factory import check_env_kwargs
 
 
@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-conf", "--conf-file", default=None, help="custom hyperparameter YAML file")
     p.add_argument("-uuid", "--uuid", action="store_true", help="append a uuid to the run folder name")
     p.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
-    add_tuning_arguments(p)
+    tuning.add_arguments(p)
     return p
 
 
@@ -103,8 +103,6 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
     """
     import numpy as np
 
-    from harness import tuning
-
     get_algo(args.algo)
     task = wrappers.resolve_task(args.env)
     _validate_counts(args)
@@ -152,9 +150,7 @@ def train(args: argparse.Namespace) -> str:
     from harness.experiment import Experiment
 
     if args.optimize_hyperparameters:
-        from harness.tuning import optimize
-
-        return optimize(args, prepare)
+        return tuning.optimize(args, prepare)
     kwargs = prepare(args)
     register_with_rl_zoo()
     if args.num_threads > 0:

@@ -30,7 +30,6 @@ import os
 import socket
 import sys
 import time
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,8 +40,6 @@ import optuna
 import yaml
 from optuna.pruners import BasePruner, MedianPruner, NopPruner, SuccessiveHalvingPruner
 from optuna.samplers import BaseSampler, RandomSampler, TPESampler
-from optuna.storages import BaseStorage
-from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
@@ -51,6 +48,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, did_you_mean
+from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
 
 SAMPLERS = ("tpe", "random")
@@ -127,93 +125,12 @@ def storage_url(args: argparse.Namespace, task: str) -> str:
     return f"sqlite:///{Path(args.log_folder) / args.algo / study_name(args, task)}.db"
 
 
-def _redacted(url: str) -> str:
-    import sqlalchemy
-
-    try:
-        return str(sqlalchemy.engine.make_url(url).render_as_string(hide_password=True))
-    except sqlalchemy.exc.ArgumentError:
-        return url
-
-
-def open_storage(url: str, create: bool = True) -> BaseStorage:
-    """Open (or create) the storage at ``url``: an RDB URL or a ``.log`` journal file.
-
-    :param create: if false, a missing SQLite or journal file is an error instead of created.
-    :raises ConfigError: for a malformed URL, a missing driver or database, or a server that
-        cannot be reached (after 10 s).
-    """
-    import sqlalchemy
-
-    if url.endswith(".log") and "://" not in url:
-        path = Path(url)
-        if not create and not path.is_file():
-            raise ConfigError(f"--storage {url!r}: no such journal file")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        return optuna.storages.JournalStorage(JournalFileBackend(str(path)))
-    try:
-        parsed = sqlalchemy.engine.make_url(url)
-    except sqlalchemy.exc.ArgumentError:
-        raise ConfigError(
-            f"--storage {url!r} is not a database URL; use e.g. sqlite:///study.db, "
-            "postgresql://user:password@host/db, or a path ending in .log"
-        ) from None
-    backend = parsed.get_backend_name()
-    if backend == "sqlite":
-        if not parsed.database:
-            raise ConfigError(f"--storage {url!r}: an in-memory SQLite database cannot be shared; name a file")
-        if not create and not Path(parsed.database).is_file():
-            raise ConfigError(f"--storage {url!r}: no such database file")
-        if create:
-            Path(parsed.database).parent.mkdir(parents=True, exist_ok=True)
-        # Several workers on one SQLite file wait for each other's writes instead of failing.
-        engine_kwargs: dict[str, Any] = {"connect_args": {"timeout": 60}}
-    else:
-        engine_kwargs = {"connect_args": {"connect_timeout": 10}} if backend in ("postgresql", "mysql") else {}
-    try:
-        return _rdb_storage(url, engine_kwargs)
-    except sqlalchemy.exc.NoSuchModuleError:
-        raise ConfigError(f"--storage {_redacted(url)!r}: unknown database type {parsed.drivername!r}") from None
-    except ImportError as exc:
-        # Optuna re-raises SQLAlchemy's missing-driver error as a plain ImportError; name the module.
-        missing = getattr(exc.__cause__, "name", None) or getattr(exc, "name", None) or "?"
-        raise ConfigError(
-            f"--storage {_redacted(url)!r} needs the Python driver {missing!r}, which is not installed"
-        ) from None
-    except (sqlalchemy.exc.SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
-        cause = getattr(exc, "orig", None) or exc.__cause__ or exc
-        reason = " ".join(str(cause).split())[:300]
-        raise ConfigError(f"cannot open --storage {_redacted(url)!r}: {reason}") from None
-
-
-#: What a database says when another worker created Optuna's tables (or their version row) a moment earlier.
-_SCHEMA_RACE = ("already exists", "duplicate key", "UNIQUE constraint failed", "Duplicate entry")
-
-
-def _rdb_storage(url: str, engine_kwargs: dict[str, Any], attempts: int = 5) -> optuna.storages.RDBStorage:
-    import sqlalchemy
-
-    attempt = 1
-    while True:
-        try:
-            with warnings.catch_warnings():
-                # Heartbeats are "experimental" in Optuna 5.1; they are what marks the trials of
-                # a worker that died as failed, so they stop counting towards --max-total-trials.
-                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-                return optuna.storages.RDBStorage(
-                    url, engine_kwargs=engine_kwargs, heartbeat_interval=60, grace_period=180
-                )
-        except sqlalchemy.exc.DBAPIError as exc:
-            # Workers started together on a new database race to create the schema; the loser
-            # finds the tables there when it tries again.
-            if attempt >= attempts or not any(text in str(exc) for text in _SCHEMA_RACE):
-                raise
-            time.sleep(0.5 * attempt)
-            attempt += 1
-
-
 def create_sampler(name: str, seed: int, n_startup_trials: int) -> BaseSampler:
-    """rl-zoo's samplers: ``random`` or multivariate ``tpe``."""
+    """rl-zoo's samplers: ``random`` or multivariate ``tpe``.
+
+    Kept here rather than reused: rl-zoo's are private methods of ``ExperimentManager`` that read
+    the seed and counts from a fully built manager (and ``auto`` would need ``optunahub``).
+    """
     _check_choice("--sampler", name, SAMPLERS)
     if name == "random":
         return RandomSampler(seed=seed)
@@ -221,7 +138,10 @@ def create_sampler(name: str, seed: int, n_startup_trials: int) -> BaseSampler:
 
 
 def create_pruner(name: str, n_startup_trials: int, n_evaluations: int) -> BasePruner:
-    """rl-zoo's pruners: ``median`` (warm-up a third of the evaluations), ``halving``, ``none``."""
+    """rl-zoo's pruners: ``median`` (warm-up a third of the evaluations), ``halving``, ``none``.
+
+    A copy of ``ExperimentManager._create_pruner``, a private method needing a built manager.
+    """
     _check_choice("--pruner", name, PRUNERS)
     if name == "halving":
         return SuccessiveHalvingPruner(min_resource=1, reduction_factor=4, min_early_stopping_rate=0)
@@ -516,7 +436,7 @@ class Tuner:
         study = self.open_study()
         if self.args.verbose > 0:
             print(
-                f"Study {self.study_name!r} in {_redacted(self.storage_url)}: {self.args.algo} on {self.task.name}, "
+                f"Study {self.study_name!r} in {redacted_url(self.storage_url)}: {self.args.algo} on {self.task.name}, "
                 f"{self.budget} steps x {self.args.n_seeds} seed(s) per trial, evaluations at {self.checkpoints}, "
                 f"sampler {self.args.sampler}, pruner {self.args.pruner}",
                 flush=True,
@@ -627,7 +547,8 @@ def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
     except KeyError:
         known = optuna.get_all_study_names(storage)
         raise ConfigError(
-            f"no study {name!r} in {_redacted(url)}.{did_you_mean(name, known)} Studies: {', '.join(known) or 'none'}"
+            f"no study {name!r} in {redacted_url(url)}.{did_you_mean(name, known)} "
+            f"Studies: {', '.join(known) or 'none'}"
         ) from None
     trials = study.get_trials(deepcopy=False)
     if args.trial_id >= len(trials):

@@ -27,7 +27,7 @@ import yaml
 from optuna.trial import TrialState
 
 import wrappers
-from harness import samplers, tuning
+from harness import optuna_storage, samplers, tuning
 from harness.algos import ALGOS
 from harness.config import load_yaml, resolve_hyperparams
 from harness.train import main
@@ -462,7 +462,7 @@ def test_a_schema_race_between_starting_workers_is_retried(tmp_path: Path, monke
         return real(*args, **kwargs)
 
     monkeypatch.setattr(optuna.storages, "RDBStorage", flaky)
-    assert tuning.open_storage(f"sqlite:///{tmp_path / 'x.db'}") is not None
+    assert optuna_storage.open_storage(f"sqlite:///{tmp_path / 'x.db'}") is not None
     assert len(calls) == 2
 
 
