@@ -46,33 +46,34 @@ class UploadError(HarnessError):
     """The folder was written but could not be uploaded."""
 
 
-def model_card(source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any]) -> str:
-    """The ``README.md`` of the repository, with the metadata block the hub indexes."""
-    record = source.record
-    mean, std = results["mean_return"], results["std_return"]
-    metadata = {
+def card_metadata(source: AgentSource, results: dict[str, Any]) -> dict[str, Any]:
+    """The model card's YAML header: library, tags and the ``model-index`` the hub's leaderboards read.
+
+    ``model-index`` comes from ``huggingface_hub.metadata_eval_result``, as in huggingface_sb3's
+    cards (which rl-zoo's ``push_to_hub`` writes), so its layout is the one the hub validates.
+    """
+    from huggingface_hub import metadata_eval_result
+
+    return {
         "library_name": "stable-baselines3",
         "tags": ["reinforcement-learning", "stable-baselines3", "deep-reinforcement-learning", "rmbench", source.task],
-        "model-index": [
-            {
-                "name": source.algo.upper(),
-                "results": [
-                    {
-                        "task": {"type": "reinforcement-learning", "name": "reinforcement-learning"},
-                        "dataset": {"name": source.task, "type": source.task},
-                        "metrics": [
-                            {
-                                "type": "mean_reward",
-                                "value": f"{mean:.2f} +/- {std:.2f}",
-                                "name": "mean_reward",
-                                "verified": False,
-                            }
-                        ],
-                    }
-                ],
-            }
-        ],
+        **metadata_eval_result(
+            model_pretty_name=source.algo.upper(),
+            task_pretty_name="reinforcement-learning",
+            task_id="reinforcement-learning",
+            metrics_pretty_name="mean_reward",
+            metrics_id="mean_reward",
+            metrics_value=f"{results['mean_return']:.2f} +/- {results['std_return']:.2f}",
+            dataset_pretty_name=source.task,
+            dataset_id=source.task,
+        ),
     }
+
+
+def model_card_body(source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any]) -> str:
+    """The Markdown of the model card below its YAML header: what was trained, how to load it, provenance."""
+    record = source.record
+    mean, std = results["mean_return"], results["std_return"]
     git = record.get("git") or {}
     machine = record.get("machine") or {}
     body = f"""
@@ -111,7 +112,17 @@ Commit `{git.get("commit")}`{" (uncommitted changes)" if git.get("dirty") else "
 {machine.get("hostname")}, {machine.get("cpus")} CPUs, CUDA {machine.get("cuda")}; trained
 {record.get("started_at")} to {record.get("finished_at")} ({record.get("wall_time_s")} s).
 """
-    return "---\n" + yaml.safe_dump(metadata, sort_keys=False) + "---\n" + body
+    return body
+
+
+def write_model_card(
+    path: Path, source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any]
+) -> None:
+    """Write the repository's ``README.md``: the body, then the header with ``huggingface_hub.metadata_save``."""
+    from huggingface_hub import metadata_save
+
+    path.write_text(model_card_body(source, repo_id, results, hyperparams))
+    metadata_save(path, card_metadata(source, results))
 
 
 def write_hub_folder(
@@ -156,7 +167,7 @@ def write_hub_folder(
     results["video"] = "replay.mp4" if video_length else None
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     hyperparams = run_record.read_mapping(out / "config.yml", missing_ok=True)
-    (out / "README.md").write_text(model_card(source, repo_id, results, hyperparams))
+    write_model_card(out / "README.md", source, repo_id, results, hyperparams)
     return out
 
 
