@@ -13,6 +13,7 @@ entry), with three fixes:
 from __future__ import annotations
 
 import ast
+import importlib.resources
 import inspect
 import math
 import re
@@ -33,7 +34,17 @@ from harness.errors import ConfigError, did_you_mean
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
 
-HYPERPARAMS_DIR = Path(__file__).resolve().parent.parent / "hyperparams"
+
+def _bundled_hyperparams_dir() -> Path:
+    # The files ship as package data of the code-free package ``hyperparams`` (top level in the
+    # repo, beside harness/ in a wheel install); a parent-of-harness path breaks in a wheel.
+    root = importlib.resources.files("hyperparams")
+    if not isinstance(root, Path):
+        raise ConfigError(f"the bundled hyperparams package must be on the file system, found {root!r}")
+    return root
+
+
+HYPERPARAMS_DIR = _bundled_hyperparams_dir()
 PROTOCOLS = ("default", "paper")
 
 #: Keys the harness consumes itself (the rest go to the algorithm's constructor).

@@ -27,6 +27,7 @@ from huggingface_sb3 import EnvironmentName
 from rl_zoo3.exp_manager import ExperimentManager
 from rl_zoo3.utils import get_latest_run_id
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv
 
 from harness import run_record
@@ -37,6 +38,17 @@ from wrappers.registry import TaskSpec
 
 #: Added to the training seed for evaluation envs, so they never replay training starts.
 EVAL_SEED_OFFSET = 1_000_000
+
+
+def sb3_logger(folder: str | None, verbose: int) -> Logger:
+    """SB3's logger for a model without TensorBoard: the console at ``verbose >= 1``, and no files.
+
+    SB3's default (``configure(None, ...)``, built by every ``learn()``) creates an empty
+    ``<tmp>/SB3-<date>`` folder each time; this one belongs to ``folder`` (the run folder, or
+    ``None`` for a tuning trial) and writes nothing there either.
+    """
+    outputs: list[KVWriter] = [HumanOutputFormat(sys.stdout)] if verbose >= 1 else []
+    return Logger(folder, outputs)
 
 
 class TaskName(EnvironmentName):  # type: ignore[misc]
@@ -136,6 +148,9 @@ class Experiment(ExperimentManager):
             kwargs["log_interval"] = None
         if self.callbacks:
             kwargs["callback"] = self.callbacks
+        if model.tensorboard_log is None:
+            # With -tb, SB3's own logger writes under the TensorBoard folder, as it should.
+            model.set_logger(sb3_logger(self.save_path, model.verbose))
         try:
             model.learn(self.n_timesteps, **kwargs)
         except KeyboardInterrupt:

@@ -52,6 +52,10 @@ def git_state() -> dict[str, Any]:
             return None
         return result.stdout.strip()
 
+    if not (REPO_ROOT / "pyproject.toml").is_file():
+        # Installed from a wheel: REPO_ROOT is site-packages, and a git repository around it
+        # (a project's .venv) is not the code that runs.
+        return {"commit": None, "dirty": None}
     commit = run("rev-parse", "HEAD")
     status = run("status", "--porcelain", "--untracked-files=no")
     return {"commit": commit, "dirty": None if status is None else bool(status)}
@@ -74,12 +78,23 @@ def machine() -> dict[str, Any]:
 
 
 def project_path(path: str | Path) -> str:
-    """``path`` relative to the project when it lies inside it (published records show no local paths)."""
+    """How a record names ``path``: never as an absolute local path (records get published).
+
+    A bundled hyperparameter file is ``hyperparams/<protocol>/<algo>.yml`` whether the project
+    runs from its checkout or from a wheel; another file in the project is relative to it; any
+    other file (a user's ``-conf``) is relative to the working directory.
+    """
+    from harness.config import HYPERPARAMS_DIR
+
     resolved = Path(path).resolve()
+    for root, prefix in ((HYPERPARAMS_DIR.resolve(), Path("hyperparams")), (REPO_ROOT, Path())):
+        if resolved.is_relative_to(root):
+            return (prefix / resolved.relative_to(root)).as_posix()
     try:
-        return str(resolved.relative_to(REPO_ROOT))
+        return Path(os.path.relpath(resolved)).as_posix()
     except ValueError:
-        return str(path)
+        # Windows: no relative path leads to another drive; the file name still says which file.
+        return resolved.name
 
 
 def now() -> str:

@@ -96,6 +96,20 @@ def check_model_zip(path: Path, algo: str) -> None:
         )
 
 
+def check_tensorboard() -> None:
+    """Import what SB3's TensorBoard output needs, so ``-tb`` fails before anything is built.
+
+    SB3 itself swallows the ImportError at import time and raises only inside ``learn()``,
+    after the run folder exists.
+
+    :raises ConfigError: when ``torch.utils.tensorboard`` (the ``tensorboard`` package) cannot be imported.
+    """
+    try:
+        import torch.utils.tensorboard  # noqa: F401
+    except ImportError as exc:
+        raise ConfigError(f"-tb needs the tensorboard package ({exc}): pip install tensorboard") from None
+
+
 def prepare(args: argparse.Namespace) -> dict[str, Any]:
     """Validate everything and return the keyword arguments of :class:`Experiment`.
 
@@ -106,6 +120,8 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
     from harness import tuning
 
     get_algo(args.algo)
+    if args.tensorboard_log:
+        check_tensorboard()
     task = wrappers.resolve_task(args.env)
     _validate_counts(args)
     tuning.check_arguments(args)

@@ -381,7 +381,7 @@ class Tuner:
 
     def _build(self, resolved: ResolvedHyperparams, seed: int) -> _Run:
         from harness.algos import get_algo
-        from harness.experiment import Experiment
+        from harness.experiment import Experiment, sb3_logger
 
         kwargs = {
             **self.kwargs,
@@ -409,6 +409,7 @@ class Tuner:
         except BaseException:
             env.close()
             raise
+        model.set_logger(sb3_logger(None, self.trial_verbose))
         _schedules_over_budget(model, self.budget)
         return _Run(seed, model, eval_env, NonFiniteGuard())
 

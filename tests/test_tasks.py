@@ -212,3 +212,39 @@ def test_frame_stack_on_real_task() -> None:
     assert np.array_equal(obs[..., :3], obs[..., 6:])
     obs, *_ = env.step(np.ones(9, np.float32))
     assert obs.shape == (84, 84, 9) and np.array_equal(obs[..., :3], obs[..., 3:6])
+
+
+def test_features_adapter_matches_shimmy_on_the_same_dm_env() -> None:
+    # shimmy's DmControlCompatibilityV0 is an independent dm_env -> gymnasium conversion: on the
+    # same seed and native actions, our features stack must give the same vectors, rewards and end.
+    from dm_control import manipulation
+    from shimmy import DmControlCompatibilityV0
+
+    task, seed = TASKS["reach_site_features"], 5
+    ours = wrappers.make_env(task.name)
+    dm_env = manipulation.load(task.dm_control_name, seed=seed)
+    reference = DmControlCompatibilityV0(dm_env)
+    # The flat vector follows the dm_env's spec order (gymnasium's Dict space sorts its keys).
+    keys = list(dm_env.observation_spec())
+    low, high = reference.action_space.low.astype(np.float64), reference.action_space.high.astype(np.float64)
+
+    def flat(obs: dict[str, Any]) -> np.ndarray:
+        return np.concatenate([np.asarray(obs[key], dtype=np.float32).ravel() for key in keys])
+
+    ours_obs, _ = ours.reset(seed=seed)
+    reference_obs, _ = reference.reset()
+    assert np.array_equal(ours_obs, flat(reference_obs))
+    rng = np.random.default_rng(0)
+    steps, done = 0, False
+    while not done:
+        action = rng.uniform(-1, 1, ours.action_space.shape).astype(np.float32)
+        ours_obs, ours_reward, terminated, truncated, _ = ours.step(action)
+        native = low + (action.astype(np.float64) + 1) * 0.5 * (high - low)
+        reference_obs, reference_reward, ref_terminated, ref_truncated, _ = reference.step(native)
+        assert np.array_equal(ours_obs, flat(reference_obs)), f"step {steps}"
+        assert float(ours_reward) == float(reference_reward), f"step {steps}"
+        assert (terminated, truncated) == (ref_terminated, ref_truncated), f"step {steps}"
+        steps, done = steps + 1, terminated or truncated
+    assert steps > 1
+    ours.close()
+    reference.close()

@@ -263,3 +263,67 @@ def test_model_of_another_algorithm_is_refused(tmp_path: Path, capsys: Any) -> N
     assert main(["--algo", "ppo", "--env", "reach_site_features", "-i", str(model), "-f", str(logs)]) == 2
     assert "holds a stable_baselines3.sac.policies policy, which ppo cannot load" in capsys.readouterr().err
     assert not logs.exists()
+
+
+def test_tensorboard_log_gets_sb3_scalars(tmp_path: Path) -> None:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    tb = tmp_path / "tb"
+    extra = ["-tb", str(tb), "--log-interval", "1"]
+    assert main(tiny_args("td3", "reach_site_features", tmp_path / "logs", steps=300, extra=extra)) == 0
+    events = sorted(tb.rglob("events.out.tfevents.*"))
+    assert events, f"no event file under {tb}"
+    accumulator = EventAccumulator(str(events[0].parent))
+    accumulator.Reload()
+    scalars = set(accumulator.Tags()["scalars"])
+    assert {"rollout/ep_rew_mean", "train/actor_loss", "train/critic_loss"} <= scalars, sorted(scalars)
+    assert events[0].parent.parent == tb / "reach_site_features", "rl-zoo's layout: <tb>/<task>/<ALGO>_<N>"
+
+
+def test_missing_tensorboard_is_one_line_before_anything_exists(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: Any
+) -> None:
+    # None in sys.modules makes the import raise ImportError, as an uninstalled package would.
+    monkeypatch.setitem(sys.modules, "torch.utils.tensorboard", None)
+    logs, tb = tmp_path / "logs", tmp_path / "tb"
+    assert main(tiny_args("td3", "reach_site_features", logs, extra=["-tb", str(tb)])) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: -tb needs the tensorboard package"), err
+    assert not logs.exists() and not tb.exists()
+
+
+@pytest.mark.parametrize("verbose", [0, 1])
+def test_sb3_logger_leaves_no_folder_in_the_temp_dir(
+    verbose: int, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import tempfile
+
+    # A temp dir of this test's own, so other processes' SB3-* folders cannot fool it.
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    monkeypatch.setenv("TMPDIR", str(temp))
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))
+    args = tiny_args("td3", "reach_site_features", tmp_path / "logs")
+    args[args.index("--verbose") + 1] = str(verbose)
+    assert main(args) == 0
+    assert not list(temp.glob("SB3-*"))
+    run = run_folder(tmp_path / "logs", "td3", "reach_site_features")
+    assert not [p.name for p in run.rglob("*") if p.name in ("progress.csv", "log.txt")], "SB3 writes no files"
+
+
+def test_records_name_hyperparameter_files_without_local_paths(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from harness import run_record
+    from harness.config import hyperparams_file
+
+    assert run_record.project_path(hyperparams_file("td3", "paper")) == "hyperparams/paper/td3.yml"
+    monkeypatch.chdir(tmp_path)
+    assert run_record.project_path(tmp_path / "mine" / "td3.yml") == "mine/td3.yml"
+    conf = tmp_path / "mine" / "sac.yml"
+    conf.parent.mkdir()
+    conf.write_text(yaml.safe_dump({"reach_site_features": {"n_timesteps": 100, "policy": "MlpPolicy"}}))
+    assert main(tiny_args("sac", "reach_site_features", tmp_path / "logs", extra=["-conf", str(conf)])) == 0
+    record = (
+        run_folder(tmp_path / "logs", "sac", "reach_site_features") / "reach_site_features" / "run.yml"
+    ).read_text()
+    assert yaml.safe_load(record)["hyperparams_file"] == "mine/sac.yml"
+    assert str(tmp_path) not in record

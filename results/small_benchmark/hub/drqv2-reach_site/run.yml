@@ -3,7 +3,7 @@ algo: drqv2
 task: reach_site
 gym_id: rmbench/reach_site-v0
 protocol: default
-hyperparams_file: /work/main/hyperparams/default/drqv2.yml
+hyperparams_file: hyperparams/default/drqv2.yml
 hyperparams_entry: default
 seed: 0
 eval_seed: 1000000

@@ -3,7 +3,7 @@ algo: td3
 task: reach_site_features
 gym_id: rmbench/reach_site_features-v0
 protocol: default
-hyperparams_file: /work/main/hyperparams/default/td3.yml
+hyperparams_file: hyperparams/default/td3.yml
 hyperparams_entry: default_features
 seed: 0
 eval_seed: 1000000
