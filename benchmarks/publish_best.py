@@ -1,0 +1,126 @@
+"""Publish the best seed of each algorithm on chosen tasks of a finished sweep as hub folders.
+
+    python benchmarks/publish_best.py benchmarks/sweeps/cpu_features.yml -f results/cpu_features/runs \
+        --tasks reach_site_features reach_duplo_features --out results/cpu_features/hub
+
+For each (algorithm, task) it picks the seed whose last evaluation (``evaluations.npz``, the
+sweep's deterministic evaluation at the end of the budget) is highest, ties to the lower seed,
+and writes its hub folder with ``python -m harness.push_to_hub --offline`` (a fresh 10-episode
+deterministic evaluation into ``results.json``, from the evaluation seed shared with the report's
+baselines). Then it plays the random and zero-action baselines on the same episodes and writes
+``index.yml``: per folder the chosen seed and why, the sweep's final return of every seed, the
+published evaluation, the baselines, and whether the evaluation beats each baseline with
+non-overlapping 95% intervals (mean +- 1.96 standard errors over the episodes, the report's rule).
+``tests/test_published.py`` replays every folder and checks these claims.
+
+Needs the final model zips of the chosen runs (``<task>.zip`` in each run folder): run it where
+the sweep ran, or where ``harness.sweep collect --keep-models`` copied them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from harness import run_record
+from harness.evaluate import DEFAULT_SEED
+from harness.sweeps.spec import load_sweep
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def interval(values: Sequence[float]) -> dict[str, float]:
+    """Mean and its 95% normal interval (mean +- 1.96 standard errors)."""
+    array = np.asarray(values, dtype=float)
+    mean = float(array.mean())
+    half = 1.96 * float(array.std(ddof=1)) / math.sqrt(len(array)) if len(array) > 1 else 0.0
+    return {"mean": mean, "ci_low": mean - half, "ci_high": mean + half}
+
+
+def final_returns(sweep_folder: Path, algo: str, task: str, seeds: list[int]) -> dict[int, float]:
+    """Each finished seed's last evaluation return (mean over its episodes)."""
+    out = {}
+    for seed in seeds:
+        run = sweep_folder / algo / f"{task}_{seed + 1}"
+        if not (run / "done.yml").is_file():
+            continue
+        with np.load(run / "evaluations.npz") as data:
+            out[seed] = float(data["results"][-1].mean())
+    return out
+
+
+def main() -> None:
+    """Choose, publish, play the baselines and write ``index.yml``."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("sweep", type=Path)
+    p.add_argument("-f", "--log-folder", type=Path, required=True, help="root of sweep folders")
+    p.add_argument("--tasks", nargs="+", required=True)
+    p.add_argument("--out", type=Path, required=True, help="folder of the hub folders")
+    p.add_argument("--org", default="rmbench-sb3", help="hub organisation of the repo ids")
+    p.add_argument("--episodes", type=int, default=10)
+    args = p.parse_args()
+    from harness.baselines import run_baseline
+
+    sweep = load_sweep(args.sweep)
+    sweep_folder = args.log_folder / sweep.name
+    seeds = sorted({run.seed for run in sweep.runs})
+    algos = list(dict.fromkeys(run.algo for run in sweep.runs))
+    entries: list[dict[str, Any]] = []
+    baselines: dict[str, dict[str, Any]] = {}
+    for task in args.tasks:
+        for algo in algos:
+            finals = final_returns(sweep_folder, algo, task, seeds)
+            if len(finals) < len(seeds):
+                sys.exit(f"error: {algo} on {task}: only seeds {sorted(finals)} of {seeds} are finished")
+            best = max(sorted(finals), key=lambda s: finals[s])
+            name = f"{algo}-{task}"
+            cmd = [sys.executable, "-m", "harness.push_to_hub", "--algo", algo, "--env", task]
+            cmd += ["-f", str(sweep_folder), "--exp-id", str(best + 1), "--repo-id", f"{args.org}/{name}"]
+            cmd += ["--output-dir", str(args.out / name), "--offline", "--n-eval-episodes", str(args.episodes)]
+            cmd += ["--seed", str(DEFAULT_SEED), "--num-threads", "1"]
+            print("+", " ".join(cmd[1:]), flush=True)
+            subprocess.run(cmd, check=True, cwd=ROOT)
+            results = run_record.read_mapping(args.out / name / "results.json")
+            entries.append(
+                {
+                    "folder": name,
+                    "algo": algo,
+                    "task": task,
+                    "seed": best,
+                    "chosen_by": f"highest final evaluation return of seeds {seeds}",
+                    "final_eval_return_by_seed": {s: round(finals[s], 3) for s in sorted(finals)},
+                    "published_eval": interval(results["returns"]),
+                }
+            )
+        env_kwargs = results["env_kwargs"]
+        baselines[task] = {
+            policy: interval(run_baseline(policy, task, args.episodes, DEFAULT_SEED, env_kwargs).returns)
+            for policy in ("random", "zero")
+        }
+    for entry in entries:
+        for policy, stats in baselines[entry["task"]].items():
+            entry[f"beats_{policy}"] = bool(entry["published_eval"]["ci_low"] > stats["ci_high"])
+    index = {
+        "command": "python benchmarks/publish_best.py " + " ".join(sys.argv[1:]),
+        "commit": run_record.git_state()["commit"],
+        "machine": run_record.machine()["hostname"],
+        "episodes": args.episodes,
+        "eval_seed": DEFAULT_SEED,
+        "rule": "beats_<baseline>: the published evaluation's 95% interval (mean +- 1.96 SE) lies above the "
+        "baseline's, both over the same episodes (seeds eval_seed .. eval_seed + episodes - 1)",
+        "baselines": baselines,
+        "folders": entries,
+    }
+    run_record.write_yaml(args.out / "index.yml", index)
+    print(f"wrote {args.out / 'index.yml'}")
+
+
+if __name__ == "__main__":
+    main()
