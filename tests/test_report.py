@@ -16,7 +16,7 @@ from harness.report.build import build_report
 from harness.report.curves import block_returns, moving_average, panel_order, paper_band, seed_band
 from harness.report.plots import algo_bars_figure, plot_algo_bars
 from harness.report.reference import load_paper
-from harness.report.runs import ALGO_ORDER, group, load_runs, paper_task
+from harness.report.runs import ALGO_ORDER, algos_for, group, load_runs, paper_task
 from harness.report.stats import (
     Cell,
     aggregates,
@@ -207,8 +207,9 @@ def test_report_on_partial_data_labels_it_and_writes_every_file(tmp_path: Path) 
     assert (out / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "budgets differ: 200-400" in text  # sac seeds ran 400 and 200 steps
     assert "(n=1)" in text  # td3 has one seed
-    assert "no runs of vpg, trpo, ppo, ddpg, drqv2" in text
-    assert "no runs of vpg, trpo, ppo, ddpg, td3, drqv2" in text  # reach_duplo_features
+    # DrQ-v2 is pixel-only: a _features task does not miss it.
+    assert "reach_site_features: no runs of vpg, trpo, ppo, ddpg\n" in text
+    assert "reach_duplo_features: no runs of vpg, trpo, ppo, ddpg, td3\n" in text
     assert "**9.000 ± 0.000 (n=1) (1)**" in text  # td3 is best on reach_site_features
     with (out / "mer.csv").open() as handle:
         rows = list(csv.DictReader(handle))
@@ -408,3 +409,19 @@ def test_algo_bars_families_and_hatching_read_back_from_the_figure() -> None:
     baseline_lines = [line for line in ax.get_lines() if line.get_linestyle() in ("--", ":")]
     assert sorted(line.get_ydata()[0] for line in baseline_lines) == [1.0, 3.0]  # zero and random
     assert "tasks differ between algorithms" in ax.get_title()
+
+
+@pytest.mark.parametrize("task", ["reach_site_features", "reach_site"])
+def test_algos_expected_on_a_task_are_those_with_a_bundled_entry(task: str) -> None:
+    from harness.config import resolve_hyperparams
+    from harness.errors import ConfigError
+    from wrappers import resolve_task
+
+    with_entry = []
+    for algo in ALGO_ORDER:
+        try:
+            resolve_hyperparams(algo, resolve_task(task), "default")
+        except ConfigError:
+            continue
+        with_entry.append(algo)
+    assert algos_for(task) == with_entry

@@ -8,7 +8,7 @@ from pathlib import Path
 from harness.errors import ConfigError
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
 from harness.report.reference import baseline_cells, load_paper
-from harness.report.runs import ALGO_ORDER, group, load_runs, row_task
+from harness.report.runs import ALGO_ORDER, algos_for, group, load_runs, row_task
 from harness.report.stats import aggregates, final_scores, mer_cells
 from harness.report.tables import final_markdown, mer_markdown, mer_rows, provenance, summary_lines, write_csv
 
@@ -57,10 +57,11 @@ def build_report(
     plot_curves(grouped, baselines, out / "curves.png", curve_style)
     plot_bars(mer, baselines, out / "bars.png")
     plot_algo_bars(mer, baselines, out / "algo_bars.png")
+    # DrQ-v2 has no state-vector entries, so a _features task never misses it.
     missing = [
-        f"{task}: no runs of {', '.join(a for a in ALGO_ORDER if a not in by_algo)}"
+        f"{task}: no runs of {', '.join(absent)}"
         for task, by_algo in grouped.items()
-        if any(a not in by_algo for a in ALGO_ORDER)
+        if (absent := [a for a in ALGO_ORDER if a in algos_for(row_task(task)) and a not in by_algo])
     ]
     split = [row for row in grouped if row != row_task(row)]
     groups_line = (

@@ -16,6 +16,15 @@ from harness.errors import ConfigError
 
 #: The order of the paper's columns.
 ALGO_ORDER = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2")
+#: Learn from pixels only: their YAMLs have no ``_features`` entries (tests/test_report.py checks
+#: this against ``harness.config``; kept here so the report does not import torch).
+PIXEL_ONLY = frozenset({"drqv2"})
+
+
+def algos_for(task: str) -> list[str]:
+    """The algorithms a full benchmark runs on ``task`` (a canonical task name), in table order."""
+    features = task.endswith("_features")
+    return [algo for algo in ALGO_ORDER if not (features and algo in PIXEL_ONLY)]
 
 
 @dataclass
