@@ -21,7 +21,7 @@ import wrappers
 from harness import run_record
 from harness.algos import get_algo
 from harness.baselines import check_baseline
-from harness.errors import ConfigError
+from harness.errors import ConfigError, check_int
 
 #: Env kwargs that select the wrappers (render options are chosen per evaluation).
 WRAPPER_KWARGS = ("observation", "frame_stack", "action_repeat", "render_quality")
@@ -170,7 +170,7 @@ def from_run_folder(
     name = wrappers.resolve_task(task).name
     algo_folder = Path(log_folder) / algo
     if exp_id < 0:
-        raise ConfigError(f"--exp-id must be >= 0 (0: the latest run), got {exp_id}")
+        check_int("--exp-id (0: the latest run)", exp_id, 0)
     if exp_id == 0:
         exp_id = get_latest_run_id(str(algo_folder), name)
     run = algo_folder / f"{name}_{exp_id}"

@@ -17,7 +17,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
 from drqv2 import DrQV2
-from harness.errors import ConfigError, did_you_mean
+from harness.errors import choice_error
 
 ALGOS: dict[str, type[BaseAlgorithm]] = {
     "vpg": A2C,
@@ -38,8 +38,7 @@ def get_algo(name: str) -> type[BaseAlgorithm]:
     try:
         return ALGOS[name]
     except KeyError:
-        known = sorted(ALGOS)
-        raise ConfigError(f"unknown algorithm {name!r}.{did_you_mean(name, known)} Known: {', '.join(known)}") from None
+        raise choice_error("--algo", name, sorted(ALGOS)) from None
 
 
 def is_off_policy(name: str) -> bool:

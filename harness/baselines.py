@@ -12,7 +12,7 @@ import gymnasium as gym
 import numpy as np
 
 import wrappers
-from harness.errors import ConfigError, did_you_mean
+from harness.errors import choice_error
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, play_episodes
 
 BASELINES = ("random", "zero")
@@ -23,9 +23,7 @@ __all__ = ["BASELINES", "EpisodeStats", "baseline_policy", "check_baseline", "ru
 def check_baseline(policy: str) -> None:
     """Raise ConfigError unless ``policy`` names a baseline."""
     if policy not in BASELINES:
-        raise ConfigError(
-            f"unknown baseline {policy!r}; choose from {list(BASELINES)}.{did_you_mean(policy, BASELINES)}"
-        )
+        raise choice_error("the baseline policy", policy, BASELINES)
 
 
 def baseline_policy(policy: str, env: gym.Env[Any, Any], seed: int) -> Policy:

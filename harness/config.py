@@ -30,7 +30,8 @@ from drqv2 import DrQV2
 from drqv2.buffers import FrameStackReplayBuffer, check_buffer_kwargs
 from drqv2.config import HYPERPARAM_CHECKS
 from harness.algos import get_algo
-from harness.errors import ConfigError, as_config_error, did_you_mean
+from harness.errors import ConfigError, as_config_error, check_int, choice_error
+from harness.run_record import read_yaml
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
 
@@ -104,20 +105,11 @@ _Loader.add_implicit_resolver(
 
 
 def load_yaml(path: Path) -> Any:
-    """Read a YAML file with the float-friendly safe loader.
+    """Read a hyperparameter or sweep file: :func:`harness.run_record.read_yaml` with the float-friendly loader.
 
     :raises ConfigError: naming the file when it is missing or not valid YAML.
     """
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ConfigError(f"cannot read hyperparameter file {str(path)!r}: {exc.strerror}") from None
-    try:
-        return yaml.load(text, Loader=_Loader)  # _Loader is a SafeLoader
-    except yaml.YAMLError as exc:
-        where = getattr(exc, "problem_mark", None)
-        line = f" at line {where.line + 1}" if where is not None else ""
-        raise ConfigError(f"{str(path)!r} is not valid YAML{line}") from None
+    return read_yaml(path, _Loader)
 
 
 _SAFE_NAMES = {"True": True, "False": False, "None": None}
@@ -190,13 +182,10 @@ def _is_number(value: Any) -> bool:
 
 
 def _as_int(key: str, value: Any, minimum: int | None = None) -> int:
+    # A file's 4e5 is a float; an integral one is the integer it spells.
     if isinstance(value, float) and value.is_integer():
         value = int(value)
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ConfigError(f"hyperparameter {key} must be an integer, got {value!r} ({type(value).__name__})")
-    if minimum is not None and value < minimum:
-        raise ConfigError(f"hyperparameter {key} must be >= {minimum}, got {value}")
-    return value
+    return check_int(f"hyperparameter {key}", value, minimum)
 
 
 def _as_float(
@@ -255,9 +244,7 @@ def _train_freq(key: str, value: Any) -> Any:
 
 def _choice(key: str, value: Any, choices: tuple[str, ...]) -> str:
     if value not in choices:
-        raise ConfigError(
-            f"hyperparameter {key} must be one of {list(choices)}, got {value!r}.{did_you_mean(str(value), choices)}"
-        )
+        raise choice_error(f"hyperparameter {key}", value, choices)
     return str(value)
 
 
@@ -428,17 +415,12 @@ def _check_policy_kwargs(algo: str, algo_cls: type[BaseAlgorithm], policy: str, 
     }
     for key, value in kwargs.items():
         if key not in allowed:
-            raise ConfigError(
-                f"unknown policy_kwargs key {key!r} for {algo} {policy}.{did_you_mean(key, allowed)} "
-                f"Allowed: {', '.join(sorted(allowed))}"
-            )
+            raise choice_error(f"a policy_kwargs key of {algo} {policy}", key, sorted(allowed))
         if key in choices:
+            # rl-zoo writes nn.ReLU; the whitelist holds the class names.
             name = str(value).rsplit(".", 1)[-1]
             if name not in choices[key]:
-                raise ConfigError(
-                    f"policy_kwargs {key}={value!r} is not allowed; choose from {list(choices[key])}."
-                    f"{did_you_mean(name, choices[key])}"
-                )
+                raise choice_error(f"policy_kwargs {key}", name, choices[key])
     return kwargs
 
 
@@ -484,7 +466,7 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
         if key in REJECTED_KEYS:
             raise ConfigError(f"hyperparameter {key!r} is not supported here: {REJECTED_KEYS[key]}")
         if key not in allowed:
-            raise ConfigError(f"unknown hyperparameter {key!r} for {algo}.{did_you_mean(key, allowed)}")
+            raise choice_error(f"a hyperparameter of {algo}", key, sorted(allowed - REJECTED_KEYS.keys()))
         if key in rules:
             out[key] = rules[key](key, value)
         elif key in _CHECKED_AFTER:
@@ -495,9 +477,7 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
         raise ConfigError(f"hyperparameters for {algo} on {task.name} lack n_timesteps")
     policy = out.get("policy")
     if policy not in algo_cls.policy_aliases:
-        raise ConfigError(
-            f"hyperparameter policy must be one of {sorted(algo_cls.policy_aliases)} for {algo}, got {policy!r}"
-        )
+        raise choice_error(f"hyperparameter policy for {algo}", policy, sorted(algo_cls.policy_aliases))
     if "policy_kwargs" in out:
         out["policy_kwargs"] = _check_policy_kwargs(algo, algo_cls, policy, out["policy_kwargs"])
     _check_replay_buffer(algo_cls, out)
@@ -525,9 +505,7 @@ def hyperparams_file(algo: str, protocol: str) -> Path:
     :raises ConfigError: for an unknown protocol.
     """
     if protocol not in PROTOCOLS:
-        raise ConfigError(
-            f"--protocol must be one of {list(PROTOCOLS)}, got {protocol!r}.{did_you_mean(protocol, PROTOCOLS)}"
-        )
+        raise choice_error("--protocol", protocol, PROTOCOLS)
     return HYPERPARAMS_DIR / protocol / f"{algo}.yml"
 
 

@@ -1,7 +1,8 @@
 """Typed exceptions of the harness, and how its command-line entry points report them.
 
 Every message is one line that names the bad value, the allowed values and, where it helps,
-the closest allowed value ("did you mean"). CLIs print ``str(error)`` and exit non-zero.
+the closest allowed value ("did you mean"); :func:`choice_error` and :func:`check_int` word the two
+commonest kinds, once for the whole harness. CLIs print ``str(error)`` and exit non-zero.
 
 ``wrappers`` and ``drqv2`` have their own errors (``wrappers.errors``, ``drqv2.errors``): they
 may not import the harness. :func:`run_cli` reports theirs as it reports the harness's, and
@@ -36,6 +37,40 @@ class HarnessError(Exception):
 
 class ConfigError(HarnessError, ValueError):
     """A configuration value (env kwarg, hyperparameter, CLI flag) is invalid."""
+
+
+def choice_error(
+    what: str, value: object, choices: Iterable[str], error: type[HarnessError] = ConfigError
+) -> HarnessError:
+    """The error for a value that is not one of ``choices``: the one wording of every such message.
+
+    ``"{what} must be one of [...], got 'x'. Did you mean: 'y'?"`` (the suggestion only when one
+    is close). The caller raises it, so a type checker sees that the branch ends.
+
+    :param what: names the flag or key (``"--sampler"``, ``"hyperparameter policy for sac"``).
+    :param value: the value given (any type: a YAML file may hold a number where a name belongs).
+    :param choices: the allowed values, listed in the order given.
+    :param error: the exception class (:class:`ConfigError` by default).
+    """
+    allowed = list(choices)
+    message = f"{what} must be one of {allowed}, got {value!r}.{did_you_mean(str(value), allowed)}"
+    return error(message)
+
+
+def check_int(what: str, value: object, minimum: int | None = 1, error: type[HarnessError] = ConfigError) -> int:
+    """Return ``value`` when it is an integer (not a bool) of at least ``minimum``, else raise.
+
+    :param what: names the flag or key.
+    :param value: the value given.
+    :param minimum: the smallest allowed value; ``None`` for any integer.
+    :param error: the exception class (:class:`ConfigError` by default).
+    :raises HarnessError: ``"{what} must be an integer >= {minimum}, got {value!r}"``, as ``error``.
+    """
+    # bool is an int subclass, but ``True`` for a count is a typo in a YAML file, not 1.
+    if isinstance(value, bool) or not isinstance(value, int) or (minimum is not None and value < minimum):
+        bound = "" if minimum is None else f" >= {minimum}"
+        raise error(f"{what} must be an integer{bound}, got {value!r}")
+    return value
 
 
 #: The lower packages' error bases, by module: exceptions the user can fix, like HarnessError.

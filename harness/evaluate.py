@@ -39,7 +39,7 @@ from harness.agents import (
 )
 from harness.algos import ALGOS
 from harness.baselines import BASELINES, baseline_policy
-from harness.errors import ConfigError, did_you_mean, run_cli
+from harness.errors import ConfigError, check_int, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
 
 #: Default first episode seed: apart from training seeds (small) and training-time evaluation (+1e6).
@@ -104,8 +104,7 @@ def evaluate(
     device: str = "auto",
 ) -> Evaluation:
     """Play ``n_episodes`` with the agent of ``source`` in the env it was trained in."""
-    if n_episodes < 1:
-        raise ConfigError(f"-n/--n-episodes must be >= 1, got {n_episodes}")
+    check_int("-n/--n-episodes", n_episodes)
     video_path = check_video_path(video) if video is not None else None
     env_kwargs = env_settings(source, env_overrides)
     model = load_model(source, device) if source.algo not in BASELINES else None
@@ -168,8 +167,7 @@ def source_from_args(args: argparse.Namespace) -> AgentSource:
     if len(paths) != 1:
         raise ConfigError(f"give exactly one of -f (with --algo/--env), --model or --repo-id; got {paths or 'none'}")
     if args.algo is not None and args.algo not in ALGOS:
-        choices = [*ALGOS, *BASELINES]
-        raise ConfigError(f"unknown algorithm {args.algo!r}; choose from {choices}.{did_you_mean(args.algo, choices)}")
+        raise choice_error("--algo", args.algo, [*ALGOS, *BASELINES])
     if args.folder:
         if not args.algo or not args.env:
             raise ConfigError("-f needs --algo and --env to find the run")
@@ -217,8 +215,9 @@ def main(argv: list[str] | None = None) -> int:
 
         if args.num_threads > 0:
             torch.set_num_threads(args.num_threads)
-        if args.video_episodes < 1 or args.video_size < 16 or args.fps < 1:
-            raise ConfigError("--video-episodes and --fps must be >= 1 and --video-size >= 16")
+        check_int("--video-episodes", args.video_episodes)
+        check_int("--video-size", args.video_size, 16)
+        check_int("--fps", args.fps)
         source = source_from_args(args)
         result = evaluate(
             source,

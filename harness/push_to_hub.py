@@ -25,7 +25,7 @@ import yaml
 
 from harness import run_record
 from harness.agents import AgentSource, check_repo_id, from_run_folder
-from harness.errors import ConfigError, HarnessError, run_cli
+from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
 
 #: The files this command writes; earlier copies are removed first so nothing stale remains.
@@ -138,10 +138,8 @@ def write_hub_folder(
     """Write the hub folder of the run behind ``source``; return the folder."""
     if source.model_path is None or source.folder is None:
         raise ConfigError(f"{source.origin} is not a run with a model and a config folder")
-    if n_eval_episodes < 1 or video_length < 0:
-        raise ConfigError(
-            f"--n-eval-episodes must be >= 1 and --video-length >= 0, got {n_eval_episodes} and {video_length}"
-        )
+    check_int("--n-eval-episodes", n_eval_episodes)
+    check_int("--video-length", video_length, 0)
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
     for stale in [*HUB_FILES, *(p.name for p in out.glob("*.zip"))]:

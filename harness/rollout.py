@@ -14,7 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from harness.errors import ConfigError
+from harness.errors import ConfigError, check_int, choice_error
 
 #: A policy maps one (unbatched) observation to one action.
 Policy = Callable[[Any], np.ndarray]
@@ -74,7 +74,7 @@ def check_video_path(path: str | Path) -> Path:
     """Return ``path`` as a Path if its suffix is a video format we write, else raise ConfigError."""
     path = Path(path)
     if path.suffix.lower() not in VIDEO_SUFFIXES:
-        raise ConfigError(f"video file {str(path)!r} must end in one of {list(VIDEO_SUFFIXES)}, got {path.suffix!r}")
+        raise choice_error(f"the suffix of video file {str(path)!r}", path.suffix, VIDEO_SUFFIXES)
     return path
 
 
@@ -109,8 +109,7 @@ def play_episodes(
     :param seed: episode ``i`` is reset with ``seed + i``.
     :param recorder: films the first episodes when given.
     """
-    if n_episodes < 1:
-        raise ConfigError(f"the number of episodes must be >= 1, got {n_episodes}")
+    check_int("the number of episodes", n_episodes)
     returns, lengths = [], []
     for episode in range(n_episodes):
         obs, _ = env.reset(seed=seed + episode)

@@ -1,8 +1,9 @@
 """What every run folder records about itself: seed, protocol, budget, versions, commit, machine.
 
-Also the one place records are read and written as YAML: :func:`write_yaml` writes plain YAML,
-:func:`read_yaml` reads it back (and every other YAML record: ``done.yml``, ``latest.yml``, a
-run's ``config.yml``), :func:`read_zoo_yaml` reads rl-zoo's Python-tagged ``config.yml``.
+Also the one place YAML files are read and records written: :func:`write_yaml` writes plain YAML,
+:func:`read_yaml` reads it back (and every other YAML file: ``done.yml``, ``latest.yml``, a run's
+``config.yml``, and, with ``harness.config``'s loader, hyperparameter and sweep files),
+:func:`read_zoo_yaml` reads rl-zoo's Python-tagged ``config.yml``.
 """
 
 from __future__ import annotations
@@ -134,7 +135,13 @@ def write_yaml(path: Path, data: Any) -> None:
     atomic_write_bytes(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=False).encode())
 
 
-def _load(path: Path, loader: type[yaml.SafeLoader]) -> Any:
+def read_yaml(path: Path, loader: type[yaml.SafeLoader] = yaml.SafeLoader) -> Any:
+    """Read a YAML file with the safe loader, or with ``loader``, a subclass of it.
+
+    :param loader: a :class:`yaml.SafeLoader` subclass that reads more (rl-zoo's tags, YAML 1.2
+        floats) and still builds no arbitrary Python objects.
+    :raises ConfigError: one line naming ``path`` when it is missing, unreadable or not valid YAML.
+    """
     try:
         text = path.read_text()
     except OSError as exc:
@@ -143,14 +150,6 @@ def _load(path: Path, loader: type[yaml.SafeLoader]) -> Any:
         return yaml.load(text, Loader=loader)  # a SafeLoader (sub)class: no arbitrary Python objects
     except yaml.YAMLError as exc:
         raise ConfigError(f"cannot read {path}: {' '.join(str(exc).split())}") from None
-
-
-def read_yaml(path: Path) -> Any:
-    """Read a YAML record with the safe loader.
-
-    :raises ConfigError: one line naming ``path`` when it is missing, unreadable or not valid YAML.
-    """
-    return _load(path, yaml.SafeLoader)
 
 
 def read_mapping(path: Path, *, missing_ok: bool = False) -> dict[str, Any]:
@@ -192,4 +191,4 @@ def read_zoo_yaml(path: Path) -> Any:
 
     :raises ConfigError: as :func:`read_yaml`.
     """
-    return _load(path, _ZooLoader)
+    return read_yaml(path, _ZooLoader)

@@ -24,7 +24,7 @@ from typing import Any
 
 import optuna
 
-from harness.errors import ConfigError, did_you_mean
+from harness.errors import choice_error
 from wrappers.registry import Modality
 
 CategoricalChoice = bool | int | float | str | None
@@ -251,8 +251,6 @@ def sample(algo: str, space: Space) -> dict[str, Any]:
     try:
         sampler = SAMPLERS[algo]
     except KeyError:
-        raise ConfigError(
-            f"no sampler for {algo!r}.{did_you_mean(algo, SAMPLERS)} Known: {', '.join(SAMPLERS)}"
-        ) from None
+        raise choice_error("the algorithm to tune", algo, SAMPLERS) from None
     sampler(space)
     return space.values

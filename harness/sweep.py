@@ -29,7 +29,8 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from harness.errors import run_cli
+from harness.config import load_yaml
+from harness.errors import check_int, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select
 from harness.sweeps.state import RunState, check_fingerprints, new_sweep_root, require_folder_free, run_state
 
@@ -88,11 +89,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _positive(flag: str, value: int) -> None:
-    if value < 1:
-        raise SweepError(f"{flag} must be >= 1, got {value}")
-
-
 def _format_duration(seconds: float | None) -> str:
     if seconds is None:
         return "-"
@@ -112,9 +108,12 @@ def command_run(args: argparse.Namespace) -> int:
     """``run``: validate everything, then train the runs that are not done."""
     from harness.sweeps import backends
 
-    _positive("--workers", args.workers)
-    _positive("--threads-per-run", args.threads_per_run)
-    _positive("--runs-per-job", args.runs_per_job)
+    for flag, value in (
+        ("--workers", args.workers),
+        ("--threads-per-run", args.threads_per_run),
+        ("--runs-per-job", args.runs_per_job),
+    ):
+        check_int(flag, value, 1, SweepError)
     sweep = load_sweep(args.sweep)
     runs = select(sweep.runs, parse_only(args.only))
     root = _root(args.log_folder, sweep)
@@ -236,8 +235,6 @@ def _status_row(s: RunState) -> str:
 
 def load_speeds(path: Path) -> dict[str, Any]:
     """The measured-speeds table (see ``benchmarks/sweep_speeds.py``)."""
-    from harness.config import load_yaml
-
     data = load_yaml(path)
     if not isinstance(data, dict) or "speeds" not in data:
         raise SweepError(f"{path} is not a speeds table (no 'speeds' key)")

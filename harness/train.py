@@ -18,7 +18,7 @@ import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness import tuning
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
-from harness.errors import ConfigError, run_cli
+from harness.errors import ConfigError, check_int, run_cli
 from wrappers.factory import check_env_kwargs
 
 
@@ -54,14 +54,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _validate_counts(args: argparse.Namespace) -> None:
-    for flag, value, minimum in (
-        ("--eval-episodes", args.eval_episodes, 1),
-        ("--n-eval-envs", args.n_eval_envs, 1),
-    ):
-        if value < minimum:
-            raise ConfigError(f"{flag} must be >= {minimum}, got {value}")
-    if args.n_timesteps == 0 or args.n_timesteps < -1:
-        raise ConfigError(f"--n-timesteps must be a positive number of steps, got {args.n_timesteps}")
+    check_int("--eval-episodes", args.eval_episodes)
+    check_int("--n-eval-envs", args.n_eval_envs)
+    if args.n_timesteps != -1:  # -1: the hyperparameter file's budget
+        check_int("--n-timesteps", args.n_timesteps)
     if args.trained_agent:
         path = Path(args.trained_agent)
         if path.suffix != ".zip" or not path.is_file():

@@ -47,7 +47,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv
 
 from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
-from harness.errors import ConfigError, did_you_mean
+from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
 
@@ -84,7 +84,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _check_choice(flag: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
-        raise ConfigError(f"{flag} must be one of {list(choices)}, got {value!r}.{did_you_mean(value, choices)}")
+        raise choice_error(flag, value, choices)
 
 
 def check_arguments(args: argparse.Namespace) -> None:
@@ -103,8 +103,8 @@ def check_arguments(args: argparse.Namespace) -> None:
         ("--n-seeds", args.n_seeds, 1),
         ("--trial-id", args.trial_id, 0),
     ):
-        if value is not None and value < minimum:
-            raise ConfigError(f"{flag} must be >= {minimum}, got {value}")
+        if value is not None:
+            check_int(flag, value, minimum)
     if args.optimize_hyperparameters and args.trial_id is not None:
         raise ConfigError("--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize")
     if args.optimize_hyperparameters and args.trained_agent:
@@ -547,10 +547,7 @@ def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
         study = optuna.load_study(study_name=name, storage=storage)
     except KeyError:
         known = optuna.get_all_study_names(storage)
-        raise ConfigError(
-            f"no study {name!r} in {redacted_url(url)}.{did_you_mean(name, known)} "
-            f"Studies: {', '.join(known) or 'none'}"
-        ) from None
+        raise choice_error(f"--study-name in {redacted_url(url)}", name, known) from None
     trials = study.get_trials(deepcopy=False)
     if args.trial_id >= len(trials):
         raise ConfigError(f"study {name!r} has trials 0..{len(trials) - 1}, got --trial-id {args.trial_id}")

@@ -19,7 +19,10 @@ def test_baselines_are_reproducible_and_differ() -> None:
 
 
 def test_unknown_baseline() -> None:
-    with pytest.raises(ConfigError, match=r"unknown baseline 'randm'.*Did you mean: 'random'"):
+    with pytest.raises(
+        ConfigError,
+        match=r"the baseline policy must be one of \['random', 'zero'\], got 'randm'\. Did you mean: 'random'",
+    ):
         run_baseline("randm", "reach_site_features", 1, seed=0)
 
 

@@ -191,8 +191,8 @@ def test_upload_failure_is_one_line_and_keeps_the_folder(
         (["--model", "{run}/best_model.zip", "--load-best"], "need -f"),
         (["--repo-id", "not a repo"], "must look like ORG/NAME"),
         (["--algo", "random", "--env", TASK, "-f", "{logs}"], "takes --env TASK and none of"),
-        (["--algo", "zero", "--env", TASK, "-n", "0"], "must be >= 1"),
-        (["--model", "{run}/best_model.zip", "--video", "{tmp}/v.avi"], "must end in one of ['.mp4', '.gif']"),
+        (["--algo", "zero", "--env", TASK, "-n", "0"], "-n/--n-episodes must be an integer >= 1, got 0"),
+        (["--model", "{run}/best_model.zip", "--video", "{tmp}/v.avi"], "must be one of ['.mp4', '.gif'], got '.avi'"),
     ],
 )
 def test_bad_input_is_one_line_naming_the_problem(

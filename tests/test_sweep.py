@@ -67,9 +67,9 @@ def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path,
     assert "sac/features: not measured on cpu" in out and "0.2 run-hours" in out
 
 
-BAD_SWEEPS: list[tuple[dict[str, Any], str]] = [
-    ({"algoz": ["ppo"]}, "unknown key 'algoz' in tiny.yml. Did you mean: 'algos'?"),
-    ({"algos": ["ppoo"]}, "tiny.yml: algos: unknown value 'ppoo'. Did you mean: 'ppo'?"),
+BAD_SWEEPS: list[tuple[dict[str, Any], str | tuple[str, ...]]] = [
+    ({"algoz": ["ppo"]}, ("a key of tiny.yml must be one of ['name', ", "], got 'algoz'. Did you mean: 'algos'?")),
+    ({"algos": ["ppoo"]}, ("tiny.yml: each of algos must be one of ['ddpg', ", "], got 'ppoo'. Did you mean: 'ppo'?")),
     ({"tasks": ["reach_sight_features"]}, "unknown task 'reach_sight_features'. Did you mean: 'reach_site_features'"),
     ({"seeds": [0, 0]}, "tiny.yml: seeds lists 0 twice"),
     ({"seeds": [0, 1.5]}, "tiny.yml: seeds must be an integer >= 0, got 1.5"),
@@ -77,30 +77,38 @@ BAD_SWEEPS: list[tuple[dict[str, Any], str]] = [
     ({"tasks": ["reach_site_features", "rmbench/reach_site_features-v0"]}, "tasks lists 'reach_site_features' twice"),
     ({"n_timesteps": 0}, "tiny.yml: n_timesteps must be an integer >= 1, got 0"),
     ({"n_timesteps": {"sac": 100}}, "n_timesteps has no budget for 'ppo'"),
-    ({"eval": {"freqq": 10}}, "unknown key eval.freqq in tiny.yml. Did you mean: 'freq'?"),
+    (
+        {"eval": {"freqq": 10}},
+        "a key of tiny.yml: eval must be one of ['freq', 'episodes', 'n_envs'], got 'freqq'. Did you mean: 'freq'?",
+    ),
     ({"eval": {"episodes": 0}}, "eval.episodes must be an integer >= 1, got 0"),
     ({"checkpoint_freq": "often"}, "checkpoint_freq must be an integer >= 1, got 'often'"),
     ({"protocol": "papr"}, "protocol must be one of ['default', 'paper'], got 'papr'. Did you mean: 'paper'?"),
     (
         {"params": {"learning_rat": 1e-3}},
-        "unknown hyperparameter 'learning_rat' for ppo. Did you mean: 'learning_rate'",
+        (
+            "tiny.yml: ppo on reach_site_features: a hyperparameter of ppo must be one of [",
+            "], got 'learning_rat'. Did you mean: 'learning_rate'",
+        ),
     ),
     ({"env_kwargs": {"action_repeat": 0}}, "action_repeat must be an integer >= 1, got 0"),
     ({"name": "a/b"}, "name must be a folder name"),
-    ({"algo_params": {"sac": {}}}, "algo_params: unknown value 'sac'"),
+    ({"algo_params": {"sac": {}}}, "each key of algo_params (one of algos) must be one of ['ppo'], got 'sac'"),
 ]
 
 
 @pytest.mark.parametrize(("change", "message"), BAD_SWEEPS)
 def test_bad_sweep_file_is_one_line_and_starts_nothing(
-    change: dict[str, Any], message: str, tmp_path: Path, capsys: Any
+    change: dict[str, Any], message: str | tuple[str, ...], tmp_path: Path, capsys: Any
 ) -> None:
     sweep = write_sweep(tmp_path, **change)
     logs = tmp_path / "logs"
     assert main(["run", str(sweep), "-f", str(logs)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: "), err
-    assert message in err[0]
+    # A tuple: the parts around a long list of allowed values.
+    for part in (message,) if isinstance(message, str) else message:
+        assert part in err[0]
     assert not logs.exists()
 
 
@@ -114,10 +122,13 @@ def test_missing_required_key(tmp_path: Path, capsys: Any) -> None:
 @pytest.mark.parametrize(
     ("flags", "message"),
     [
-        (["--workers", "0"], "--workers must be >= 1, got 0"),
-        (["--threads-per-run", "0"], "--threads-per-run must be >= 1, got 0"),
+        (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
+        (["--threads-per-run", "0"], "--threads-per-run must be an integer >= 1, got 0"),
         (["--only", "algo"], "--only takes key=value items"),
-        (["--only", "algoo=ppo"], "--only: unknown key 'algoo'. Did you mean: 'algo'?"),
+        (
+            ["--only", "algoo=ppo"],
+            "an --only key must be one of ['algo', 'task', 'seed'], got 'algoo'. Did you mean: 'algo'?",
+        ),
         (["--only", "algo=sac"], "matches no run of this sweep"),
     ],
 )

@@ -135,23 +135,27 @@ def test_continue_training_keeps_counting_and_the_replay_buffer(tmp_path: Path) 
 
 
 BAD_INPUT = [
-    (["--algo", "sacc"], "unknown algorithm 'sacc'. Did you mean: 'sac'?"),
+    (["--algo", "sacc"], ("--algo must be one of ['ddpg', ", "], got 'sacc'. Did you mean: 'sac'?")),
     (["--env", "reach_sight"], "unknown task 'reach_sight'. Did you mean: 'reach_site'"),
     (
         ["-params", "learning_rat:1e-3"],
-        "unknown hyperparameter 'learning_rat' for sac. Did you mean: 'learning_rate'",
+        (
+            "a hyperparameter of sac must be one of ['batch_size', ",
+            "], got 'learning_rat'. Did you mean: 'learning_rate'",
+        ),
     ),
-    (["-params", "batch_size:many"], "hyperparameter batch_size must be an integer, got 'many' (str)"),
+    (["-params", "batch_size:many"], "hyperparameter batch_size must be an integer >= 2, got 'many'"),
     (["-params", "gamma:1.5"], "hyperparameter gamma must be in (0.0, 1.0], got 1.5"),
     (["-params", "tau:-0.1"], "hyperparameter tau must be in [0.0, 1.0], got -0.1"),
     (
         ["-params", "policy_kwargs:{net_arc: [8]}"],
-        "unknown policy_kwargs key 'net_arc' for sac MlpPolicy. Did you mean: 'net_arch'?",
+        ("a policy_kwargs key of sac MlpPolicy must be one of [", "], got 'net_arc'. Did you mean: 'net_arch'?"),
     ),
     (["-params", "policy_kwargs:dict(net_arch=__import__('os').getcwd())"], "unsupported expression"),
     (
         ["-params", "policy_kwargs:{activation_fn: Sigmoidd}"],
-        "policy_kwargs activation_fn='Sigmoidd' is not allowed",
+        "policy_kwargs activation_fn must be one of ['Tanh', 'ReLU', 'ELU', 'GELU', 'LeakyReLU', 'SiLU'],"
+        " got 'Sigmoidd'",
     ),
     (
         ["-params", "frame_stack:3"],
@@ -164,17 +168,21 @@ BAD_INPUT = [
         "--protocol must be one of ['default', 'paper'], got 'papers'. Did you mean: 'paper'?",
     ),
     (["-i", "missing.zip"], "-i/--trained-agent must be an existing .zip model, got 'missing.zip'"),
-    (["-conf", "missing.yml"], "cannot read hyperparameter file 'missing.yml'"),
+    (["-conf", "missing.yml"], "cannot read missing.yml: No such file or directory"),
 ]
 
 
 @pytest.mark.parametrize(("extra", "message"), BAD_INPUT)
-def test_bad_input_fails_before_training(extra: list[str], message: str, tmp_path: Path, capsys: Any) -> None:
+def test_bad_input_fails_before_training(
+    extra: list[str], message: str | tuple[str, ...], tmp_path: Path, capsys: Any
+) -> None:
     args = ["--algo", "sac", "--env", "reach_site_features", "-f", str(tmp_path / "logs"), *extra]
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: ")
-    assert message in err[0]
+    # A tuple: the parts around a long list of allowed values.
+    for part in (message,) if isinstance(message, str) else message:
+        assert part in err[0]
     assert not (tmp_path / "logs").exists(), "nothing may be written for bad input"
 
 
@@ -182,7 +190,7 @@ def test_bad_yaml_type_in_conf_file(tmp_path: Path, capsys: Any) -> None:
     conf = tmp_path / "sac.yml"
     conf.write_text('reach_site_features:\n  n_timesteps: 100\n  policy: MlpPolicy\n  batch_size: "256"\n')
     assert main(["--algo", "sac", "--env", "reach_site_features", "-conf", str(conf), "-f", str(tmp_path)]) == 2
-    assert "hyperparameter batch_size must be an integer, got '256' (str)" in capsys.readouterr().err
+    assert "hyperparameter batch_size must be an integer >= 2, got '256'" in capsys.readouterr().err
 
 
 def test_bad_input_leaves_existing_run_untouched(tmp_path: Path) -> None:

@@ -288,11 +288,11 @@ BAD_INPUT = [
     (["--storage", "not a url"], "--storage 'not a url' is not a database URL"),
     (["--storage", "nosuchdb://host/x"], "unknown database type 'nosuchdb'"),
     (["--storage", "sqlite://"], "an in-memory SQLite database cannot be shared"),
-    (["--n-seeds", "0"], "--n-seeds must be >= 1, got 0"),
+    (["--n-seeds", "0"], "--n-seeds must be an integer >= 1, got 0"),
     (["--n-evaluations", "301"], "--n-evaluations 301 exceeds the budget of 300 steps"),
     (["--trial-id", "1"], "--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize"),
     (["--export-best", "best.json"], "--export-best takes a .yml/.yaml path, got 'best.json'"),
-    (["-params", "learning_rat:1e-3"], "unknown hyperparameter 'learning_rat' for sac. Did you mean: 'learning_rate'"),
+    (["-params", "learning_rat:1e-3"], "], got 'learning_rat'. Did you mean: 'learning_rate'"),
 ]
 
 
@@ -345,7 +345,10 @@ def test_unknown_study_name_lists_the_studies(study_folder: Path, capsys: Any) -
     ]
     assert main([*args, "-f", str(study_folder)]) == 2
     err = capsys.readouterr().err
-    assert f"no study 'sac-reach_site_feature' in {storage}. Did you mean: '{STUDY}'? Studies: {STUDY}" in err
+    expected = (
+        f"--study-name in {storage} must be one of ['{STUDY}'], got 'sac-reach_site_feature'. Did you mean: '{STUDY}'?"
+    )
+    assert expected in err
 
 
 # --------------------------------------------------------------------------- several workers

@@ -32,7 +32,7 @@ from typing import Any
 import wrappers
 from harness.algos import ALGOS
 from harness.config import PROTOCOLS, load_yaml, resolve_hyperparams
-from harness.errors import ConfigError, did_you_mean
+from harness.errors import ConfigError, check_int, choice_error
 from wrappers.factory import check_env_kwargs
 
 #: Keys of a sweep file and what they hold.
@@ -67,9 +67,7 @@ def _where(path: Path, key: str) -> str:
 
 
 def _check_int(path: Path, key: str, value: Any, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise SweepError(f"{_where(path, key)} must be an integer >= {minimum}, got {value!r}")
-    return value
+    return check_int(_where(path, key), value, minimum, SweepError)
 
 
 def _check_list(path: Path, key: str, value: Any) -> list[Any]:
@@ -199,9 +197,7 @@ def _budget(path: Path, value: Any, algo: str) -> int | None:
 def _check_keys(path: Path, data: dict[str, Any]) -> None:
     for key in data:
         if key not in KEYS:
-            raise SweepError(
-                f"unknown key {key!r} in {path.name}.{did_you_mean(str(key), KEYS)} Allowed: {', '.join(KEYS)}"
-            )
+            raise choice_error(f"a key of {path.name}", key, KEYS, SweepError)
     for key in REQUIRED:
         if key not in data:
             raise SweepError(f"{path.name} lacks the required key {key!r} ({KEYS[key]})")
@@ -211,8 +207,7 @@ def _check_eval(path: Path, value: Any) -> dict[str, int]:
     given = _check_mapping(path, "eval", value)
     for key in given:
         if key not in EVAL_KEYS:
-            hint = did_you_mean(str(key), EVAL_KEYS)
-            raise SweepError(f"unknown key eval.{key} in {path.name}.{hint} Allowed: {', '.join(EVAL_KEYS)}")
+            raise choice_error(f"a key of {_where(path, 'eval')}", key, EVAL_KEYS, SweepError)
     out = {**DEFAULT_EVAL, **given}
     _check_int(path, "eval.freq", out["freq"], 0)
     _check_int(path, "eval.episodes", out["episodes"], 1)
@@ -220,16 +215,15 @@ def _check_eval(path: Path, value: Any) -> dict[str, int]:
     return out
 
 
-def _check_names(path: Path, key: str, values: list[Any], known: list[str]) -> None:
+def _check_names(path: Path, what: str, values: list[Any], known: list[str]) -> None:
     for value in values:
         if not isinstance(value, str) or value not in known:
-            hint = did_you_mean(str(value), known)
-            raise SweepError(f"{_where(path, key)}: unknown value {value!r}.{hint} Known: {', '.join(known)}")
+            raise choice_error(f"{path.name}: {what}", value, known, SweepError)
 
 
 def _grid(path: Path, data: dict[str, Any]) -> tuple[list[str], list[str], list[int]]:
     algos = _check_list(path, "algos", data["algos"])
-    _check_names(path, "algos", algos, sorted(ALGOS))
+    _check_names(path, "each of algos", algos, sorted(ALGOS))
     _no_duplicates(path, "algos", algos)
     tasks = []
     for task in _check_list(path, "tasks", data["tasks"]):
@@ -262,16 +256,15 @@ def load_sweep(path: str | Path) -> Sweep:
         raise SweepError(f"{_where(path, 'name')} must be a folder name (letters, digits, _ . -), got {name!r}")
     protocol = data.get("protocol", "default")
     if protocol not in PROTOCOLS:
-        hint = did_you_mean(str(protocol), PROTOCOLS)
-        raise SweepError(f"{_where(path, 'protocol')} must be one of {list(PROTOCOLS)}, got {protocol!r}.{hint}")
+        raise choice_error(_where(path, "protocol"), protocol, PROTOCOLS, SweepError)
     algos, tasks, seeds = _grid(path, data)
     budget = data.get("n_timesteps", "protocol")
     if isinstance(budget, dict):
-        _check_names(path, "n_timesteps", list(budget), sorted(ALGOS))
+        _check_names(path, "each key of n_timesteps", list(budget), sorted(ALGOS))
     env_kwargs = _check_mapping(path, "env_kwargs", data.get("env_kwargs"))
     params = _check_mapping(path, "params", data.get("params"))
     algo_params = _check_mapping(path, "algo_params", data.get("algo_params"))
-    _check_names(path, "algo_params", list(algo_params), algos)
+    _check_names(path, "each key of algo_params (one of algos)", list(algo_params), algos)
     evaluation = _check_eval(path, data.get("eval"))
     checkpoint_freq = _check_int(path, "checkpoint_freq", data.get("checkpoint_freq", DEFAULT_CHECKPOINT_FREQ), 1)
     device = data.get("device", "auto")
@@ -327,9 +320,7 @@ def parse_only(values: list[str] | None) -> dict[str, set[str]]:
             if not sep or not val:
                 raise SweepError(f"--only takes key=value items (keys: {', '.join(allowed)}), got {item!r}")
             if key not in allowed:
-                raise SweepError(
-                    f"--only: unknown key {key!r}.{did_you_mean(key, allowed)} Allowed: {', '.join(allowed)}"
-                )
+                raise choice_error("an --only key", key, allowed, SweepError)
             if key == "task":
                 val = wrappers.resolve_task(val).name
             out.setdefault(key, set()).add(val.strip())
