@@ -39,6 +39,7 @@ from harness.agents import (
 )
 from harness.algos import ALGOS
 from harness.baselines import BASELINES, baseline_policy
+from harness.cli_args import from_namespace
 from harness.errors import ConfigError, check_int, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
 
@@ -156,7 +157,53 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def source_from_args(args: argparse.Namespace) -> AgentSource:
+@dataclass(frozen=True)
+class Args:
+    """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
+
+    ``None`` means the flag was not given; ``load_checkpoint`` is a step count.
+    """
+
+    algo: str | None
+    env: str | None
+    folder: str | None
+    exp_id: int
+    load_best: bool
+    load_checkpoint: int | None
+    load_last_checkpoint: bool
+    model: str | None
+    repo_id: str | None
+    revision: str | None
+    trust_pickles: bool
+    n_episodes: int
+    seed: int
+    stochastic: bool
+    env_kwargs: list[str] | None
+    device: str
+    num_threads: int
+    json: str | None
+    video: str | None
+    video_episodes: int
+    video_size: int
+    fps: int
+
+    def __post_init__(self) -> None:
+        """Check the values no other flag decides (those are checked by :func:`source_from_args`)."""
+        check_int("-n/--n-episodes", self.n_episodes)
+        check_int("--video-episodes", self.video_episodes)
+        check_int("--video-size", self.video_size, 16)
+        check_int("--fps", self.fps)
+
+
+def parse_args(argv: list[str] | None = None) -> Args:
+    """Parse and check the command line.
+
+    :raises ConfigError: for a bad value (argparse exits with code 2 for a malformed command line).
+    """
+    return from_namespace(Args, build_parser().parse_args(argv))
+
+
+def source_from_args(args: Args) -> AgentSource:
     """Pick the loading path the flags ask for."""
     given = (("-f", args.folder), ("--model", args.model), ("--repo-id", args.repo_id))
     paths = [name for name, value in given if value]
@@ -184,7 +231,8 @@ def source_from_args(args: argparse.Namespace) -> AgentSource:
         raise ConfigError("--load-best/--load-checkpoint/--load-last-checkpoint need -f (a run folder)")
     if args.model:
         return from_model_file(args.model, args.algo, args.env)
-    return from_hub(args.repo_id, args.revision, trust_pickles=args.trust_pickles)
+    # The one path given is neither -f nor --model: it is --repo-id.
+    return from_hub(args.repo_id or "", args.revision, trust_pickles=args.trust_pickles)
 
 
 def report(result: Evaluation) -> str:
@@ -206,18 +254,15 @@ def report(result: Evaluation) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input."""
-    args = build_parser().parse_args(argv)
 
     def body() -> None:
         import torch
 
         from harness.config import parse_key_values
 
+        args = parse_args(argv)
         if args.num_threads > 0:
             torch.set_num_threads(args.num_threads)
-        check_int("--video-episodes", args.video_episodes)
-        check_int("--video-size", args.video_size, 16)
-        check_int("--fps", args.fps)
         source = source_from_args(args)
         result = evaluate(
             source,

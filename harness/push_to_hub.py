@@ -18,6 +18,7 @@ import os
 import shutil
 import sys
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +26,7 @@ import yaml
 
 from harness import run_record
 from harness.agents import AgentSource, check_repo_id, from_run_folder
+from harness.cli_args import from_namespace
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
 
@@ -204,16 +206,52 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@dataclass(frozen=True)
+class Args:
+    """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
+
+    ``output_dir`` ``None``: ``<run>/hub``.
+    """
+
+    algo: str
+    env: str
+    folder: str
+    exp_id: int
+    load_best: bool
+    repo_id: str
+    output_dir: str | None
+    offline: bool
+    n_eval_episodes: int
+    seed: int
+    video_length: int
+    device: str
+    num_threads: int
+    commit_message: str
+
+    def __post_init__(self) -> None:
+        """Check the repository id and the counts before any run is read."""
+        check_repo_id(self.repo_id)
+        check_int("--n-eval-episodes", self.n_eval_episodes)
+        check_int("--video-length", self.video_length, 0)
+
+
+def parse_args(argv: list[str] | None = None) -> Args:
+    """Parse and check the command line.
+
+    :raises ConfigError: for a bad value (argparse exits with code 2 for a malformed command line).
+    """
+    return from_namespace(Args, build_parser().parse_args(argv))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input or a failed upload."""
-    args = build_parser().parse_args(argv)
 
     def body() -> None:
         import torch
 
+        args = parse_args(argv)
         if args.num_threads > 0:
             torch.set_num_threads(args.num_threads)
-        check_repo_id(args.repo_id)
         source = from_run_folder(args.algo, args.env, args.folder, args.exp_id, load_best=args.load_best)
         output = args.output_dir or Path(str(source.model_path)).parent / "hub"
         folder = write_hub_folder(

@@ -26,9 +26,11 @@ import sys
 import time
 import warnings
 from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from harness.cli_args import from_namespace
 from harness.config import load_yaml
 from harness.errors import check_int, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select
@@ -89,6 +91,82 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@dataclass(frozen=True)
+class RunArgs:
+    """``run``'s flags (same names as in :func:`build_parser`, whose help texts say what they do).
+
+    ``None``: the flag was not given (Slurm's default applies; ``cpus_per_job``: runs per job x threads).
+    """
+
+    sweep: str
+    log_folder: str
+    backend: str
+    workers: int
+    threads_per_run: int
+    only: list[str] | None
+    retry_failed: bool
+    dry_run: bool
+    force_new: bool
+    partition: str | None
+    time: int
+    account: str | None
+    qos: str | None
+    constraint: str | None
+    cpus_per_job: int | None
+    mem_gb: int | None
+    gpus_per_job: int
+    runs_per_job: int
+    array_parallelism: int
+    wait: bool
+
+    def __post_init__(self) -> None:
+        """Check the counts before the sweep file is read."""
+        for flag, value in (
+            ("--workers", self.workers),
+            ("--threads-per-run", self.threads_per_run),
+            ("--runs-per-job", self.runs_per_job),
+        ):
+            check_int(flag, value, 1, SweepError)
+
+
+@dataclass(frozen=True)
+class StatusArgs:
+    """``status``'s flags: the sweep file, the log folder, and ``--json``."""
+
+    sweep: str
+    log_folder: str
+    json: bool
+
+
+@dataclass(frozen=True)
+class PlanArgs:
+    """``plan``'s flags: the sweep file, the device whose speeds to use, and the speeds table."""
+
+    sweep: str
+    device: str
+    speeds: str
+
+
+@dataclass(frozen=True)
+class CollectArgs:
+    """``collect``'s flags: the sweep file, the log folder, the destination, and ``--keep-models``."""
+
+    sweep: str
+    log_folder: str
+    to: str
+    keep_models: bool
+
+
+@dataclass(frozen=True)
+class WorkerArgs:
+    """``worker``'s flags (internal): the sweep file, the run ``algo/task/seed``, the sweep folder, threads."""
+
+    sweep: str
+    run: str
+    sweep_root: str
+    threads: int
+
+
 def _format_duration(seconds: float | None) -> str:
     if seconds is None:
         return "-"
@@ -104,16 +182,10 @@ def _root(log_folder: str, sweep: Sweep) -> Path:
     return root
 
 
-def command_run(args: argparse.Namespace) -> int:
+def command_run(args: RunArgs) -> int:
     """``run``: validate everything, then train the runs that are not done."""
     from harness.sweeps import backends
 
-    for flag, value in (
-        ("--workers", args.workers),
-        ("--threads-per-run", args.threads_per_run),
-        ("--runs-per-job", args.runs_per_job),
-    ):
-        check_int(flag, value, 1, SweepError)
     sweep = load_sweep(args.sweep)
     runs = select(sweep.runs, parse_only(args.only))
     root = _root(args.log_folder, sweep)
@@ -204,7 +276,7 @@ def _summary(codes: dict[str, int]) -> int:
     return 0
 
 
-def command_status(args: argparse.Namespace) -> int:
+def command_status(args: StatusArgs) -> int:
     """``status``: a table (or JSON) of every run's state."""
     sweep = load_sweep(args.sweep)
     root = _root(args.log_folder, sweep)
@@ -241,7 +313,7 @@ def load_speeds(path: Path) -> dict[str, Any]:
     return data
 
 
-def command_plan(args: argparse.Namespace) -> int:
+def command_plan(args: PlanArgs) -> int:
     """``plan``: the sweep's size and its cost at measured speeds."""
     sweep = load_sweep(args.sweep)
     table = load_speeds(Path(args.speeds))
@@ -284,7 +356,7 @@ def command_plan(args: argparse.Namespace) -> int:
 LARGE_OR_LIVE = ("*.zip", "*.pkl", "resume", "lock", "progress.yml", "console.log")
 
 
-def command_collect(args: argparse.Namespace) -> int:
+def command_collect(args: CollectArgs) -> int:
     """``collect``: copy every finished run's records, config, monitor and evaluations."""
     import shutil
 
@@ -312,18 +384,30 @@ def command_collect(args: argparse.Namespace) -> int:
     return 0
 
 
+def _dispatch(namespace: argparse.Namespace) -> int:
+    # One typed arguments object per subcommand; "command" names the subcommand, it is no flag.
+    command = namespace.command
+    if command == "run":
+        return command_run(from_namespace(RunArgs, namespace, exclude=["command"]))
+    if command == "status":
+        return command_status(from_namespace(StatusArgs, namespace, exclude=["command"]))
+    if command == "plan":
+        return command_plan(from_namespace(PlanArgs, namespace, exclude=["command"]))
+    return command_collect(from_namespace(CollectArgs, namespace, exclude=["command"]))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; exit code 2 with one line on bad input."""
-    args = build_parser().parse_args(argv)
-    if args.command == "worker":
+    namespace = build_parser().parse_args(argv)
+    if namespace.command == "worker":
         from harness.sweeps.worker import worker_main
 
-        return worker_main(args.sweep, args.run, args.sweep_root, args.threads)
-    handlers = {"run": command_run, "status": command_status, "plan": command_plan, "collect": command_collect}
+        worker = from_namespace(WorkerArgs, namespace, exclude=["command"])
+        return worker_main(worker.sweep, worker.run, worker.sweep_root, worker.threads)
     result: dict[str, int] = {}
 
     def body() -> None:
-        result["code"] = handlers[args.command](args)
+        result["code"] = _dispatch(namespace)
 
     code = run_cli(body)
     return code if code else result.get("code", 0)

@@ -4,6 +4,9 @@ The flags are rl-baselines3-zoo's, with the same meaning, plus ``--protocol`` (`
 ``paper``: which bundled hyperparameter set to use). Runs go to ``<log folder>/<algo>/<task>_<N>``
 in rl-zoo's layout, with ``run.yml`` recording seed, protocol, versions, commit and machine.
 Invalid input stops before anything is built, with one line on stderr and exit code 2.
+
+Unlike the other CLIs (``harness.cli_args``), train keeps argparse's ``Namespace``: it is handed
+to rl-zoo's ``ExperimentManager``, which takes that object itself.
 """
 
 from __future__ import annotations

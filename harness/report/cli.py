@@ -25,8 +25,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
+from harness.cli_args import from_namespace
 from harness.errors import ConfigError, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
@@ -55,17 +57,44 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@dataclass(frozen=True)
+class Args:
+    """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
+
+    ``iqm_tasks`` ``None``: every task; ``paper_csv`` ``None``: the bundled copy.
+    """
+
+    log_folder: str
+    output: str
+    baseline_episodes: int
+    baseline_seed: int
+    iqm_tasks: list[str] | None
+    paper_csv: str | None
+    curve_style: str
+    refuse_mixed: bool
+
+    def __post_init__(self) -> None:
+        """Refuse a log folder that does not exist, before anything is read or written."""
+        if not Path(self.log_folder).is_dir():
+            raise ConfigError(f"log folder {self.log_folder!r} does not exist")
+
+
+def parse_args(argv: list[str] | None = None) -> Args:
+    """Parse and check the command line.
+
+    :raises ConfigError: for a bad value (argparse exits with code 2 for a malformed command line).
+    """
+    return from_namespace(Args, build_parser().parse_args(argv))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input."""
-    args = build_parser().parse_args(argv)
 
     def body() -> None:
-        folder = Path(args.log_folder)
-        if not folder.is_dir():
-            raise ConfigError(f"log folder {args.log_folder!r} does not exist")
+        args = parse_args(argv)
         command = "python -m harness.report " + " ".join(argv if argv is not None else sys.argv[1:])
         path = build_report(
-            folder,
+            Path(args.log_folder),
             Path(args.output),
             baseline_episodes=args.baseline_episodes,
             baseline_seed=args.baseline_seed,
