@@ -4,6 +4,9 @@ The flags are rl-baselines3-zoo's, with the same meaning, plus ``--protocol`` (`
 ``paper``: which bundled hyperparameter set to use). Runs go to ``<log folder>/<algo>/<task>_<N>``
 in rl-zoo's layout, with ``run.yml`` recording seed, protocol, versions, commit and machine.
 Invalid input stops before anything is built, with one line on stderr and exit code 2.
+
+Unlike the other CLIs (``harness.cli_args``), train keeps argparse's ``Namespace``: it is handed
+to rl-zoo's ``ExperimentManager``, which takes that object itself.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness import tuning
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
-from harness.errors import ConfigError, run_cli
+from harness.errors import ConfigError, check_int, run_cli
 from wrappers.factory import check_env_kwargs
 
 
@@ -54,14 +57,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _validate_counts(args: argparse.Namespace) -> None:
-    for flag, value, minimum in (
-        ("--eval-episodes", args.eval_episodes, 1),
-        ("--n-eval-envs", args.n_eval_envs, 1),
-    ):
-        if value < minimum:
-            raise ConfigError(f"{flag} must be >= {minimum}, got {value}")
-    if args.n_timesteps == 0 or args.n_timesteps < -1:
-        raise ConfigError(f"--n-timesteps must be a positive number of steps, got {args.n_timesteps}")
+    check_int("--eval-episodes", args.eval_episodes)
+    check_int("--n-eval-envs", args.n_eval_envs)
+    if args.n_timesteps != -1:  # -1: the hyperparameter file's budget
+        check_int("--n-timesteps", args.n_timesteps)
     if args.trained_agent:
         path = Path(args.trained_agent)
         if path.suffix != ".zip" or not path.is_file():
