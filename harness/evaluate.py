@@ -40,6 +40,7 @@ from harness.agents import (
 from harness.algos import ALGOS
 from harness.baselines import BASELINES, baseline_policy
 from harness.cli_args import from_namespace
+from harness.config import check_device
 from harness.errors import ConfigError, check_int, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
 
@@ -190,6 +191,7 @@ class Args:
     def __post_init__(self) -> None:
         """Check the values no other flag decides (those are checked by :func:`source_from_args`)."""
         check_int("-n/--n-episodes", self.n_episodes)
+        check_device("--device", self.device)
         check_int("--video-episodes", self.video_episodes)
         check_int("--video-size", self.video_size, 16)
         check_int("--fps", self.fps)

@@ -27,6 +27,7 @@ import yaml
 from harness import run_record
 from harness.agents import AgentSource, check_repo_id, from_run_folder
 from harness.cli_args import from_namespace
+from harness.config import check_device
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
 
@@ -231,6 +232,7 @@ class Args:
     def __post_init__(self) -> None:
         """Check the repository id and the counts before any run is read."""
         check_repo_id(self.repo_id)
+        check_device("--device", self.device)
         check_int("--n-eval-episodes", self.n_eval_episodes)
         check_int("--video-length", self.video_length, 0)
 

@@ -20,7 +20,7 @@ from typing import Any
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness import tuning
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
-from harness.config import PROTOCOLS, parse_key_values, resolve_hyperparams
+from harness.config import PROTOCOLS, check_device, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, check_int, run_cli
 from wrappers.factory import check_env_kwargs
 
@@ -57,6 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _validate_counts(args: argparse.Namespace) -> None:
+    check_device("--device", args.device)
     check_int("--eval-episodes", args.eval_episodes)
     check_int("--n-eval-envs", args.n_eval_envs)
     if args.n_timesteps != -1:  # -1: the hyperparameter file's budget

@@ -346,3 +346,27 @@ def test_as_config_error_keeps_the_message_and_only_converts_bad_values() -> Non
     assert str(info.value) == "frame_stack must be an integer >= 1, got 0"
     with pytest.raises(RenderingUnavailableError), as_config_error():
         raise RenderingUnavailableError("no GL")
+
+
+def test_device_cuda_without_cuda_is_refused_not_silently_cpu(monkeypatch: pytest.MonkeyPatch) -> None:
+    import torch
+
+    from harness.config import check_device
+
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    with pytest.raises(ConfigError, match=r"^--device cuda: CUDA is not available here \(.*\); use --device cpu"):
+        check_device("--device", "cuda")
+    assert check_device("--device", "cpu") == "cpu"
+    assert check_device("--device", "auto") == "auto"
+
+
+def test_device_index_beyond_the_cards_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    import torch
+
+    from harness.config import check_device
+
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    monkeypatch.setattr(torch.cuda, "device_count", lambda: 2)
+    assert check_device("--device", "cuda:1") == "cuda:1"
+    with pytest.raises(ConfigError, match=r"^--device cuda:2: this machine has 2 CUDA device\(s\), cuda:0 to cuda:1$"):
+        check_device("--device", "cuda:2")

@@ -193,6 +193,7 @@ def test_upload_failure_is_one_line_and_keeps_the_folder(
         (["--algo", "random", "--env", TASK, "-f", "{logs}"], "takes --env TASK and none of"),
         (["--algo", "zero", "--env", TASK, "-n", "0"], "-n/--n-episodes must be an integer >= 1, got 0"),
         (["--model", "{run}/best_model.zip", "--video", "{tmp}/v.avi"], "must be one of ['.mp4', '.gif'], got '.avi'"),
+        (["--model", "{run}/best_model.zip", "--device", "cuda:99"], "--device cuda:99: "),
     ],
 )
 def test_bad_input_is_one_line_naming_the_problem(

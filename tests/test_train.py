@@ -169,6 +169,10 @@ BAD_INPUT = [
     ),
     (["-i", "missing.zip"], "-i/--trained-agent must be an existing .zip model, got 'missing.zip'"),
     (["-conf", "missing.yml"], "cannot read missing.yml: No such file or directory"),
+    (["--device", "gpu"], "--device must be one of ['auto', 'cpu', 'cuda', 'cuda:<index>'], got 'gpu'."),
+    (["--device", "cuda:x"], "--device must be one of ['auto', 'cpu', 'cuda', 'cuda:<index>'], got 'cuda:x'"),
+    # SB3 would silently train on the CPU; here CUDA is either missing or has fewer devices.
+    (["--device", "cuda:99"], ("--device cuda:99: ",)),
 ]
 
 
