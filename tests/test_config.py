@@ -370,3 +370,13 @@ def test_device_index_beyond_the_cards_is_refused(monkeypatch: pytest.MonkeyPatc
     assert check_device("--device", "cuda:1") == "cuda:1"
     with pytest.raises(ConfigError, match=r"^--device cuda:2: this machine has 2 CUDA device\(s\), cuda:0 to cuda:1$"):
         check_device("--device", "cuda:2")
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3", "ddpg", "drqv2"])
+def test_default_pixel_off_policy_entries_store_frames_once(algo: str) -> None:
+    from wrappers import resolve_task
+
+    entry = resolve_hyperparams(algo, resolve_task("reach_site"), "default").hyperparams
+    assert entry["replay_buffer_class"] == "FrameStackReplayBuffer"
+    assert entry["replay_buffer_kwargs"]["frame_stack"] == entry["env_kwargs"]["frame_stack"] == 3
+    assert entry["buffer_size"] == 800_000

@@ -2,7 +2,9 @@
 default:
   n_timesteps: 500000
   policy: CnnPolicy
-  buffer_size: 50000
+  buffer_size: 800000  # frames stored once (see sac.yml)
+  replay_buffer_class: FrameStackReplayBuffer
+  replay_buffer_kwargs: {frame_stack: 3}
   learning_starts: 2000
   batch_size: 256
   learning_rate: 1.0e-4
