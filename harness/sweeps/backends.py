@@ -58,6 +58,16 @@ def worker_command(sweep_file: Path, run: RunSpec, sweep_root: Path, threads: in
     ]
 
 
+def egl_environment() -> dict[str, str]:
+    """Render on the job's GPU: EGL on the first device Slurm (``CUDA_VISIBLE_DEVICES``) gave it.
+
+    ``MUJOCO_EGL_DEVICE_ID`` picks the EGL device; without it every run would render on GPU 0,
+    whichever card the job was given.
+    """
+    visible = os.environ.get("CUDA_VISIBLE_DEVICES", "0").split(",")[0] or "0"
+    return {"MUJOCO_GL": "egl", "MUJOCO_EGL_DEVICE_ID": visible}
+
+
 @dataclass
 class Launcher:
     """Starts worker processes and stops them on request (shared by both backends).
@@ -261,11 +271,7 @@ class SweepJob:
 
         sweep = load_sweep(self.sweep_file)
         runs = [find_run(sweep.runs, run_id) for run_id in run_ids]
-        extra: dict[str, str] = {}
-        if self.gpu:
-            # Render on the job's GPU: EGL on the first device Slurm gave this job.
-            visible = os.environ.get("CUDA_VISIBLE_DEVICES", "0").split(",")[0]
-            extra = {"MUJOCO_GL": "egl", "MUJOCO_EGL_DEVICE_ID": visible}
+        extra = egl_environment() if self.gpu else {}
         self._launcher = Launcher(Path(self.sweep_file), Path(self.sweep_root), self.threads, extra)
         with concurrent.futures.ThreadPoolExecutor(max_workers=len(runs)) as pool:
             codes = list(pool.map(self._launcher.run, runs))
