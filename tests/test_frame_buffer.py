@@ -424,3 +424,21 @@ def test_pickle_round_trip_keeps_samples_and_drops_the_unfilled_part() -> None:
     stream = io.BytesIO()
     pickle.dump(full, stream)
     assert stream.getbuffer().nbytes > full.frames.nbytes  # a full buffer is stored whole
+
+
+def test_sampled_observations_never_alias_the_stored_frames() -> None:
+    # Samples share memory with their own gathered arrays (no second copy): writing into a
+    # sample must never change the replay.
+    space = spaces.Box(0, 255, (6, 8, 8), np.uint8)
+    buffer = FrameStackReplayBuffer(50, space, spaces.Box(-1, 1, (2,), np.float32), frame_stack=2)
+    rng = np.random.default_rng(0)
+    obs = rng.integers(0, 256, (1, 6, 8, 8), dtype=np.uint8)
+    for _ in range(20):
+        nxt = np.concatenate([obs[:, 3:], rng.integers(0, 256, (1, 3, 8, 8), dtype=np.uint8)], axis=1)
+        buffer.add(obs, nxt, np.zeros((1, 2), np.float32), np.zeros(1), np.zeros(1), [{}])
+        obs = nxt
+    frames = buffer.frames.copy()
+    batch = buffer.sample(8)
+    batch.observations.fill_(0)
+    batch.next_observations.fill_(0)
+    np.testing.assert_array_equal(buffer.frames, frames)
