@@ -3,7 +3,8 @@
 Each CLI (``harness.evaluate``, ``harness.push_to_hub``, ``harness.report``, ``harness.sweep``)
 keeps its ``build_parser`` (flags, defaults, help) and declares a ``@dataclass(frozen=True)``
 with one typed field per flag, checked in its ``__post_init__``; :func:`from_namespace` joins
-the two. ``harness.train`` keeps its ``Namespace``: rl-zoo's ``ExperimentManager`` takes one.
+the two, and :func:`parse_args` is what each ``main`` calls. ``harness.train`` keeps its
+``Namespace``: rl-zoo's ``ExperimentManager`` takes one.
 """
 
 from __future__ import annotations
@@ -36,3 +37,12 @@ def from_namespace(cls: type[ArgsT], namespace: argparse.Namespace, exclude: Ite
         # Caught by the CLI tests: a flag added to the parser but not to the dataclass, or the reverse.
         raise TypeError(f"{cls.__name__} and its parser disagree: {sorted(set(values) ^ names)}")
     return cls(**values)
+
+
+def parse_args(cls: type[ArgsT], parser: argparse.ArgumentParser, argv: list[str] | None = None) -> ArgsT:
+    """Parse ``argv`` (default: the command line) with ``parser`` and check it into ``cls``.
+
+    :raises HarnessError: from ``cls``'s checks, for a bad value (argparse itself exits with code 2
+        for a malformed command line).
+    """
+    return from_namespace(cls, parser.parse_args(argv))

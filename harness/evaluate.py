@@ -39,7 +39,7 @@ from harness.agents import (
 )
 from harness.algos import ALGOS
 from harness.baselines import BASELINES, baseline_policy
-from harness.cli_args import from_namespace
+from harness.cli_args import parse_args
 from harness.config import check_device
 from harness.errors import ConfigError, check_int, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
@@ -197,14 +197,6 @@ class Args:
         check_int("--fps", self.fps)
 
 
-def parse_args(argv: list[str] | None = None) -> Args:
-    """Parse and check the command line.
-
-    :raises ConfigError: for a bad value (argparse exits with code 2 for a malformed command line).
-    """
-    return from_namespace(Args, build_parser().parse_args(argv))
-
-
 def source_from_args(args: Args) -> AgentSource:
     """Pick the loading path the flags ask for."""
     given = (("-f", args.folder), ("--model", args.model), ("--repo-id", args.repo_id))
@@ -262,7 +254,7 @@ def main(argv: list[str] | None = None) -> int:
 
         from harness.config import parse_key_values
 
-        args = parse_args(argv)
+        args = parse_args(Args, build_parser(), argv)
         if args.num_threads > 0:
             torch.set_num_threads(args.num_threads)
         source = source_from_args(args)

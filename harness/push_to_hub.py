@@ -26,7 +26,7 @@ import yaml
 
 from harness import run_record
 from harness.agents import AgentSource, check_repo_id, from_run_folder
-from harness.cli_args import from_namespace
+from harness.cli_args import parse_args
 from harness.config import check_device
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
@@ -237,21 +237,13 @@ class Args:
         check_int("--video-length", self.video_length, 0)
 
 
-def parse_args(argv: list[str] | None = None) -> Args:
-    """Parse and check the command line.
-
-    :raises ConfigError: for a bad value (argparse exits with code 2 for a malformed command line).
-    """
-    return from_namespace(Args, build_parser().parse_args(argv))
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input or a failed upload."""
 
     def body() -> None:
         import torch
 
-        args = parse_args(argv)
+        args = parse_args(Args, build_parser(), argv)
         if args.num_threads > 0:
             torch.set_num_threads(args.num_threads)
         source = from_run_folder(args.algo, args.env, args.folder, args.exp_id, load_best=args.load_best)

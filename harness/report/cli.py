@@ -28,7 +28,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.cli_args import from_namespace
+from harness.cli_args import parse_args
 from harness.errors import ConfigError, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
@@ -79,19 +79,11 @@ class Args:
             raise ConfigError(f"log folder {self.log_folder!r} does not exist")
 
 
-def parse_args(argv: list[str] | None = None) -> Args:
-    """Parse and check the command line.
-
-    :raises ConfigError: for a bad value (argparse exits with code 2 for a malformed command line).
-    """
-    return from_namespace(Args, build_parser().parse_args(argv))
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input."""
 
     def body() -> None:
-        args = parse_args(argv)
+        args = parse_args(Args, build_parser(), argv)
         command = "python -m harness.report " + " ".join(argv if argv is not None else sys.argv[1:])
         path = build_report(
             Path(args.log_folder),
