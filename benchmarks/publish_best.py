@@ -10,7 +10,7 @@ deterministic evaluation into ``results.json``, from the evaluation seed shared 
 baselines). Then it plays the random and zero-action baselines on the same episodes and writes
 ``index.yml``: per folder the chosen seed and why, the sweep's final return of every seed, the
 published evaluation, the baselines, and whether the evaluation beats each baseline with
-non-overlapping 95% intervals (mean +- 1.96 standard errors over the episodes, the report's rule).
+non-overlapping 95% Student-t intervals over the episodes (the report's rule, one helper).
 ``tests/test_published.py`` replays every folder and checks these claims.
 
 Needs the final model zips of the chosen runs (``<task>.zip`` in each run folder): run it where
@@ -20,7 +20,6 @@ the sweep ran, or where ``harness.sweep collect --keep-models`` copied them.
 from __future__ import annotations
 
 import argparse
-import math
 import subprocess
 import sys
 from collections.abc import Sequence
@@ -31,17 +30,16 @@ import numpy as np
 
 from harness import run_record
 from harness.evaluate import DEFAULT_SEED
+from harness.report.stats import beats_interval, mean_interval
 from harness.sweeps.spec import load_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def interval(values: Sequence[float]) -> dict[str, float]:
-    """Mean and its 95% normal interval (mean +- 1.96 standard errors)."""
-    array = np.asarray(values, dtype=float)
-    mean = float(array.mean())
-    half = 1.96 * float(array.std(ddof=1)) / math.sqrt(len(array)) if len(array) > 1 else 0.0
-    return {"mean": mean, "ci_low": mean - half, "ci_high": mean + half}
+    """Mean and its 95% Student-t interval: the report's rule (``harness.report.stats.mean_interval``)."""
+    low, high = mean_interval(values)
+    return {"mean": float(np.mean(values)), "ci_low": low, "ci_high": high}
 
 
 def final_returns(sweep_folder: Path, algo: str, task: str, seeds: list[int]) -> dict[int, float]:
@@ -74,6 +72,7 @@ def main() -> None:
     algos = list(dict.fromkeys(run.algo for run in sweep.runs))
     entries: list[dict[str, Any]] = []
     baselines: dict[str, dict[str, Any]] = {}
+    results_by_folder: dict[str, list[float]] = {}
     for task in args.tasks:
         for algo in algos:
             finals = final_returns(sweep_folder, algo, task, seeds)
@@ -88,6 +87,7 @@ def main() -> None:
             print("+", " ".join(cmd[1:]), flush=True)
             subprocess.run(cmd, check=True, cwd=ROOT)
             results = run_record.read_mapping(args.out / name / "results.json")
+            results_by_folder[name] = [float(r) for r in results["returns"]]
             entries.append(
                 {
                     "folder": name,
@@ -106,14 +106,14 @@ def main() -> None:
         }
     for entry in entries:
         for policy, stats in baselines[entry["task"]].items():
-            entry[f"beats_{policy}"] = bool(entry["published_eval"]["ci_low"] > stats["ci_high"])
+            entry[f"beats_{policy}"] = beats_interval(results_by_folder[entry["folder"]], stats["ci_high"])
     index = {
         "command": "python benchmarks/publish_best.py " + " ".join(sys.argv[1:]),
         "commit": run_record.git_state()["commit"],
         "machine": run_record.machine()["hostname"],
         "episodes": args.episodes,
         "eval_seed": DEFAULT_SEED,
-        "rule": "beats_<baseline>: the published evaluation's 95% interval (mean +- 1.96 SE) lies above the "
+        "rule": "beats_<baseline>: the published evaluation's 95% Student-t interval lies above the "
         "baseline's, both over the same episodes (seeds eval_seed .. eval_seed + episodes - 1)",
         "baselines": baselines,
         "folders": entries,

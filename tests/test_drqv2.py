@@ -7,6 +7,7 @@ on CPU. Torch runs on one thread here: on a shared 2-core machine two threads ar
 from __future__ import annotations
 
 import hashlib
+import json
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -29,9 +30,11 @@ from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.errors import DrQV2ConfigError
 from drqv2.policies import DrQV2Encoder, DrQV2Policy, sample_action
 from drqv2.schedules import ConstantSchedule, LinearSchedule, parse_schedule
+from harness import evaluate, push_to_hub
 from harness.algos import ALGOS
 from harness.config import resolve_hyperparams
 from harness.train import main
+from tests.hub_cache import fill_hub_cache
 from wrappers import PAPER_TASKS, resolve_task
 from wrappers.transforms import FrameStack
 
@@ -499,6 +502,24 @@ def test_cli_trains_saves_and_resumes_drqv2(tmp_path: Path) -> None:
     assert model.num_timesteps == 200 and model.compute_dtype == "bfloat16"
     model.load_replay_buffer(tmp_path / "drqv2" / "reach_site_2" / "replay_buffer.pkl")
     assert isinstance(model.replay_buffer, FrameStackReplayBuffer) and model.replay_buffer.size() == 200
+
+
+def test_drqv2_hub_folder_loads_offline_and_replays_its_evaluation(tmp_path: Path, offline_hub: Path) -> None:
+    # The pixel path of push_to_hub -> hub cache -> evaluate --repo-id: frame stack, action repeat
+    # and render quality travel with the folder; the replay matches the recorded episode.
+    assert main(cli_args(tmp_path)) == 0
+    folder = tmp_path / "hub"
+    argv = ["--algo", "drqv2", "--env", "reach_site", "-f", str(tmp_path), "--repo-id", "me/drqv2-reach_site"]
+    assert push_to_hub.main([*argv, "--output-dir", str(folder), "--n-eval-episodes", "1", "--num-threads", "1"]) == 0
+    recorded = json.loads((folder / "results.json").read_text())
+    assert recorded["env_kwargs"]["action_repeat"] == 4 and recorded["env_kwargs"]["render_quality"] == "fast"
+    fill_hub_cache(offline_hub, "me/drqv2-reach_site", folder)
+    out = tmp_path / "again.json"
+    argv = ["--repo-id", "me/drqv2-reach_site", "--trust-pickles", "-n", "1", "--seed", str(recorded["seed"])]
+    assert evaluate.main([*argv, "--json", str(out), "--num-threads", "1"]) == 0
+    again = json.loads(out.read_text())
+    assert (again["algo"], again["env_kwargs"]) == ("drqv2", recorded["env_kwargs"])
+    assert again["returns"] == pytest.approx(recorded["returns"], rel=1e-5, abs=1e-6)
 
 
 def test_frame_buffer_serves_sac_through_the_cli(tmp_path: Path) -> None:

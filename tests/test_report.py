@@ -22,6 +22,8 @@ from harness.report.stats import (
     aggregates,
     algo_means,
     beats,
+    cell,
+    cell_interval,
     final_scores,
     iqm_with_ci,
     mean_interval,
@@ -303,10 +305,16 @@ def test_protocol_and_budget_split_rows_too(tmp_path: Path) -> None:
 
 
 def test_beats_random_needs_the_seed_interval_above_the_baseline_interval() -> None:
-    baseline = Cell(mean=5.0, std=10.0, n=100, unit="episodes")  # 95% interval up to 6.96
+    baseline = Cell(mean=5.0, std=10.0, n=100, unit="episodes")
+    # t(0.975, 99) = 1.984, sample std 10 * sqrt(100 / 99) = 10.05 -> interval up to 6.995
+    assert cell_interval(baseline)[1] == pytest.approx(6.995, abs=1e-3)
+    episodes = np.random.default_rng(0).normal(5.0, 10.0, size=100).tolist()
+    assert cell_interval(cell(episodes, unit="episodes")) == pytest.approx(mean_interval(episodes), rel=1e-12)
     assert beats([20.0, 21.0, 22.0], baseline) == "yes"
-    # Mean above the baseline, but the t-interval of 3 spread seeds reaches below 6.96.
+    # Mean above the baseline, but the t-interval of 3 spread seeds reaches below 6.995.
     assert beats([2.0, 20.0, 38.0], baseline) == "no"
+    # Above the baseline's mean, not above its interval: not beaten.
+    assert beats([6.0, 6.5, 7.0], baseline) == "no"
     assert beats([50.0], baseline) == "n/a"
     low, high = mean_interval([2.0, 20.0, 38.0])
     # t(0.975, 2) = 4.303; sample std 18 -> half width 4.303 * 18 / sqrt(3) = 44.72

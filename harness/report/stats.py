@@ -152,28 +152,48 @@ def aggregates(
     return result
 
 
-def mean_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
-    """Student-t interval of the mean of ``values`` (``(mean, mean)`` for one value)."""
+def t_interval(mean: float, sample_std: float, n: int, level: float = 0.95) -> tuple[float, float]:
+    """Student-t interval of a mean from its sample std (ddof=1) and count (``(mean, mean)`` for n < 2).
+
+    The project's one interval rule: the report's tables, the published agents' ``index.yml``
+    and ``tests/test_published.py`` all decide "beats a baseline" with it.
+    """
     from scipy import stats
 
+    if n < 2:
+        return mean, mean
+    half = float(stats.t.ppf(0.5 + level / 2, n - 1) * sample_std / np.sqrt(n))
+    return mean - half, mean + half
+
+
+def mean_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+    """Student-t interval of the mean of ``values`` (``(mean, mean)`` for one value)."""
     arr = np.asarray(values, dtype=np.float64)
-    if len(arr) < 2:
-        return float(arr.mean()), float(arr.mean())
-    half = float(stats.t.ppf(0.5 + level / 2, len(arr) - 1) * arr.std(ddof=1) / np.sqrt(len(arr)))
-    return float(arr.mean()) - half, float(arr.mean()) + half
+    sample_std = float(arr.std(ddof=1)) if len(arr) > 1 else 0.0
+    return t_interval(float(arr.mean()), sample_std, len(arr), level)
+
+
+def cell_interval(c: Cell, level: float = 0.95) -> tuple[float, float]:
+    """:func:`mean_interval` of the values a :class:`Cell` summarises (it keeps the population std)."""
+    sample_std = c.std * np.sqrt(c.n / (c.n - 1)) if c.n > 1 else 0.0
+    return t_interval(c.mean, float(sample_std), c.n, level)
+
+
+def beats_interval(values: Sequence[float], baseline_high: float) -> bool:
+    """Whether the 95% interval of the mean of ``values`` lies wholly above ``baseline_high``."""
+    return len(values) >= 2 and mean_interval(values)[0] > baseline_high
 
 
 def beats(values: Sequence[float], baseline: Cell | None) -> str:
     """``yes`` when the 95% interval of the seed mean lies above the baseline's 95% interval.
 
-    Non-overlapping intervals: stricter than lying above the baseline's mean. ``n/a`` for one
-    seed (no interval) or when the baseline was not played.
+    Non-overlapping intervals: stricter than lying above the baseline's mean. Both are Student-t
+    intervals (:func:`t_interval`), the baseline's over its episodes. ``n/a`` for one seed (no
+    interval) or when the baseline was not played.
     """
     if baseline is None or len(values) < 2:
         return "n/a"
-    low, _ = mean_interval(values)
-    base_high = baseline.mean + 1.96 * baseline.std / np.sqrt(max(baseline.n, 1))
-    return "yes" if low > base_high else "no"
+    return "yes" if beats_interval(values, cell_interval(baseline)[1]) else "no"
 
 
 def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, int, int]]:

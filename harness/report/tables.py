@@ -89,8 +89,8 @@ def final_markdown(
     lines = [
         "Final performance: mean evaluation return at the matched budget of each task (the last evaluation",
         "every run of the task reached); mean ± population std over seeds, and the 95% t-interval of the",
-        "seed mean. *beats random / zero*: that interval lies above the baseline's 95% interval",
-        "(mean ± 1.96 standard errors over its episodes); n/a with one seed.",
+        "seed mean. *beats random / zero*: that interval lies above the baseline's 95% t-interval",
+        "(over its episodes); n/a with one seed.",
         "",
         "| task | matched budget (agent steps) | algo | final return | 95% CI | seeds | beats random | beats zero |",
         "|---|---|---|---|---|---|---|---|",
