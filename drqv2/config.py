@@ -38,14 +38,18 @@ def check_stddev_clip(value: object) -> float:
     return float(value)
 
 
-def check_channels_last(value: object) -> bool:
-    """Validate ``channels_last`` (true or false).
+def check_flag(name: str) -> Callable[[object], bool]:
+    """The check of the true/false setting ``name`` (``channels_last``, ``prefetch``).
 
-    :raises DrQV2ConfigError: naming the value.
+    :raises DrQV2ConfigError: (from the check) naming the setting and the value.
     """
-    if not isinstance(value, bool):
-        raise DrQV2ConfigError(f"channels_last must be true or false, got {value!r}")
-    return value
+
+    def check(value: object) -> bool:
+        if not isinstance(value, bool):
+            raise DrQV2ConfigError(f"{name} must be true or false, got {value!r}")
+        return value
+
+    return check
 
 
 #: DrQ-v2's own constructor arguments and their checks.
@@ -55,5 +59,6 @@ HYPERPARAM_CHECKS: dict[str, Callable[[object], object]] = {
     "augmentation_pad": check_pad,
     "augmentation_mode": check_mode,
     "compute_dtype": check_compute_dtype,
-    "channels_last": check_channels_last,
+    "channels_last": check_flag("channels_last"),
+    "prefetch": check_flag("prefetch"),
 }

@@ -17,6 +17,10 @@ Reference: facebookresearch/drqv2 @ c0c650b (``drqv2.py``, ``utils.py``). What f
 - One update every 2 agent steps (``train_freq=2``, ``gradient_steps=1``), batch 256, three Adams
   at lr 1e-4, n-step 3, gamma 0.99.
 
+``prefetch=True`` draws the next batch on a background thread while the update runs (the
+reference overlaps through its DataLoader workers); what that changes is declared in
+:mod:`drqv2.prefetch`.
+
 Where SB3's loop differs by construction: the first update comes at agent step 2002 (SB3 trains
 once ``num_timesteps > learning_starts``), the reference's at 2000.
 """
@@ -43,6 +47,7 @@ from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.config import HYPERPARAM_CHECKS
 from drqv2.errors import DrQV2ConfigError
 from drqv2.policies import CnnPolicy, DrQV2Actor, DrQV2Critic, DrQV2Policy, sample_action
+from drqv2.prefetch import BatchPrefetcher
 from drqv2.schedules import ScheduleSpec, parse_schedule
 
 SelfDrQV2 = TypeVar("SelfDrQV2", bound="DrQV2")
@@ -75,6 +80,8 @@ class DrQV2(OffPolicyAlgorithm):
         (the same shifts as an exact integer crop on uint8: faster, equal up to rounding).
     :param compute_dtype: ``"float32"`` or ``"bfloat16"``: autocast for the convolutions.
     :param channels_last: NHWC memory format for the convolutions (faster on CPU with oneDNN).
+    :param prefetch: draw the next replay batch on a background thread during each update
+        (needs :class:`~drqv2.buffers.FrameStackReplayBuffer`; see :mod:`drqv2.prefetch`).
     :param stats_window_size: episodes averaged in the rollout logs.
     :param tensorboard_log: the TensorBoard folder, if any.
     :param policy_kwargs: the policy's arguments (``feature_dim``, ``net_arch``, ...).
@@ -113,6 +120,7 @@ class DrQV2(OffPolicyAlgorithm):
         augmentation_mode: str = "grid_sample",
         compute_dtype: str = "float32",
         channels_last: bool = False,
+        prefetch: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -153,6 +161,10 @@ class DrQV2(OffPolicyAlgorithm):
         self.augmentation_mode = augmentation_mode
         self.compute_dtype = compute_dtype
         self.channels_last = channels_last
+        self.prefetch = prefetch
+        # The indices of the batch drawn ahead, kept through save/load (drqv2.prefetch).
+        self._prefetched_indices: np.ndarray | None = None
+        self._prefetcher: BatchPrefetcher | None = None
         if _init_setup_model:
             self._setup_model()
 
@@ -212,6 +224,10 @@ class DrQV2(OffPolicyAlgorithm):
         self._convert_train_freq()
         self._create_aliases()
         self.augmentation = RandomShiftsAug(self.augmentation_pad, self.augmentation_mode)
+        if self.prefetch and not issubclass(buffer_class, FrameStackReplayBuffer):
+            raise DrQV2ConfigError(
+                f"prefetch needs replay_buffer_class FrameStackReplayBuffer, got {buffer_class.__name__}"
+            )
 
     def _create_aliases(self) -> None:
         self.encoder = self.policy.encoder
@@ -304,6 +320,22 @@ class DrQV2(OffPolicyAlgorithm):
         self.policy.actor_optimizer.step()
         return {"actor_loss": actor_loss.item()}
 
+    def _batch_prefetcher(self) -> BatchPrefetcher:
+        # Built on first use and rebuilt when load_replay_buffer replaced the buffer.
+        assert isinstance(self.replay_buffer, FrameStackReplayBuffer)  # checked in _setup_model
+        if self._prefetcher is None or self._prefetcher.buffer is not self.replay_buffer:
+            if self._prefetcher is not None:
+                self._prefetcher.close()
+            self._prefetcher = BatchPrefetcher(self.replay_buffer)
+        return self._prefetcher
+
+    def _next_batch(self, batch_size: int) -> ReplayBufferSamples:
+        assert self.replay_buffer is not None  # set by _setup_model; for mypy
+        if not self.prefetch:
+            return self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
+        saved, self._prefetched_indices = self._prefetched_indices, None
+        return self._batch_prefetcher().take(batch_size, self._vec_normalize_env, saved)
+
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         """Do ``gradient_steps`` DrQ-v2 updates from replay (see the module docstring)."""
         assert self.replay_buffer is not None  # set by _setup_model; for mypy
@@ -313,7 +345,9 @@ class DrQV2(OffPolicyAlgorithm):
         totals: dict[str, float] = {}
         for _ in range(gradient_steps):
             self._n_updates += 1
-            replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
+            replay_data = self._next_batch(batch_size)
+            if self.prefetch:
+                self._batch_prefetcher().start(batch_size, self._vec_normalize_env)
             # uint8 from the replay; the augmentation works on the 0-255 scale before the encoder
             # normalises (grid_sample in float, crop still in uint8). Independent shifts for each.
             obs = self.augmentation(replay_data.observations)
@@ -323,6 +357,10 @@ class DrQV2(OffPolicyAlgorithm):
             polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
             for key, value in metrics.items():
                 totals[key] = totals.get(key, 0.0) + value
+        if self.prefetch:
+            # Nothing may read the buffer while the env steps add to it; the waiting batch's
+            # indices are what a checkpoint saves.
+            self._prefetched_indices = self._batch_prefetcher().wait()
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/stddev", std)
         for key, value in totals.items():
@@ -351,7 +389,9 @@ class DrQV2(OffPolicyAlgorithm):
 
     def _excluded_save_params(self) -> list[str]:
         # Aliases of policy parts (saved in the policy's state dict) and the stateless augmenter.
-        return [*super()._excluded_save_params(), "encoder", "actor", "critic", "critic_target", "augmentation"]
+        # The prefetcher (a thread) is rebuilt on use; the indices of its waiting batch are saved.
+        excluded = ["encoder", "actor", "critic", "critic_target", "augmentation", "_prefetcher"]
+        return [*super()._excluded_save_params(), *excluded]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts = ["policy", "policy.encoder_optimizer", "policy.actor_optimizer", "policy.critic_optimizer"]

@@ -20,6 +20,7 @@ import yaml
 from gymnasium import spaces
 from scipy import stats
 from stable_baselines3 import DDPG, SAC, TD3
+from stable_baselines3.common.buffers import NStepReplayBuffer
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
@@ -29,6 +30,7 @@ from drqv2.augmentation import RandomShiftsAug
 from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.errors import DrQV2ConfigError
 from drqv2.policies import DrQV2Encoder, DrQV2Policy, sample_action
+from drqv2.prefetch import BatchPrefetcher
 from drqv2.schedules import ConstantSchedule, LinearSchedule, parse_schedule
 from harness import evaluate, push_to_hub
 from harness.algos import ALGOS
@@ -423,6 +425,79 @@ def test_save_load_continue(tmp_path: Path) -> None:
     assert loaded.num_timesteps == 300 and loaded.replay_buffer.size() == 300
     assert loaded.policy.critic_optimizer.state_dict()["state"][0]["step"].item() == step_before + 50
     assert changed(weights, loaded.policy)
+
+
+# --------------------------------------------------------------------------- prefetching
+
+
+def test_prefetch_within_one_train_call_gives_the_batches_of_sampling_in_turn() -> None:
+    # Same seed, same filled buffer: 6 updates in one call change nothing but the timing.
+    hashes = []
+    for prefetch in (False, True):
+        model = filled_model(prefetch=prefetch)
+        model.train(gradient_steps=6, batch_size=16)
+        hashes.append(param_hash(model))
+        if prefetch:
+            assert model._prefetcher is not None and model._prefetcher._future is None, "nothing reads during adds"
+            assert model._prefetched_indices is not None and len(model._prefetched_indices) == 16
+    assert hashes[0] == hashes[1]
+
+
+def test_first_batch_of_a_train_call_was_drawn_before_the_rollout(monkeypatch: pytest.MonkeyPatch) -> None:
+    model = filled_model(prefetch=True)
+    model.train(gradient_steps=1, batch_size=16)
+    buffer = model.replay_buffer
+    assert isinstance(buffer, FrameStackReplayBuffer) and model._prefetched_indices is not None
+    waiting = model._prefetched_indices.copy()
+    expected = buffer._get_samples(waiting)
+    size_before = buffer.size()
+    used: list[ReplayBufferSamples] = []
+    next_batch = model._next_batch
+
+    def spy(batch_size: int) -> ReplayBufferSamples:
+        used.append(next_batch(batch_size))
+        return used[-1]
+
+    monkeypatch.setattr(model, "_next_batch", spy)
+    model.learn(2, reset_num_timesteps=False)  # two env steps (train_freq 2), then one update
+    assert buffer.size() == size_before + 2 and len(used) == 1
+    for field in ("observations", "actions", "next_observations", "rewards", "dones"):
+        assert th.equal(getattr(used[0], field), getattr(expected, field)), field
+    assert waiting.max() < size_before, "drawn before the two new transitions were added"
+
+
+def test_prefetch_needs_the_frame_buffer() -> None:
+    with pytest.raises(DrQV2ConfigError, match="prefetch needs replay_buffer_class FrameStackReplayBuffer"):
+        tiny_model(prefetch=True, replay_buffer_class=NStepReplayBuffer, replay_buffer_kwargs={})
+    with pytest.raises(DrQV2ConfigError, match="prefetch must be true or false, got 'yes'"):
+        tiny_model(prefetch="yes")
+
+
+def test_saved_model_keeps_the_waiting_batch(tmp_path: Path) -> None:
+    # A checkpoint saves model and buffer at the same instant: the loaded model's first batch is
+    # the one the saved model would have used next.
+    model = tiny_model(prefetch=True, learning_starts=60)
+    model.learn(100)
+    assert model._prefetcher is not None and model._prefetched_indices is not None
+    buffer = model.replay_buffer
+    assert isinstance(buffer, FrameStackReplayBuffer)
+    expected = buffer._get_samples(model._prefetched_indices)
+    model.save(tmp_path / "model.zip")
+    model.save_replay_buffer(tmp_path / "replay.pkl")
+    loaded = DrQV2.load(tmp_path / "model.zip", env=colour_env(), device="cpu")
+    loaded.load_replay_buffer(tmp_path / "replay.pkl")
+    assert loaded.prefetch and loaded._prefetched_indices is not None
+    np.testing.assert_array_equal(loaded._prefetched_indices, model._prefetched_indices)
+    first = loaded._next_batch(model.batch_size)
+    for field in ("observations", "actions", "next_observations", "rewards", "dones"):
+        assert th.equal(getattr(first, field), getattr(expected, field)), field
+    # Indices that are not transitions of this buffer (another run's): a new draw, not garbage.
+    prefetcher = BatchPrefetcher(buffer)
+    np.random.seed(5)
+    batch = prefetcher.take(16, saved=np.full(16, buffer.buffer_size - 1))
+    np.random.seed(5)
+    assert th.equal(batch.observations, buffer.sample(16).observations)
+    prefetcher.close()
 
 
 def test_bfloat16_channels_last_match_fp32_numerically() -> None:

@@ -212,13 +212,20 @@ RESUME_CASES = {
         "eval": {"freq": 80, "episodes": 1, "n_envs": 1},
     },
 }
+# The background batch draw (drqv2.prefetch): its waiting batch crosses the checkpoint.
+RESUME_CASES["drqv2-prefetch"] = {
+    **RESUME_CASES["drqv2"],
+    "algos": ["drqv2"],
+    "algo_params": {"drqv2": {**TINY_PARAMS["drqv2"], "prefetch": True}},
+}
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("algo", sorted(RESUME_CASES))
-def test_killed_and_resumed_run_equals_uninterrupted_run(algo: str, tmp_path: Path) -> None:
-    settings = RESUME_CASES[algo]
-    sweep = write_sweep(tmp_path, algos=[algo], seeds=[0], **settings)
+@pytest.mark.parametrize("case", sorted(RESUME_CASES))
+def test_killed_and_resumed_run_equals_uninterrupted_run(case: str, tmp_path: Path) -> None:
+    settings = {"algos": [case], **RESUME_CASES[case]}
+    algo = settings["algos"][0]
+    sweep = write_sweep(tmp_path, seeds=[0], **settings)
     task = settings["tasks"][0]
     run = f"{algo}/{task}/0"
     reference, resumed = tmp_path / "reference", tmp_path / "resumed"
