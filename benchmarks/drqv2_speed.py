@@ -6,7 +6,8 @@ Three measurements:
 
 1. Updates per second at batch 256 on 84x84x9 uint8 observations (3 stacked RGB frames, 9-D
    actions, the reference networks), for each compute setting: fp32, fp32 + channels_last,
-   bfloat16 autocast, bfloat16 + channels_last, and that with the crop augmentation mode. One
+   bfloat16 autocast, bfloat16 + channels_last, and that with the crop augmentation mode, then
+   that last one with ``prefetch`` off and on in alternating rounds (:mod:`drqv2.prefetch`). One
    update = sample, augment obs and next_obs,
    critic + encoder step, actor step, target update (``DrQV2.train``). Sampling and augmentation
    are timed on their own too.
@@ -156,6 +157,26 @@ def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
         )
         setting = f"{dtype:>14s} {channels_last!s:>14s} {mode:>12s}"
         print(f"{setting} {seconds:9.3f} {1 / seconds:10.2f} {baseline / seconds:8.2f}x{peak}", flush=True)
+    bench_prefetch(model, batch_size, repeats, device, sample)
+
+
+def bench_prefetch(model: DrQV2, batch_size: int, repeats: int, device: th.device, sample: float) -> None:
+    """Print the update of the last setting with and without ``prefetch``, in alternating rounds.
+
+    ``hidden`` is the part of one sample's time that the background draw took off the update.
+    """
+    times: dict[bool, list[float]] = {False: [], True: []}
+    for _ in range(3):
+        for prefetch in (False, True):
+            model.prefetch = prefetch
+            times[prefetch].append(timed(lambda: model.train(gradient_steps=1, batch_size=batch_size), repeats, device))
+    model.prefetch = False
+    plain, ahead = (float(np.median(times[p])) for p in (False, True))
+    print(
+        f"prefetch (3 alternating rounds, medians)   off {plain:.3f} s/update, on {ahead:.3f} s/update: "
+        f"{plain / ahead:.3f}x, hidden {(plain - ahead) * 1e3:.1f} of {sample * 1e3:.1f} ms sampling",
+        flush=True,
+    )
 
 
 def bench_env(seconds: float) -> None:
