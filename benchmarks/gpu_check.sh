@@ -10,7 +10,8 @@
 #   system.txt      the card, driver, torch/CUDA versions, CPU count
 #   gpu_tests.txt   pytest -m gpu (device placement, CUDA save / CPU load, bf16 autocast, cuda:0)
 #   speed.txt       benchmarks/drqv2_speed.py --device cuda: updates/s per compute setting, GPU
-#                   memory, and EGL agent steps/s (frames/s) of reach_site on this machine
+#                   memory, prefetch off/on (how much of the batch draw the background thread
+#                   hides behind the update), and EGL agent steps/s (frames/s) of reach_site
 #   profile.txt     benchmarks/drqv2_profile.py --device cuda: DrQ-v2 and pixel SAC time split
 #   sharing.txt     1, 2 and 4 DrQ-v2 runs on reach_duplo sharing the GPU: agent steps/s each
 set -u
