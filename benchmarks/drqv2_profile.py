@@ -119,21 +119,12 @@ def diff(after: dict[str, Any], before: dict[str, Any]) -> dict[str, Any]:
 
 def build(algo: str, task: str, seed_steps: int, device: str, folder: Path) -> tuple[Any, Any]:
     """The model and Experiment of the default-protocol entry, as ``harness.train`` builds them."""
-    from harness.algos import register_with_rl_zoo
-    from harness.experiment import Experiment
-    from harness.train import build_parser, prepare
+    from harness.train import build_experiment, build_parser
 
     argv = ["--algo", algo, "--env", task, "--protocol", "default", "-n", "1000000", "--seed", "0"]
     argv += ["--eval-freq", "-1", "--verbose", "0", "--device", device, "-f", str(folder)]
     argv += ["-params", f"learning_starts:{seed_steps}"]
-    args = build_parser().parse_args(argv)
-    kwargs = prepare(args)
-    register_with_rl_zoo()
-    experiment = Experiment(args, **kwargs)
-    setup = experiment.setup_experiment()
-    if setup is None:
-        raise RuntimeError(f"{algo}: setup_experiment returned nothing")
-    return setup[0], experiment
+    return build_experiment(build_parser().parse_args(argv))
 
 
 def instrument(model: Any, timers: Timers) -> None:

@@ -53,14 +53,10 @@ def rows(only: list[str] | None) -> list[tuple[str, str, str]]:
 
 def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, Any]:
     """Train one entry briefly in this process; return its steady-state speed."""
-    import torch
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.utils import set_random_seed
 
     import wrappers
-    from harness.algos import register_with_rl_zoo
-    from harness.experiment import Experiment
-    from harness.train import build_parser, prepare
+    from harness.train import build_experiment, build_parser
 
     params = ["learning_starts:200"] if algo not in ON_POLICY else []
     argv = ["--algo", algo, "--env", TASK[kind], "--protocol", protocol, "-n", "1000000", "--seed", "0"]
@@ -84,15 +80,7 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
         if "batch_size" in entry:
             params.append(f"batch_size:{min(int(entry['batch_size']), steps * n_envs)}")
     argv += ["-params", *params]
-    args = build_parser().parse_args(argv)
-    kwargs = prepare(args)
-    register_with_rl_zoo()
-    torch.set_num_threads(1)
-    set_random_seed(0)
-    experiment = Experiment(args, **kwargs)
-    setup = experiment.setup_experiment()
-    assert setup is not None
-    model, _ = setup
+    model, experiment = build_experiment(build_parser().parse_args(argv))  # --num-threads 1, seed 0
 
     class Timer(BaseCallback):
         """Time whole cycles after the warm-up; stop after ``window_s``."""

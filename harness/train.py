@@ -15,7 +15,7 @@ import argparse
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness import tuning
@@ -23,6 +23,9 @@ from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, check_device, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, check_int, run_cli
 from wrappers.factory import check_env_kwargs
+
+if TYPE_CHECKING:
+    from harness.experiment import Experiment
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -155,28 +158,43 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
-def train(args: argparse.Namespace) -> str:
-    """Run one training job (or, with ``-optimize``, a tuning study) described by ``args``.
+def build_experiment(args: argparse.Namespace, **experiment_kwargs: Any) -> tuple[Any, Experiment]:
+    """The model and :class:`~harness.experiment.Experiment` of one run, as every entry point builds them.
 
-    :return: the run folder (with ``-optimize``: the exported best-trial YAML).
+    Checks and resolves ``args`` (:func:`prepare`), registers the tasks and DrQ-v2 with rl-zoo,
+    sets torch's threads (``--num-threads`` > 0) and the global seed, then lets the Experiment
+    build env and model. ``train``, the sweep worker and the benchmarks all come through here,
+    so a benchmark measures the model a run trains.
+
+    :param args: ``build_parser().parse_args(...)``.
+    :param experiment_kwargs: extra Experiment arguments (the sweep's run folder and record).
+    :raises ConfigError: for invalid input (before anything is built).
     """
     import torch
     from stable_baselines3.common.utils import set_random_seed
 
     from harness.experiment import Experiment
 
-    if args.optimize_hyperparameters:
-        return tuning.optimize(args, prepare)
     kwargs = prepare(args)
     register_with_rl_zoo()
     if args.num_threads > 0:
         torch.set_num_threads(args.num_threads)
     set_random_seed(args.seed)
-    experiment = Experiment(args, **kwargs)
+    experiment = Experiment(args, **kwargs, **experiment_kwargs)
     setup = experiment.setup_experiment()
-    if setup is None:  # only when optimising, which returned above
+    if setup is None:  # only when optimising, which never comes here
         raise ConfigError("internal: no model was built")
-    model, _ = setup
+    return setup[0], experiment
+
+
+def train(args: argparse.Namespace) -> str:
+    """Run one training job (or, with ``-optimize``, a tuning study) described by ``args``.
+
+    :return: the run folder (with ``-optimize``: the exported best-trial YAML).
+    """
+    if args.optimize_hyperparameters:
+        return tuning.optimize(args, prepare)
+    model, experiment = build_experiment(args)
     if experiment.continue_training:
         _fresh_seed_phase_without_replay(model)
     experiment.learn(model)

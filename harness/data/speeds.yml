@@ -1,8 +1,8 @@
 # Agent steps per second of one run, by device, protocol, observation kind and algorithm, used by
 # `python -m harness.sweep plan`. Every row comes from real runs, described under `sources`.
-machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 2 runs side
+machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 1 runs side
   by side x 1 thread'
-slots: 2  # the measurement ran this many runs side by side, one thread each (2 cores)
+slots: 2
 speeds:
   cpu:
     default:
@@ -11,7 +11,7 @@ speeds:
         trpo: 377.01
         ppo: 395.46
         ddpg: 99.68
-        td3: 91.85
+        td3: 63.2
         sac: 61.1
       pixels:
         vpg: 11.69
@@ -64,3 +64,9 @@ sources:
   - paper/pixels/td3
   - paper/pixels/sac
   - paper/pixels/drqv2
+- command: python benchmarks/sweep_speeds.py --jobs 1
+  commit: afca836ef42d9cb92c6a1c3e703ec12acfb91eca
+  date: '2026-12-15T17:17:49+00:00'
+  device: cpu
+  rows:
+  - default/features/td3

@@ -117,13 +117,8 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int) -
 
 
 def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int) -> int:
-    import torch
-    from stable_baselines3.common.utils import set_random_seed
-
     import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
-    from harness.algos import register_with_rl_zoo
-    from harness.experiment import Experiment
-    from harness.train import build_parser, prepare
+    from harness.train import build_experiment, build_parser
 
     clean_stale_checkpoints(folder)
     checkpoint = latest_checkpoint(folder)
@@ -143,22 +138,15 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
 
     resume_callback = ResumeCallback(folder, spec.checkpoint_freq, [])
     _install_stop_handlers(resume_callback)
-    args = build_parser().parse_args(argv)
-    kwargs = prepare(args)
-    register_with_rl_zoo()
-    torch.set_num_threads(threads)
-    set_random_seed(args.seed)
     extra = {
         "n_timesteps": spec.n_timesteps,
         "sweep": {"name": spec.sweep, "file": run_record.project_path(sweep_file), "run": spec.run_id},
         "resumed_from_step": from_step or None,
         "segments": segment,
     }
-    experiment = Experiment(args, **kwargs, run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra)
-    setup = experiment.setup_experiment()
-    if setup is None:
-        raise SweepError("internal: no model was built")
-    model, _ = setup
+    model, experiment = build_experiment(
+        build_parser().parse_args(argv), run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra
+    )
     resume_callback.tracked = list(experiment.callbacks)
     if state is not None:
         restore(model, experiment.callbacks, resume_callback, state)
