@@ -2,6 +2,7 @@
 
     python benchmarks/drqv2_profile.py [--algos drqv2 sac] [--device cpu|cuda] [--seed-steps 300]
         [--train-steps 120] [--task reach_duplo] [--torch-threads 1] [--out results/benchmarks/...]
+    python benchmarks/drqv2_profile.py --algos drqv2:reference-arithmetic drqv2 drqv2:prefetch ...
 
 Each algorithm trains its real ``default``-protocol entry (networks, batch, update cadence,
 env settings, replay buffer) through the same code path as ``harness.train``, in two timed
@@ -21,6 +22,12 @@ nested ones are subtracted, so every row is exclusive and the rows add up to the
 - callbacks: the outermost ``CallbackList.on_step`` (evaluation is off here);
 - SB3 loop: what is left (``collect_rollouts``' own bookkeeping, logging).
 
+An entry ``algo:variant`` changes the default entry by :data:`VARIANTS`: ``reference-arithmetic``
+is the DrQ-v2 reference's arithmetic (fp32, NCHW, bilinear grid_sample shifts: what the ``paper``
+protocol trains with), ``prefetch`` draws batches on a background thread (:mod:`drqv2.prefetch`;
+only the main thread is timed, so its draws leave the "replay sample" row). With several
+entries the report ends with each one's training agent steps/s against the first's.
+
 On CUDA every timed block synchronises the device first and last, so asynchronous kernels are
 charged to the block that launched them (it slows the loop a little; the split is what counts).
 The thread settings (torch threads, ``OMP_NUM_THREADS``, ``LP_NUM_THREADS`` for llvmpipe,
@@ -34,6 +41,7 @@ import argparse
 import os
 import platform
 import sys
+import threading
 import time
 from collections import defaultdict
 from collections.abc import Callable
@@ -43,6 +51,11 @@ from typing import Any
 import wrappers  # noqa: F401  (chooses the GL backend before dm_control is imported)
 
 ROOT = Path(__file__).resolve().parent.parent
+#: ``algo:variant`` -> the hyperparameters it changes in the default-protocol entry.
+VARIANTS: dict[str, list[str]] = {
+    "reference-arithmetic": ["compute_dtype:float32", "channels_last:False", "augmentation_mode:grid_sample"],
+    "prefetch": ["prefetch:True"],
+}
 #: Rows in print order: (label, key). "sb3_loop" is the remainder.
 ROWS = [
     ("physics", "physics"),
@@ -73,7 +86,8 @@ class Timers:
         original = getattr(owner, attr)
 
         def timed(*args: Any, **kwargs: Any) -> Any:
-            if outermost_only and self._depth[key]:
+            # The wall time is the main thread's: a background thread's calls are not charged.
+            if (outermost_only and self._depth[key]) or threading.current_thread() is not threading.main_thread():
                 return original(*args, **kwargs)
             self._depth[key] += 1
             self._sync()
@@ -117,13 +131,13 @@ def diff(after: dict[str, Any], before: dict[str, Any]) -> dict[str, Any]:
     return {key: after[key] - before.get(key, 0) for key in after}
 
 
-def build(algo: str, task: str, seed_steps: int, device: str, folder: Path) -> tuple[Any, Any]:
-    """The model and Experiment of the default-protocol entry, as ``harness.train`` builds them."""
+def build(algo: str, task: str, seed_steps: int, device: str, folder: Path, params: list[str]) -> tuple[Any, Any]:
+    """The default-protocol entry changed by ``params``: model and Experiment, as ``harness.train`` builds them."""
     from harness.train import build_experiment, build_parser
 
     argv = ["--algo", algo, "--env", task, "--protocol", "default", "-n", "1000000", "--seed", "0"]
     argv += ["--eval-freq", "-1", "--verbose", "0", "--device", device, "-f", str(folder)]
-    argv += ["-params", f"learning_starts:{seed_steps}"]
+    argv += ["-params", f"learning_starts:{seed_steps}", *params]
     return build_experiment(build_parser().parse_args(argv))
 
 
@@ -145,8 +159,8 @@ def instrument(model: Any, timers: Timers) -> None:
     timers.wrap(CallbackList, "on_step", "callbacks", outermost_only=True)
 
 
-def profile(algo: str, args: argparse.Namespace) -> list[dict[str, Any]]:
-    """Train ``algo`` through both phases; one result row per phase."""
+def profile(entry: str, args: argparse.Namespace) -> list[dict[str, Any]]:
+    """Train ``entry`` (``algo`` or ``algo:variant``) through both phases; one result row per phase."""
     import torch as th
 
     import wrappers.factory
@@ -155,7 +169,11 @@ def profile(algo: str, args: argparse.Namespace) -> list[dict[str, Any]]:
     timers = Timers(sync=th.cuda.synchronize if cuda else None)
     # The camera callable is captured when the env is built, so it is wrapped before.
     timers.wrap(wrappers.factory, "_render_camera", "render")
-    model, experiment = build(algo, args.task, args.seed_steps, args.device, args.folder / algo)
+    algo, _, variant = entry.partition(":")
+    folder = args.folder / entry.replace(":", "-")
+    model, experiment = build(
+        algo, args.task, args.seed_steps, args.device, folder, VARIANTS[variant] if variant else []
+    )
     instrument(model, timers)
     results = []
     phases = [("seed phase", args.seed_steps, True), ("warm-up", args.warmup_steps, False)]
@@ -174,7 +192,7 @@ def profile(algo: str, args: argparse.Namespace) -> list[dict[str, Any]]:
         calls = diff(calls_after, calls_before)
         results.append(
             {
-                "algo": algo,
+                "algo": entry,
                 "phase": phase,
                 "agent_steps": agent_steps,
                 "wall_s": wall,
@@ -201,6 +219,15 @@ def report(results: list[dict[str, Any]], header: list[str]) -> str:
             seconds = result["rows"][key]
             lines.append(f"{label:<22}{1000 * seconds / max(steps, 1):>15.2f}{100 * seconds / wall:>7.1f}%")
         lines.append("")
+    training = [r for r in results if r["phase"] == "training"]
+    if len(training) > 1:
+        first = training[0]
+        base = first["agent_steps"] / first["wall_s"]
+        lines.append(f"## training agent steps/s against {first['algo']} (same run, same machine)")
+        for result in training:
+            rate = result["agent_steps"] / result["wall_s"]
+            lines.append(f"{result['algo']:<30}{rate:>8.2f} agent steps/s {rate / base:>7.2f}x")
+        lines.append("")
     return "\n".join(lines)
 
 
@@ -217,6 +244,10 @@ def main() -> None:
     p.add_argument("--folder", type=Path, default=Path("/tmp") / f"drqv2-profile-{os.getpid()}")
     p.add_argument("--out", type=Path, help="also write the report here")
     args = p.parse_args()
+    for entry in args.algos:
+        variant = entry.partition(":")[2]
+        if variant and variant not in VARIANTS:
+            p.error(f"--algos {entry}: unknown variant {variant!r}; variants: {sorted(VARIANTS)}")
     import torch as th
 
     from harness import run_record
