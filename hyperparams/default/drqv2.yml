@@ -38,6 +38,11 @@ default:
   augmentation_mode: crop  # the same shifts as grid_sample, exact, on uint8, 7-10x faster
   compute_dtype: bfloat16
   channels_last: true
+  # true: draw the next batch on a background thread while the update runs (drqv2/prefetch.py;
+  # a train call's first batch then predates the rollout's 2 newest transitions). No gain shows
+  # on this CPU (an 8 ms draw beside a 1.2 s update); on a GPU, where the update takes a few ms,
+  # benchmarks/gpu_check.sh measures it (speed.txt).
+  prefetch: false
   policy_kwargs:
     feature_dim: 50
     net_arch: [1024, 1024]
