@@ -369,9 +369,7 @@ def command_collect(args: CollectArgs) -> int:
         if state.status != "done":
             continue
         destination = state.spec.folder(target)
-        if (destination / "done.yml").is_file() and (destination / "done.yml").read_bytes() == (
-            state.folder / "done.yml"
-        ).read_bytes():
+        if _collected(state.folder, destination, args.keep_models):
             continue
         shutil.copytree(state.folder, destination, ignore=shutil.ignore_patterns(*ignore), dirs_exist_ok=True)
         for command in destination.glob("*/command.txt"):
@@ -382,6 +380,15 @@ def command_collect(args: CollectArgs) -> int:
         copied += 1
     print(f"copied {copied} finished runs to {target}")
     return 0
+
+
+def _collected(source: Path, destination: Path, keep_models: bool) -> bool:
+    """Whether ``destination`` already holds this finished run (and, with ``keep_models``, its models)."""
+    done = destination / "done.yml"
+    if not done.is_file() or done.read_bytes() != (source / "done.yml").read_bytes():
+        return False
+    # Models asked for after the records were collected: copy again.
+    return not keep_models or all((destination / model.name).is_file() for model in source.glob("*.zip"))
 
 
 def _dispatch(namespace: argparse.Namespace) -> int:

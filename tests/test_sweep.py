@@ -172,6 +172,26 @@ def test_changed_settings_are_refused_unless_force_new(tmp_path: Path, capsys: A
     assert f"new sweep folder {logs / 'tiny-2'}" in out and "1 to train" in out
 
 
+def test_collect_copies_small_files_and_the_models_when_asked(tmp_path: Path, capsys: Any) -> None:
+    logs, results = tmp_path / "logs", tmp_path / "results"
+    sweep = write_sweep(tmp_path, seeds=[0])
+    run_sweep("run", str(sweep), "-f", str(logs))
+    collect = ["collect", str(sweep), "-f", str(logs), "--to", str(results)]
+    assert main(collect) == 0
+    run = results / "tiny" / "ppo" / "reach_site_features_1"
+    assert {"done.yml", "evaluations.npz", "0.monitor.csv", "sweep_run.yml", "segments.yml"} <= {
+        p.name for p in run.iterdir()
+    }
+    assert (run / "reach_site_features" / "run.yml").is_file()
+    assert not list(run.rglob("*.zip")) and not (run / "lock").exists() and not (run / "console.log").exists()
+    assert main(collect) == 0  # nothing new
+    assert "copied 0 finished runs" in capsys.readouterr().out.splitlines()[-1]
+    # The models asked for after the records were collected still come.
+    assert main([*collect, "--keep-models"]) == 0
+    assert "copied 1 finished runs" in capsys.readouterr().out
+    assert (run / "reach_site_features.zip").is_file()
+
+
 # --------------------------------------------------------------------------- runs and resume
 
 
