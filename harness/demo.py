@@ -1,7 +1,7 @@
 """``make demo``: build every registered task, then play one random-policy episode.
 
 Usage: ``python -m harness.demo [--task reach_site] [--seed 0] [--render-quality default]``.
-The training CLI (``python -m harness.train``) will take this command's place in ``make demo``.
+``make demo`` runs it with ``--skip-build-all`` before a short training run and evaluations.
 """
 
 from __future__ import annotations
