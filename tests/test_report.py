@@ -331,6 +331,10 @@ def test_report_states_what_beats_the_baselines(tmp_path: Path) -> None:
     text = path.read_text()
     assert f"- {task} at 125 agent steps: beat both: td3; do not: ppo" in text
     assert "| td3 | 42.000 ± 1.633 |" in text and "| yes | yes |" in text
+    # The rows "beats" compares against are in the table too, with their intervals.
+    baseline_rows = [line for line in text.splitlines() if "(baseline) |" in line]
+    assert [row.split(" | ")[2] for row in baseline_rows] == ["random (baseline)", "zero (baseline)"]
+    assert all("| 5 ep. | — | — |" in row for row in baseline_rows)
 
 
 def test_curves_share_one_axis_of_control_steps_whatever_the_action_repeat(tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ from typing import Any
 
 from harness.report.reference import BASELINE_ROWS
 from harness.report.runs import ALGO_ORDER, Run, algo_key, paper_task
-from harness.report.stats import BOOTSTRAP_REPS, Aggregate, Cell, beats, cell, mean_interval, ranks
+from harness.report.stats import BOOTSTRAP_REPS, Aggregate, Cell, beats, cell, cell_interval, mean_interval, ranks
 
 RANK_MARKS = {1: " (1)", 2: " (2)", 3: " (3)"}
 
@@ -106,6 +106,13 @@ def final_markdown(
             lines.append(
                 f"| {task} | {budget} | {algo} | {c.mean:.3f} ± {c.std:.3f} | [{low:.3f}, {high:.3f}] | {c.n} "
                 f"| {beats(values, base.get('random'))} | {beats(values, base.get('zero'))} |"
+            )
+        for policy, c in base.items():
+            # What "beats" compares against: the baseline's episodes, with the same interval rule.
+            low, high = cell_interval(c)
+            lines.append(
+                f"| {task} | — | {policy} (baseline) | {c.mean:.3f} ± {c.std:.3f} | [{low:.3f}, {high:.3f}] "
+                f"| {c.n} ep. | — | — |"
             )
     lines += [
         "",
