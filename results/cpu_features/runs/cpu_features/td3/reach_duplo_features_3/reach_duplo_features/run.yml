@@ -1,16 +1,16 @@
 status: finished
-algo: ddpg
-task: reach_site_features
-gym_id: rmbench/reach_site_features-v0
+algo: td3
+task: reach_duplo_features
+gym_id: rmbench/reach_duplo_features-v0
 protocol: default
-hyperparams_file: hyperparams/default/ddpg.yml
+hyperparams_file: hyperparams/default/td3.yml
 hyperparams_entry: default_features
-seed: 0
-eval_seed: 1000000
-n_timesteps: 15000
+seed: 2
+eval_seed: 1000002
+n_timesteps: 100000
 continued_from: null
 env:
-  task: reach_site_features
+  task: reach_duplo_features
   observation: features
   frame_stack: 1
   action_repeat: 2
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 5a2354c62cb503db78c052d268f574a8f09c22fd
+  commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
   dirty: false
 machine:
   hostname: vm
@@ -42,7 +42,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-14T18:34:02+00:00'
-num_timesteps: 15000
-finished_at: '2026-12-14T18:35:51+00:00'
-wall_time_s: 109.3
+started_at: '2026-12-15T18:56:39+00:00'
+sweep:
+  name: cpu_features
+  file: benchmarks/sweeps/cpu_features.yml
+  run: td3/reach_duplo_features/2
+resumed_from_step: null
+segments: 1
+num_timesteps: 100000
+finished_at: '2026-12-15T19:30:02+00:00'
+wall_time_s: 1999.5
