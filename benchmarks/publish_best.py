@@ -5,8 +5,8 @@
 
 For each (algorithm, task) it picks the seed whose last evaluation (``evaluations.npz``, the
 sweep's deterministic evaluation at the end of the budget) is highest, ties to the lower seed,
-and writes its hub folder with ``python -m harness.push_to_hub --offline`` (a fresh 10-episode
-deterministic evaluation into ``results.json``, from the evaluation seed shared with the report's
+and writes its hub folder with ``python -m harness.push_to_hub --offline`` (a fresh deterministic
+evaluation of ``--episodes`` episodes into ``results.json``, from the evaluation seed shared with the report's
 baselines). Then it plays the random and zero-action baselines on the same episodes and writes
 ``index.yml``: per folder the chosen seed and why, the sweep's final return of every seed, the
 published evaluation, the baselines, and whether the evaluation beats each baseline with
@@ -62,7 +62,9 @@ def main() -> None:
     p.add_argument("--tasks", nargs="+", required=True)
     p.add_argument("--out", type=Path, required=True, help="folder of the hub folders")
     p.add_argument("--org", default="rmbench-sb3", help="hub organisation of the repo ids")
-    p.add_argument("--episodes", type=int, default=10)
+    # Reach returns are nearly all-or-nothing per episode (0 or ~200): 10 episodes left a 95%
+    # interval of +-60 around a good agent's mean; 50 cost seconds on a _features task.
+    p.add_argument("--episodes", type=int, default=50, help="evaluation (and baseline) episodes per folder")
     args = p.parse_args()
     from harness.baselines import run_baseline
 
