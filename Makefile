@@ -35,7 +35,8 @@ $(STAMP): pyproject.toml
 # A small real example: one random pixel episode of reach_site, then a short TD3 run on
 # reach_site_features (5000 updates, about a minute on 2 CPU cores) written to
 # logs/demo/td3/reach_site_features_<N>/, then 5 evaluation episodes of it with a video of the first.
-# Learning this task takes ~60k steps (tests/test_learning.py).
+# Learning this task takes ~60k steps (tests/test_learning.py): last, the published TD3 agent of
+# results/cpu_features/hub/ (100k steps) plays 5 episodes, with a video of the first.
 demo: setup
 	$(PY) -m harness.demo --skip-build-all
 	$(PY) -m harness.train --algo td3 --env reach_site_features -n 6000 --eval-freq 6000 --eval-episodes 5 \
@@ -43,6 +44,8 @@ demo: setup
 	  -params learning_starts:1000 batch_size:128 "policy_kwargs:{net_arch: [128, 128]}"
 	$(PY) -m harness.evaluate --algo td3 --env reach_site_features -f logs/demo -n 5 --num-threads 1 \
 	  --env-kwargs render_quality:fast --video logs/demo/td3-reach_site_features.mp4
+	$(PY) -m harness.evaluate --model results/cpu_features/hub/td3-reach_site_features/td3-reach_site_features.zip \
+	  -n 5 --num-threads 1 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
 
 lint: setup
 	$(VENV)/bin/ruff check .
