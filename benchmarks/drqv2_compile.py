@@ -17,35 +17,15 @@ import argparse
 import statistics
 import time
 
-import numpy as np
 import torch as th
-from drqv2_speed import StackedNoiseEnv, fill_replay, machine_line
-from stable_baselines3.common.logger import Logger
+from drqv2_speed import filled_model, machine_line
 
 from drqv2 import DrQV2
-from drqv2.buffers import FrameStackReplayBuffer
 
 
 def make_model(device: str, batch_size: int) -> DrQV2:
     """A DrQ-v2 of the default protocol's arithmetic over a filled replay of random frames."""
-    model = DrQV2(
-        "CnnPolicy",
-        StackedNoiseEnv(),
-        buffer_size=4 * batch_size,
-        batch_size=batch_size,
-        learning_starts=0,
-        device=device,
-        seed=0,
-        replay_buffer_kwargs={"frame_stack": 3},
-        compute_dtype="bfloat16",
-        channels_last=True,
-        augmentation_mode="crop",
-    )
-    model.set_logger(Logger(folder=None, output_formats=[]))
-    assert isinstance(model.replay_buffer, FrameStackReplayBuffer)
-    fill_replay(model.replay_buffer, model.replay_buffer.buffer_size, np.random.default_rng(0))
-    model.num_timesteps = 100_000
-    return model
+    return filled_model(device, batch_size, compute_dtype="bfloat16", channels_last=True, augmentation_mode="crop")
 
 
 def compile_networks(model: DrQV2) -> None:

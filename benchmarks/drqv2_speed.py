@@ -119,8 +119,8 @@ def machine_line(device: th.device) -> str:
     return text
 
 
-def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
-    """Print updates/s for each compute setting."""
+def filled_model(device: th.device | str, batch_size: int, **kwargs: Any) -> DrQV2:
+    """A DrQ-v2 (reference networks, seed 0, ``kwargs`` on top) over a replay of 4 batches of random frames."""
     model = DrQV2(
         "CnnPolicy",
         StackedNoiseEnv(),
@@ -130,12 +130,20 @@ def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
         device=device,
         seed=0,
         replay_buffer_kwargs={"frame_stack": 3},
+        **kwargs,
     )
     model.set_logger(Logger(folder=None, output_formats=[]))  # train() records metrics; learn() would set it
+    assert isinstance(model.replay_buffer, FrameStackReplayBuffer)
+    fill_replay(model.replay_buffer, model.replay_buffer.buffer_size, np.random.default_rng(0))
+    model.num_timesteps = 100_000  # mid-schedule; the std only scales noise
+    return model
+
+
+def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
+    """Print updates/s for each compute setting."""
+    model = filled_model(device, batch_size)
     buffer = model.replay_buffer
     assert isinstance(buffer, FrameStackReplayBuffer)
-    fill_replay(buffer, buffer.buffer_size, np.random.default_rng(0))
-    model.num_timesteps = 100_000  # mid-schedule; the std only scales noise
     sample = timed(lambda: buffer.sample(batch_size), repeats * 3, device)
     print(f"sample (uint8 stacks rebuilt from frames)  {sample * 1e3:8.1f} ms per batch")
     batch = buffer.sample(batch_size).observations
