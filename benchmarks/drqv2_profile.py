@@ -25,7 +25,9 @@ nested ones are subtracted, so every row is exclusive and the rows add up to the
 An entry ``algo:variant`` changes the default entry by :data:`VARIANTS`: ``reference-arithmetic``
 is the DrQ-v2 reference's arithmetic (fp32, NCHW, bilinear grid_sample shifts: what the ``paper``
 protocol trains with), ``prefetch`` draws batches on a background thread (:mod:`drqv2.prefetch`;
-only the main thread is timed, so its draws leave the "replay sample" row). With several
+only the main thread is timed, so its draws leave the "replay sample" row), ``pinned`` gathers
+the stacks into page-locked memory and copies them with ``non_blocking`` (CUDA only; the
+buffer's ``pin_memory``), ``pinned-prefetch`` both. With several
 entries the report ends with each one's training agent steps/s against the first's.
 
 On CUDA every timed block synchronises the device first and last, so asynchronous kernels are
@@ -55,6 +57,8 @@ ROOT = Path(__file__).resolve().parent.parent
 VARIANTS: dict[str, list[str]] = {
     "reference-arithmetic": ["compute_dtype:float32", "channels_last:False", "augmentation_mode:grid_sample"],
     "prefetch": ["prefetch:True"],
+    "pinned": ["replay_buffer_kwargs:{frame_stack: 3, pin_memory: true}"],
+    "pinned-prefetch": ["replay_buffer_kwargs:{frame_stack: 3, pin_memory: true}", "prefetch:True"],
 }
 #: Rows in print order: (label, key). "sb3_loop" is the remainder.
 ROWS = [
@@ -146,6 +150,8 @@ def instrument(model: Any, timers: Timers) -> None:
     from dm_control import composer
     from stable_baselines3.common.callbacks import CallbackList
 
+    from drqv2.buffers import FrameStackReplayBuffer
+
     timers.wrap(composer.Environment, "step", "physics")
     timers.wrap(composer.Environment, "reset", "reset")
     timers.wrap(model.env, "step", "env_step")
@@ -156,6 +162,8 @@ def instrument(model: Any, timers: Timers) -> None:
     timers.wrap(model, "train", "train")
     timers.wrap(model.replay_buffer, "sample", "sample")
     timers.wrap(model.replay_buffer, "to_torch", "to_device")
+    if isinstance(model.replay_buffer, FrameStackReplayBuffer):
+        timers.wrap(model.replay_buffer, "_pinned_copy", "to_device")  # pin_memory's copy
     timers.wrap(CallbackList, "on_step", "callbacks", outermost_only=True)
 
 

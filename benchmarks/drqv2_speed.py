@@ -7,7 +7,9 @@ Three measurements:
 1. Updates per second at batch 256 on 84x84x9 uint8 observations (3 stacked RGB frames, 9-D
    actions, the reference networks), for each compute setting: fp32, fp32 + channels_last,
    bfloat16 autocast, bfloat16 + channels_last, and that with the crop augmentation mode, then
-   that last one with ``prefetch`` off and on in alternating rounds (:mod:`drqv2.prefetch`). One
+   that last one with ``prefetch`` off and on in alternating rounds (:mod:`drqv2.prefetch`), and
+   on CUDA the replay's ``pin_memory`` (page-locked gather, ``non_blocking`` copy) with and
+   without ``prefetch``. One
    update = sample, augment obs and next_obs,
    critic + encoder step, actor step, target update (``DrQV2.train``). Sampling and augmentation
    are timed on their own too.
@@ -146,6 +148,11 @@ def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
     assert isinstance(buffer, FrameStackReplayBuffer)
     sample = timed(lambda: buffer.sample(batch_size), repeats * 3, device)
     print(f"sample (uint8 stacks rebuilt from frames)  {sample * 1e3:8.1f} ms per batch")
+    if device.type == "cuda":
+        buffer.pin_memory = True
+        pinned = timed(lambda: buffer.sample(batch_size), repeats * 3, device)
+        buffer.pin_memory = False
+        print(f"sample, pin_memory (page-locked gather)   {pinned * 1e3:8.1f} ms per batch")
     batch = buffer.sample(batch_size).observations
     for mode in ("grid_sample", "crop"):
         augment = timed(lambda: RandomShiftsAug(4, mode)(batch), repeats * 3, device)  # noqa: B023
@@ -169,22 +176,33 @@ def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
 
 
 def bench_prefetch(model: DrQV2, batch_size: int, repeats: int, device: th.device, sample: float) -> None:
-    """Print the update of the last setting with and without ``prefetch``, in alternating rounds.
+    """Print the update of the last setting with and without ``prefetch`` and, on CUDA, ``pin_memory``.
 
-    ``hidden`` is the part of one sample's time that the background draw took off the update.
+    Each case is timed in 3 rounds, alternating with the plain update (medians). ``hidden`` is
+    the part of one sample's time the case took off the update.
     """
-    times: dict[bool, list[float]] = {False: [], True: []}
-    for _ in range(3):
-        for prefetch in (False, True):
-            model.prefetch = prefetch
-            times[prefetch].append(timed(lambda: model.train(gradient_steps=1, batch_size=batch_size), repeats, device))
-    model.prefetch = False
-    plain, ahead = (float(np.median(times[p])) for p in (False, True))
-    print(
-        f"prefetch (3 alternating rounds, medians)   off {plain:.3f} s/update, on {ahead:.3f} s/update: "
-        f"{plain / ahead:.3f}x, hidden {(plain - ahead) * 1e3:.1f} of {sample * 1e3:.1f} ms sampling",
-        flush=True,
-    )
+    buffer = model.replay_buffer
+    assert isinstance(buffer, FrameStackReplayBuffer)
+    cases = [("prefetch", True, False)]
+    if device.type == "cuda":
+        cases += [("pin_memory", False, True), ("pin_memory + prefetch", True, True)]
+
+    def update_with(prefetch: bool, pinned: bool) -> float:
+        model.prefetch, buffer.pin_memory = prefetch, pinned
+        return timed(lambda: model.train(gradient_steps=1, batch_size=batch_size), repeats, device)
+
+    for label, prefetch, pinned in cases:
+        times: dict[bool, list[float]] = {False: [], True: []}
+        for _ in range(3):
+            times[False].append(update_with(False, False))
+            times[True].append(update_with(prefetch, pinned))
+        plain, case = (float(np.median(times[c])) for c in (False, True))
+        print(
+            f"{label + ' (3 alternating rounds, medians)':42s} off {plain:.3f} s/update, on {case:.3f} s/update: "
+            f"{plain / case:.3f}x, hidden {(plain - case) * 1e3:.1f} of {sample * 1e3:.1f} ms sampling",
+            flush=True,
+        )
+    update_with(False, False)
 
 
 def bench_env(seconds: float) -> None:

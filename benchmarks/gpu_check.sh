@@ -10,9 +10,10 @@
 #   system.txt      the card, driver, torch/CUDA versions, CPU count
 #   gpu_tests.txt   pytest -m gpu (device placement, CUDA save / CPU load, bf16 autocast, cuda:0)
 #   speed.txt       benchmarks/drqv2_speed.py --device cuda: updates/s per compute setting, GPU
-#                   memory, prefetch off/on (how much of the batch draw the background thread
-#                   hides behind the update), and EGL agent steps/s (frames/s) of reach_site
-#   profile.txt     benchmarks/drqv2_profile.py --device cuda: DrQ-v2 and pixel SAC time split
+#                   memory, prefetch and pin_memory off/on (how much of the batch draw and copy
+#                   they hide behind the update), and EGL agent steps/s (frames/s) of reach_site
+#   profile.txt     benchmarks/drqv2_profile.py --device cuda: DrQ-v2 (reference arithmetic,
+#                   default, pinned + prefetch) and pixel SAC time split, steps/s against the first
 #   sharing.txt     1, 2 and 4 DrQ-v2 runs on reach_duplo sharing the GPU: agent steps/s each
 set -u
 PY=${PYTHON:-python}
@@ -31,7 +32,8 @@ step() {  # step NAME SECONDS COMMAND...: run one bounded step, its output into 
 step system.txt 30 bash -c "nvidia-smi; $PY -c 'import torch, os; print(torch.__version__, torch.version.cuda, torch.cuda.get_device_name(0), os.cpu_count(), \"CPUs\")'"
 step gpu_tests.txt 120 $PY -m pytest -q -p no:cacheprovider -m gpu tests/test_gpu.py
 step speed.txt 150 $PY benchmarks/drqv2_speed.py --device cuda --repeats 3 --env-seconds 10
-step profile.txt 150 $PY benchmarks/drqv2_profile.py --device cuda --seed-steps 500 --train-steps 300
+step profile.txt 180 $PY benchmarks/drqv2_profile.py --device cuda --seed-steps 500 --train-steps 300 \
+  --algos drqv2:reference-arithmetic drqv2 drqv2:pinned-prefetch sac
 sharing() {  # N runs of DrQ-v2 at once, each 3000 agent steps after a 1000-step seed phase
   local n=$1 dir; dir=$(mktemp -d)
   local start; start=$(date +%s.%N)
@@ -46,5 +48,5 @@ sharing() {  # N runs of DrQ-v2 at once, each 3000 agent steps after a 1000-step
   grep -l -i error "$dir"/log* 2>/dev/null | sed 's/^/  failed: /'
 }
 export -f sharing; export PY
-step sharing.txt 200 bash -c "sharing 1; sharing 2; sharing 4"
+step sharing.txt 170 bash -c "sharing 1; sharing 2; sharing 4"
 echo "gpu_check: figures in $OUT"

@@ -61,7 +61,15 @@ def _positive_int(name: str, value: object, minimum: int = 1) -> int:
 
 #: The keyword arguments a ``replay_buffer_kwargs`` mapping may give the frame-stack buffer (the
 #: algorithm passes the others: sizes, spaces, device, number of envs).
-BUFFER_KWARGS = ("handle_timeout_termination", "frame_stack", "n_steps", "gamma", "stack_axis", "extra_frames")
+BUFFER_KWARGS = (
+    "handle_timeout_termination",
+    "frame_stack",
+    "n_steps",
+    "gamma",
+    "stack_axis",
+    "extra_frames",
+    "pin_memory",
+)
 
 
 def check_buffer_kwargs(kwargs: object) -> dict[str, object]:
@@ -83,7 +91,7 @@ def check_buffer_kwargs(kwargs: object) -> dict[str, object]:
             _positive_int(key, value)
         elif key == "extra_frames" and value is not None:
             _positive_int(key, value, minimum=0)
-        elif key == "handle_timeout_termination" and not isinstance(value, bool):
+        elif key in ("handle_timeout_termination", "pin_memory") and not isinstance(value, bool):
             raise DrQV2ConfigError(f"replay_buffer_kwargs {key} must be true or false, got {value!r}")
         elif key == "stack_axis" and value is not None and (isinstance(value, bool) or not isinstance(value, int)):
             raise DrQV2ConfigError(f"replay_buffer_kwargs stack_axis must be an integer, got {value!r}")
@@ -139,6 +147,9 @@ class FrameStackReplayBuffer(ReplayBuffer):
     :param extra_frames: frame slots beyond one per transition, for episode starts (default
         ``buffer_size // 32``: enough for episodes of 32+ steps). When episodes are shorter, the
         oldest transitions lose their frames before their slot is reused and are not sampled.
+    :param pin_memory: gather the observation stacks of a batch into page-locked host memory and
+        copy them to the CUDA device with ``non_blocking`` (needs a CUDA ``device``); see
+        :meth:`_to_device_pinned`. Batches are the same as without it.
     :raises DrQV2ConfigError: for unsupported spaces or settings.
     """
 
@@ -161,6 +172,7 @@ class FrameStackReplayBuffer(ReplayBuffer):
         gamma: float | None = None,
         stack_axis: int | None = None,
         extra_frames: int | None = None,
+        pin_memory: bool = False,
     ) -> None:
         if not isinstance(observation_space, spaces.Box):
             raise DrQV2ConfigError(f"FrameStackReplayBuffer needs Box observations, got {observation_space}")
@@ -218,6 +230,15 @@ class FrameStackReplayBuffer(ReplayBuffer):
         # Per env: the frame ids of the latest next_obs, and whether there is one.
         self._last_next_ids = np.zeros((n_envs, self.frame_stack), dtype=np.int64)
         self._has_last = np.zeros(n_envs, dtype=bool)
+        if not isinstance(pin_memory, bool):
+            raise DrQV2ConfigError(f"replay_buffer_kwargs pin_memory must be true or false, got {pin_memory!r}")
+        if pin_memory and self.device.type != "cuda":
+            raise DrQV2ConfigError(
+                f"replay_buffer_kwargs pin_memory: true needs a CUDA device, got device {self.device}; "
+                "set pin_memory: false (the default)"
+            )
+        self.pin_memory = pin_memory
+        self._staging = _PinnedStaging()
 
     # ------------------------------------------------------------------ storage
 
@@ -416,19 +437,49 @@ class FrameStackReplayBuffer(ReplayBuffer):
         dones = self.dones[last, envs] * (1.0 - self.timeouts[last, envs])
         obs_ids = self.obs_frame_ids[slots, envs]
         next_ids = np.concatenate([self.obs_frame_ids[last, envs, 1:], self.next_frame_ids[last, envs, None]], axis=1)
-        obs = self._normalize_obs(self._stacks(obs_ids), env)
-        next_obs = self._normalize_obs(self._stacks(next_ids), env)
-        # The stacks were gathered for this batch alone (fancy indexing copies), so on the CPU the
-        # tensors share their memory instead of copying 2 x 16 MB again: 3.7x faster sampling of a
-        # 256 x 9 x 84 x 84 batch here (benchmarks/replay_sample_speed.py); on CUDA the same one copy.
+        if self.pin_memory and env is None:
+            obs_t, next_obs_t = self._to_device_pinned(obs_ids, next_ids)
+        else:
+            # The stacks were gathered for this batch alone (fancy indexing copies), so on the CPU
+            # the tensors share their memory instead of copying 2 x 16 MB again: 3.7x faster
+            # sampling of a 256 x 9 x 84 x 84 batch here (benchmarks/replay_sample_speed.py).
+            obs_t = self.to_torch(self._normalize_obs(self._stacks(obs_ids), env), copy=False)  # type: ignore[arg-type]
+            next_obs_t = self.to_torch(self._normalize_obs(self._stacks(next_ids), env), copy=False)  # type: ignore[arg-type]
         return ReplayBufferSamples(
-            observations=self.to_torch(obs, copy=False),  # type: ignore[arg-type]
+            observations=obs_t,
             actions=self.to_torch(self.actions[slots, envs]),
-            next_observations=self.to_torch(next_obs, copy=False),  # type: ignore[arg-type]
+            next_observations=next_obs_t,
             dones=self.to_torch(dones.reshape(-1, 1).astype(np.float32)),
             rewards=self.to_torch(returns.reshape(-1, 1).astype(np.float32)),
             discounts=None if discounts is None else self.to_torch(discounts),
         )
+
+    def _to_device_pinned(self, obs_ids: np.ndarray, next_ids: np.ndarray) -> tuple[th.Tensor, th.Tensor]:
+        """Gather both stacks straight into page-locked staging memory, then copy asynchronously.
+
+        A pageable source makes CUDA copy through a driver bounce buffer, synchronously; from
+        pinned memory the copy is a DMA queued on the current stream, after the kernels already
+        queued there, so the update that uses the batch sees it complete. The staging memory is
+        reused: :class:`_PinnedStaging` keeps two sets and waits for a set's last copy before
+        overwriting it (with ``prefetch``, batch ``k + 1`` is gathered while batch ``k`` is in use).
+        """
+        batch = len(obs_ids)
+        shape = (2, batch, self.frame_stack, *self.frame_shape)
+        staged = self._staging.next(shape, self.frames.dtype)
+        flat = staged.numpy().reshape(2 * batch * self.frame_stack, *self.frame_shape)
+        ids = np.concatenate([obs_ids, next_ids]).reshape(-1) % self.n_frames
+        np.take(self.frames, ids, axis=0, out=flat)
+        on_device = self._pinned_copy(staged)
+        # (2, B, k, c, *rest) -> two (B, *obs_shape) views, stacked on stack_axis as _stacks does.
+        stacked = on_device.reshape(2, batch, self.frame_stack * self.frame_shape[0], *self.frame_shape[1:])
+        obs, next_obs = (th.movedim(s, 1, 1 + self.stack_axis) for s in stacked.unbind(0))
+        return obs, next_obs
+
+    def _pinned_copy(self, staged: th.Tensor) -> th.Tensor:
+        # Its own method so that benchmarks/drqv2_profile.py charges it to "host-to-device".
+        on_device = staged.to(self.device, non_blocking=True)
+        self._staging.copied()
+        return on_device
 
     # ------------------------------------------------------------------ pickling
 
@@ -437,6 +488,7 @@ class FrameStackReplayBuffer(ReplayBuffer):
     def __getstate__(self) -> dict[str, Any]:
         # Leave out what was never written (a partly filled 1e6 buffer would pickle 21 GB of zeros).
         state = self.__dict__.copy()
+        state["_staging"] = _PinnedStaging()  # page-locked memory and CUDA events do not pickle
         if not self.full:
             for name in self._PER_TRANSITION:
                 state[name] = state[name][: self.pos].copy()
@@ -454,4 +506,37 @@ class FrameStackReplayBuffer(ReplayBuffer):
                 full = np.zeros((size, *stored.shape[1:]), dtype=stored.dtype)
                 full[: len(stored)] = stored
                 state[name] = full
+        state.setdefault("pin_memory", False)  # buffers pickled before pin_memory existed
+        state.setdefault("_staging", _PinnedStaging())
         self.__dict__.update(state)
+
+
+class _PinnedStaging:
+    """Two reusable page-locked host tensors, each with the CUDA event of its last copy.
+
+    A set is only overwritten once the copy queued from it has finished (its event), so an
+    asynchronous copy never reads memory the next gather is writing.
+    """
+
+    def __init__(self) -> None:
+        self._tensors: list[th.Tensor | None] = [None, None]
+        self._events: list[Any] = [None, None]
+        self._turn = 0
+
+    def next(self, shape: tuple[int, ...], dtype: np.dtype[Any]) -> th.Tensor:
+        """The staging tensor of the next turn, of ``shape`` and ``dtype``, free to overwrite."""
+        self._turn ^= 1
+        event = self._events[self._turn]
+        if event is not None:
+            event.synchronize()
+        tensor = self._tensors[self._turn]
+        if tensor is None or tuple(tensor.shape) != shape:
+            tensor = th.empty(shape, dtype=th.from_numpy(np.empty(0, dtype=dtype)).dtype, pin_memory=True)
+            self._tensors[self._turn] = tensor
+        return tensor
+
+    def copied(self) -> None:
+        """Record that a copy from this turn's tensor was queued on the current CUDA stream."""
+        event = th.cuda.Event()  # type: ignore[no-untyped-call]
+        event.record()
+        self._events[self._turn] = event

@@ -15,12 +15,13 @@ from typing import Any
 
 import numpy as np
 import pytest
+import torch as th
 from gymnasium import spaces
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from stable_baselines3.common.buffers import NStepReplayBuffer, ReplayBuffer
 
-from drqv2.buffers import FrameStackReplayBuffer
+from drqv2.buffers import FrameStackReplayBuffer, check_buffer_kwargs
 from drqv2.errors import DrQV2ConfigError
 
 TERMINATED, TRUNCATED, INTERRUPTED = "terminated", "truncated", "interrupted"
@@ -442,3 +443,54 @@ def test_sampled_observations_never_alias_the_stored_frames() -> None:
     batch.observations.fill_(0)
     batch.next_observations.fill_(0)
     np.testing.assert_array_equal(buffer.frames, frames)
+
+
+class _FakeEvent:
+    """Stands in for ``torch.cuda.Event`` on the CPU: counts records and waits."""
+
+    log: list[str] = []
+
+    def record(self) -> None:
+        self.log.append("record")
+
+    def synchronize(self) -> None:
+        self.log.append("synchronize")
+
+
+@pytest.mark.parametrize("channel_last", [False, True])
+def test_pinned_staging_gives_the_same_batches_and_waits_before_reuse(
+    monkeypatch: pytest.MonkeyPatch, channel_last: bool
+) -> None:
+    # pin_memory's gather into reused staging memory, run on the CPU: torch.empty without pinning
+    # and a fake CUDA event. Each batch must equal the plain path's, a staging set must wait for
+    # its previous copy before it is overwritten, and the ring alternates between two sets.
+    steps = make_stream(np.random.default_rng(5), 2, 60, 3, channel_last=channel_last, max_len=11)
+    axis = -1 if channel_last else 0
+    buffer = frame_buffer(50, steps[0].obs.shape[1:], n_envs=2, n_steps=2, gamma=0.9, stack_axis=axis)
+    feed(steps, buffer)
+    real_empty = th.empty
+    monkeypatch.setattr(th, "empty", lambda *a, pin_memory=False, **k: real_empty(*a, **k))
+    monkeypatch.setattr(th.cuda, "Event", _FakeEvent)
+    _FakeEvent.log = []
+    staged_buffer = pickle.loads(pickle.dumps(buffer))
+    staged_buffer.pin_memory = True  # on a CPU device: the constructor would refuse it
+    rng = np.random.default_rng(1)
+    valid = buffer.valid_indices()
+    tensors = set()
+    for draw in range(5):
+        indices = rng.choice(valid, size=7)
+        want, got = buffer._get_samples(indices), staged_buffer._get_samples(indices)
+        for name in ("observations", "next_observations"):
+            np.testing.assert_array_equal(getattr(got, name).numpy(), getattr(want, name).numpy())
+        np.testing.assert_array_equal(got.rewards.numpy(), want.rewards.numpy())
+        tensors.add(staged_buffer._staging._tensors[staged_buffer._staging._turn].data_ptr())
+        assert _FakeEvent.log.count("synchronize") == max(draw - 1, 0)
+    assert len(tensors) == 2, "two staging sets, reused in turn"
+    assert _FakeEvent.log.count("record") == 5
+
+
+def test_pin_memory_needs_a_cuda_device() -> None:
+    with pytest.raises(DrQV2ConfigError, match=r"pin_memory: true needs a CUDA device, got device cpu"):
+        frame_buffer(10, (9, 4, 4), pin_memory=True)
+    with pytest.raises(DrQV2ConfigError, match="pin_memory must be true or false, got 'yes'"):
+        check_buffer_kwargs({"pin_memory": "yes"})

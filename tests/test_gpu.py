@@ -30,6 +30,26 @@ def test_replay_samples_and_the_update_live_on_the_device() -> None:
 
 
 @pytest.mark.gpu
+def test_pinned_batches_equal_plain_ones_and_train_with_prefetch() -> None:
+    model = filled_model(device="cuda")
+    buffer = model.replay_buffer
+    assert isinstance(buffer, FrameStackReplayBuffer)
+    rng = np.random.default_rng(0)
+    for _ in range(4):  # past both staging sets, so reuse after a copy is covered
+        indices = rng.choice(buffer.valid_indices(), size=16)
+        buffer.pin_memory = False
+        plain = buffer._get_samples(indices)
+        buffer.pin_memory = True
+        pinned = buffer._get_samples(indices)
+        assert pinned.observations.device.type == "cuda" and pinned.observations.dtype == th.uint8
+        assert th.equal(pinned.observations, plain.observations)
+        assert th.equal(pinned.next_observations, plain.next_observations)
+    model.prefetch = True
+    model.train(gradient_steps=3, batch_size=16)
+    assert all(th.isfinite(p).all() for p in model.policy.parameters())
+
+
+@pytest.mark.gpu
 def test_saved_on_cuda_loads_on_cpu_with_the_same_actions(tmp_path: Path) -> None:
     model = tiny_model(device="cuda", learning_starts=60)
     model.learn(120)

@@ -23,7 +23,10 @@ default:
   policy: CnnPolicy
   buffer_size: 800000
   replay_buffer_class: FrameStackReplayBuffer
-  replay_buffer_kwargs: {frame_stack: 3}  # must equal env_kwargs frame_stack (checked on every add)
+  # frame_stack must equal env_kwargs frame_stack (checked on every add). With --device cuda,
+  # pin_memory: true gathers batches into page-locked memory and copies them non_blocking (same
+  # batches); off until benchmarks/gpu_check.sh has measured it on a GPU (speed.txt, profile.txt).
+  replay_buffer_kwargs: {frame_stack: 3}
   learning_starts: 2000
   batch_size: 256
   learning_rate: 1.0e-4
