@@ -58,8 +58,11 @@ format: setup
 type: setup
 	$(VENV)/bin/mypy
 
+# One pytest-xdist worker per core, each with one OpenMP/torch thread (two processes with two
+# threads each slow each other several-fold on 2 cores); PYTEST_WORKERS=0 runs them in one process.
+PYTEST_WORKERS ?= auto
 pytest: setup
-	$(PY) -m pytest $(PYTEST_ARGS)
+	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(PY) -m pytest -n $(PYTEST_WORKERS) --dist loadgroup $(PYTEST_ARGS)
 
 test: lint type pytest
 

@@ -19,6 +19,9 @@ from tests.slurm_cluster import SlurmUnavailableError, slurm_cluster
 from tests.sweep_helpers import ROOT, assert_same_run, run_sweep, sweep_cmd
 
 SMOKE = ROOT / "benchmarks" / "sweeps" / "smoke.yml"
+# One cluster at a time: its daemons listen on Slurm's fixed ports, so under pytest-xdist every
+# test of this module runs in one worker (make test passes --dist loadgroup).
+pytestmark = pytest.mark.xdist_group("slurm")
 
 
 @pytest.fixture(scope="module")
