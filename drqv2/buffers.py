@@ -468,7 +468,9 @@ class FrameStackReplayBuffer(ReplayBuffer):
         staged = self._staging.next(shape, self.frames.dtype)
         flat = staged.numpy().reshape(2 * batch * self.frame_stack, *self.frame_shape)
         ids = np.concatenate([obs_ids, next_ids]).reshape(-1) % self.n_frames
-        np.take(self.frames, ids, axis=0, out=flat)
+        # mode="wrap" (the ids are in range already): with the default "raise", numpy gathers into
+        # a temporary buffer and copies it into out, a second pass over 2 x 16 MB.
+        np.take(self.frames, ids, axis=0, out=flat, mode="wrap")
         on_device = self._pinned_copy(staged)
         # (2, B, k, c, *rest) -> two (B, *obs_shape) views, stacked on stack_axis as _stacks does.
         stacked = on_device.reshape(2, batch, self.frame_stack * self.frame_shape[0], *self.frame_shape[1:])
