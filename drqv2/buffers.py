@@ -59,6 +59,12 @@ def _positive_int(name: str, value: object, minimum: int = 1) -> int:
     return int(value)
 
 
+def _true_or_false(name: str, value: object) -> bool:
+    if not isinstance(value, bool):
+        raise DrQV2ConfigError(f"replay_buffer_kwargs {name} must be true or false, got {value!r}")
+    return value
+
+
 #: The keyword arguments a ``replay_buffer_kwargs`` mapping may give the frame-stack buffer (the
 #: algorithm passes the others: sizes, spaces, device, number of envs).
 BUFFER_KWARGS = (
@@ -91,8 +97,8 @@ def check_buffer_kwargs(kwargs: object) -> dict[str, object]:
             _positive_int(key, value)
         elif key == "extra_frames" and value is not None:
             _positive_int(key, value, minimum=0)
-        elif key in ("handle_timeout_termination", "pin_memory") and not isinstance(value, bool):
-            raise DrQV2ConfigError(f"replay_buffer_kwargs {key} must be true or false, got {value!r}")
+        elif key in ("handle_timeout_termination", "pin_memory"):
+            _true_or_false(key, value)
         elif key == "stack_axis" and value is not None and (isinstance(value, bool) or not isinstance(value, int)):
             raise DrQV2ConfigError(f"replay_buffer_kwargs stack_axis must be an integer, got {value!r}")
         elif key == "gamma" and value is not None and not _is_discount(value):
@@ -230,9 +236,7 @@ class FrameStackReplayBuffer(ReplayBuffer):
         # Per env: the frame ids of the latest next_obs, and whether there is one.
         self._last_next_ids = np.zeros((n_envs, self.frame_stack), dtype=np.int64)
         self._has_last = np.zeros(n_envs, dtype=bool)
-        if not isinstance(pin_memory, bool):
-            raise DrQV2ConfigError(f"replay_buffer_kwargs pin_memory must be true or false, got {pin_memory!r}")
-        if pin_memory and self.device.type != "cuda":
+        if _true_or_false("pin_memory", pin_memory) and self.device.type != "cuda":
             raise DrQV2ConfigError(
                 f"replay_buffer_kwargs pin_memory: true needs a CUDA device, got device {self.device}; "
                 "set pin_memory: false (the default)"
