@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import yaml
 
-from harness import evaluate
+from harness import algos, evaluate
 from harness.baselines import run_baseline
 from harness.report.stats import beats_interval, mean_interval
 from tests.hub_cache import fill_hub_cache
@@ -33,7 +33,7 @@ FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
 #: Episodes replayed per folder (the first ones of its recorded evaluation).
 REPLAYED = 10
-ALGOS = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac")
+ALGOS = tuple(a for a in algos.ALGOS if a != "drqv2")  # DrQ-v2 has no _features entry
 #: The claim of the README's headline: these beat random and zero on both reach tasks.
 MUST_BEAT = ("ddpg", "td3", "sac")
 
@@ -64,13 +64,13 @@ def test_folder_loads_offline_and_replays_its_evaluation(name: str, offline_hub:
 def test_index_claims_match_baselines_played_again(task: str) -> None:
     n, seed = INDEX["episodes"], INDEX["eval_seed"]
     env_kwargs = json.loads((HUB / f"td3-{task}" / "results.json").read_text())["env_kwargs"]
+    played = {a: json.loads((HUB / f"{a}-{task}" / "results.json").read_text())["returns"] for a in ALGOS}
     for policy in ("random", "zero"):
         returns = run_baseline(policy, task, n, seed, env_kwargs).returns
         _, high = mean_interval(returns)
         assert INDEX["baselines"][task][policy]["ci_high"] == pytest.approx(high, rel=1e-6, abs=1e-9)
         for algo in ALGOS:
             entry = FOLDERS[f"{algo}-{task}"]
-            played = json.loads((HUB / entry["folder"] / "results.json").read_text())["returns"]
-            assert entry[f"beats_{policy}"] == beats_interval(played, high), (algo, policy)
+            assert entry[f"beats_{policy}"] == beats_interval(played[algo], high), (algo, policy)
             if algo in MUST_BEAT:
                 assert entry[f"beats_{policy}"], f"{algo} on {task} does not beat {policy}"
