@@ -46,6 +46,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv
 
+from harness import run_record
 from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
@@ -265,7 +266,8 @@ class Tuner:
             "algo": self.args.algo,
             "task": self.task.name,
             "protocol": self.base.protocol,
-            "hyperparams_file": self.base.source,
+            # As run records name it: an absolute path would tie the study to one checkout.
+            "hyperparams_file": run_record.project_path(self.base.source),
             "n_timesteps": self.budget,
             "n_seeds": self.args.n_seeds,
             "n_evaluations": self.n_evaluations,

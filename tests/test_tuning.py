@@ -85,6 +85,8 @@ def test_study_records_trials_with_seed_means(study_folder: Path) -> None:
     check_trials(study, 2, n_seeds=2)
     assert study.user_attrs["setup"]["n_timesteps"] == 300
     assert study.user_attrs["setup"]["pinned"]["buffer_size"] == 1000
+    # Not an absolute path: workers in another checkout (or a later session) must join the study.
+    assert study.user_attrs["setup"]["hyperparams_file"] == "hyperparams/default/sac.yml"
     for t in study.trials:
         assert "learning_rate" in t.params and "policy_kwargs.net_arch" not in t.params
 
