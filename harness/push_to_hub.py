@@ -165,6 +165,9 @@ def write_hub_folder(
         device=device,
     )
     results = {**result.as_dict(), "model": f"{source.algo}-{source.task}.zip", "eval_datetime": run_record.now()}
+    # Where the evaluation ran, not where the model trained (run.yml): replays match bitwise only
+    # on the same kind of CPU.
+    results["eval_machine"] = run_record.machine()
     results["video"] = "replay.mp4" if video_length else None
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     hyperparams = run_record.read_mapping(out / "config.yml", missing_ok=True)

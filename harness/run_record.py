@@ -69,13 +69,32 @@ def git_state() -> dict[str, Any]:
     return {"commit": commit, "dirty": None if status is None else bool(status)}
 
 
+def cpu_model() -> str | None:
+    """The CPU's model name (``/proc/cpuinfo`` on Linux, else what ``platform`` knows).
+
+    Recorded because the same model replays an evaluation bitwise only on the same kind of CPU:
+    torch's kernels round differently on other vector units, and contact dynamics amplify it.
+    """
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key.strip() == "model name":
+                    return value.strip()
+    except OSError:
+        pass  # not Linux: platform's answer below
+    return platform.processor() or None
+
+
 def machine() -> dict[str, Any]:
-    """Host, CPU count, Python and the accelerator torch sees."""
+    """Host, CPU (model, count, torch's vector code path), Python and the accelerator torch sees."""
     import torch
 
     info: dict[str, Any] = {
         "hostname": socket.gethostname(),
         "platform": platform.platform(),
+        "cpu": cpu_model(),
+        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
         "cpus": os.cpu_count(),
         "python": sys.version.split()[0],
         "torch_threads": torch.get_num_threads(),

@@ -11,7 +11,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from harness import agents, evaluate, push_to_hub
+from harness import agents, evaluate, push_to_hub, run_record
 from harness.baselines import run_baseline
 from harness.train import main as train_main
 from tests.hub_cache import fill_hub_cache
@@ -137,6 +137,7 @@ def test_push_to_hub_writes_the_folder_and_evaluate_loads_it_offline(
     with zipfile.ZipFile(folder / "train_eval_metrics.zip") as metrics:
         assert set(metrics.namelist()) == {"0.monitor.csv", "evaluations.npz"}
     results = json.loads((folder / "results.json").read_text())
+    assert results["eval_machine"]["cpu"] == run_record.cpu_model()  # where a replay matches bitwise
     card = (folder / "README.md").read_text()
     assert card.startswith("---\nlibrary_name: stable-baselines3")
     assert f"{results['mean_return']:.2f} +/- {results['std_return']:.2f}" in card

@@ -1,15 +1,26 @@
 """The published agents of results/cpu_features/hub/ load offline and do what index.yml says.
 
 Each folder is loaded the way a user loads it (``harness.evaluate --repo-id`` from a hub cache,
-network off) and replays the first 10 episodes of its recorded deterministic evaluation (the
-whole evaluation is 50: 10 keep the test to seconds per folder): same model, same episode seeds,
-deterministic actions. On one machine that is bitwise the same; across CPUs torch's kernels may
-round the last bits differently (AVX2 vs AVX-512 code paths), and 125 steps of contact dynamics
-can amplify that, so returns are compared to 1e-3 relative (the returns are sums of 250 rewards
-in [0, 1]: 1e-3 of a return is far below any difference the report draws). The claims in
-``index.yml`` (which baselines each agent beats, by non-overlapping 95% Student-t intervals, the
-report's rule) are checked against baselines played again here, and the agents the README names
-(:data:`MUST_BEAT`) must beat both.
+network off) and replays the first 20 episodes of its recorded deterministic evaluation (the
+whole evaluation is 50: 20 keep the test to about 15 s per folder): same model, same episode
+seeds, deterministic actions.
+
+On the kind of CPU that recorded an evaluation (``eval_machine`` in ``results.json``: model name
+and torch's vector code path) the replay is bitwise the same, and the test asks for that. On
+another kind no tolerance on single episodes holds: torch's kernels round the policy's last bits
+differently (the random and zero baselines, which use no torch, replay exactly everywhere) and
+125 steps of contact dynamics amplify that until some episodes end far apart (by 50 or more).
+There the test checks what does hold, the distribution: a replayed episode and its recorded twin
+are two equally likely outcomes from one start state, so their paired differences have mean
+zero, and the 99.99% Student-t interval of the mean difference must contain zero (episodes that
+replay within rounding count as zero). That catches a wrong or broken model, not a subtle one
+(stochastic SAC actions pass it), so the strict check is the same-CPU one; a correct agent
+fails it about once in 10,000 folders, less often when few episodes diverge (with k of n apart,
+Cauchy-Schwarz bounds the t statistic by sqrt(k (n - 1) / (n - k))). Episode lengths and env
+settings must match on any CPU (a wrong action repeat doubles the length). The claims in ``index.yml`` (which
+baselines each agent beats, by non-overlapping 95% Student-t intervals, the report's rule) are
+checked against baselines played again here, and the agents the README names (:data:`MUST_BEAT`)
+must beat both.
 """
 
 from __future__ import annotations
@@ -22,7 +33,7 @@ import numpy as np
 import pytest
 import yaml
 
-from harness import algos, evaluate
+from harness import algos, evaluate, run_record
 from harness.baselines import run_baseline
 from harness.report.stats import beats_interval, mean_interval
 from tests.hub_cache import fill_hub_cache
@@ -32,7 +43,9 @@ INDEX = yaml.safe_load((HUB / "index.yml").read_text())
 FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
 #: Episodes replayed per folder (the first ones of its recorded evaluation).
-REPLAYED = 10
+REPLAYED = 20
+#: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
+AGREEMENT_LEVEL = 0.9999
 ALGOS = tuple(a for a in algos.ALGOS if a != "drqv2")  # DrQ-v2 has no _features entry
 #: The claim of the README's headline: these beat random and zero on both reach tasks.
 MUST_BEAT = ("ddpg", "td3", "sac")
@@ -42,6 +55,12 @@ def test_one_folder_per_algorithm_and_reach_task() -> None:
     assert set(TASKS) <= {"reach_site_features", "reach_duplo_features"} and TASKS
     assert set(FOLDERS) == {f"{a}-{t}" for a in ALGOS for t in TASKS}
     assert {p.name for p in HUB.iterdir() if p.is_dir()} == set(FOLDERS)
+
+
+def same_cpu_kind(recorded_machine: dict[str, Any]) -> bool:
+    """Whether this machine's CPU model and torch code path are the ones that recorded an evaluation."""
+    here = run_record.machine()
+    return all(recorded_machine.get(key) == here[key] for key in ("cpu", "cpu_capability"))
 
 
 @pytest.mark.parametrize("name", sorted(FOLDERS))
@@ -57,7 +76,20 @@ def test_folder_loads_offline_and_replays_its_evaluation(name: str, offline_hub:
     assert evaluate.main(argv) == 0
     again = json.loads(out.read_text())
     assert (again["algo"], again["env_kwargs"]) == (FOLDERS[name]["algo"], recorded["env_kwargs"])
-    np.testing.assert_allclose(again["returns"], recorded["returns"][:REPLAYED], rtol=1e-3, atol=1e-3)
+    replayed, twins = np.asarray(again["returns"]), np.asarray(recorded["returns"][:REPLAYED])
+    assert again["lengths"] == recorded["lengths"][:REPLAYED]
+    if same_cpu_kind(recorded.get("eval_machine") or {}):
+        np.testing.assert_allclose(replayed, twins, rtol=1e-9, atol=1e-12)
+        return
+    # Episodes that replay within rounding count as equal: the interval is about the diverged
+    # ones (last-bit differences can share a sign and would make a tiny interval miss zero).
+    apart = ~np.isclose(replayed, twins, rtol=1e-3, atol=1e-3)
+    differences = np.where(apart, replayed - twins, 0.0)
+    low, high = mean_interval(differences, level=AGREEMENT_LEVEL)
+    assert low <= 0.0 <= high, (
+        f"{apart.sum()} of {REPLAYED} episodes replay apart; replayed minus recorded return: mean "
+        f"{differences.mean():.2f}, {AGREEMENT_LEVEL:.2%} interval ({low:.2f}, {high:.2f}) excludes 0"
+    )
 
 
 @pytest.mark.parametrize("task", TASKS)
