@@ -112,7 +112,8 @@ def main() -> None:
     index = {
         "command": "python benchmarks/publish_best.py " + " ".join(sys.argv[1:]),
         "commit": run_record.git_state()["commit"],
-        "machine": run_record.machine()["hostname"],
+        # The CPU kind matters: a replay on another kind diverges (tests/test_published.py).
+        "machine": {key: run_record.machine()[key] for key in ("hostname", "cpu", "cpu_capability", "cpus")},
         "episodes": args.episodes,
         "eval_seed": DEFAULT_SEED,
         "rule": "beats_<baseline>: the published evaluation's 95% Student-t interval lies above the "
