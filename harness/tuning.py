@@ -17,7 +17,10 @@ rl-zoo's flags and flow (``ExperimentManager.hyperparameters_optimization``), wi
   default ``<log folder>/<algo>/<study>_best.yml``) that ``-conf`` loads and trains; every trial
   stores its full validated entry, which ``--trial-id N`` replays;
 - a study remembers its setup (algorithm, task, budget, seeds, evaluations, pinned keys) and
-  refuses workers with another one, so one study never mixes budgets.
+  refuses workers with another one, so one study never mixes budgets;
+- SIGTERM (``kill``, Slurm's time limit) stops a worker like Ctrl-C: the running trial is
+  marked FAIL and the summary printed (rl-zoo's worker dies and leaves the trial RUNNING for
+  good; a background job started by a non-interactive shell ignores Ctrl-C's SIGINT).
 
 Watch a study live with optuna-dashboard (not a dependency): ``optuna-dashboard sqlite:///PATH``.
 """
@@ -27,12 +30,16 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import signal
 import socket
 import sys
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from types import FrameType
 from typing import Any, cast
 
 import numpy as np
@@ -213,6 +220,31 @@ def _schedules_over_budget(model: BaseAlgorithm, total: int) -> None:
         update(num_timesteps, total)
 
     model._update_current_progress_remaining = against_budget  # type: ignore[method-assign,assignment]
+
+
+class TerminatedError(KeyboardInterrupt):
+    """SIGTERM arrived during a study.
+
+    A ``KeyboardInterrupt`` so that Optuna treats it as it treats Ctrl-C: it marks the running
+    trial FAIL in the storage before it lets the exception through.
+    """
+
+
+@contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """Turn SIGTERM into :class:`TerminatedError` while the study runs (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield  # signal handlers can only be set from the main thread
+        return
+
+    def on_sigterm(signum: int, _frame: FrameType | None) -> None:
+        raise TerminatedError(f"signal {signal.Signals(signum).name}")
+
+    previous = signal.signal(signal.SIGTERM, on_sigterm)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _jsonable(value: Any) -> Any:
@@ -453,16 +485,18 @@ class Tuner:
                 n_trials = 0
         if n_trials != 0:
             try:
-                study.optimize(
-                    self.objective,
-                    n_trials=n_trials,
-                    n_jobs=self.args.n_jobs,
-                    catch=(_OverBudgetError,),
-                    callbacks=[self._stop_at_budget],
-                    gc_after_trial=True,
-                )
-            except KeyboardInterrupt:
-                print("Interrupted: the finished trials are in the study", file=sys.stderr)
+                with _sigterm_as_interrupt():
+                    study.optimize(
+                        self.objective,
+                        n_trials=n_trials,
+                        n_jobs=self.args.n_jobs,
+                        catch=(_OverBudgetError,),
+                        callbacks=[self._stop_at_budget],
+                        gc_after_trial=True,
+                    )
+            except KeyboardInterrupt as exc:
+                why = f"Stopped by {exc}" if isinstance(exc, TerminatedError) else "Interrupted"
+                print(f"{why}: finished trials are in the study, one stopped mid-way is marked FAIL", file=sys.stderr)
         self.report(study)
         return study
 

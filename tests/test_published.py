@@ -2,7 +2,7 @@
 
 Each folder is loaded the way a user loads it (``harness.evaluate --repo-id`` from a hub cache,
 network off) and replays the first 20 episodes of its recorded deterministic evaluation (the
-whole evaluation is 50: 20 keep the test to about 15 s per folder): same model, same episode
+whole evaluation is 50: 20 keep the test to about 10 s per folder): same model, same episode
 seeds, deterministic actions.
 
 On the kind of CPU that recorded an evaluation (``eval_machine`` in ``results.json``: model name

@@ -11,6 +11,7 @@ import contextlib
 import glob
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -450,6 +451,27 @@ def _check_total(study: optuna.Study, total: int) -> None:
     for t in study.trials:
         if t.user_attrs.get(tuning.OVER_BUDGET):
             assert t.state is TrialState.FAIL and not t.params, "a trial past the budget never trains"
+
+
+def test_sigterm_marks_the_running_trial_failed_and_prints_the_summary(tmp_path: Path) -> None:
+    # rl-zoo's worker dies on SIGTERM and leaves its trial RUNNING in the storage for good.
+    args = study_args(tmp_path, "--pruner", "none", *TINY, steps=20000)
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    worker = subprocess.Popen(
+        [sys.executable, "-m", "harness.train", *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT
+    )
+    deadline = time.monotonic() + 120
+    while not (tmp_path / "sac" / f"{STUDY}.db").is_file() or not [
+        t for t in load(tmp_path).get_trials() if t.state is TrialState.RUNNING
+    ]:
+        assert worker.poll() is None and time.monotonic() < deadline, worker.communicate()[0].decode()[-3000:]
+        time.sleep(0.5)
+    time.sleep(2)  # into SB3's learn loop, not between trials
+    worker.send_signal(signal.SIGTERM)
+    output = worker.communicate(timeout=120)[0].decode()
+    assert worker.returncode == 0, output[-3000:]
+    assert "Stopped by signal SIGTERM: finished trials are in the study" in output
+    assert [t.state for t in load(tmp_path).get_trials()] == [TrialState.FAIL]
 
 
 def test_a_schema_race_between_starting_workers_is_retried(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
