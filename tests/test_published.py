@@ -7,9 +7,11 @@ seeds, deterministic actions.
 
 On the kind of CPU that recorded an evaluation (``eval_machine`` in ``results.json``: model name
 and torch's vector code path) the replay is bitwise the same, and the test asks for that. On
-another kind no tolerance on single episodes holds: torch's kernels round the policy's last bits
-differently (the random and zero baselines, which use no torch, replay exactly everywhere) and
-125 steps of contact dynamics amplify that until some episodes end far apart (by 50 or more).
+another kind no tolerance on single episodes holds: the policy's or the physics' floating point
+rounds some last bits differently (torch picks its kernels by CPU; even the random baseline's
+mean moved by 1e-9 between the two CPUs seen), and a policy that acts on what it sees amplifies
+that over 125 steps of contact dynamics until some episodes end far apart (by 50 or more; the
+baselines' actions do not depend on the state, so they stay within 1e-6).
 There the test checks what does hold, the distribution: a replayed episode and its recorded twin
 are two equally likely outcomes from one start state, so their paired differences have mean
 zero, and the 99.99% Student-t interval of the mean difference must contain zero (episodes that
