@@ -460,10 +460,17 @@ def test_sigterm_marks_the_running_trial_failed_and_prints_the_summary(tmp_path:
     worker = subprocess.Popen(
         [sys.executable, "-m", "harness.train", *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT
     )
+
+    def running() -> bool:
+        if not (tmp_path / "sac" / f"{STUDY}.db").is_file():
+            return False
+        try:
+            return any(t.state is TrialState.RUNNING for t in load(tmp_path).get_trials())
+        except KeyError:  # the file exists, the study is not created in it yet
+            return False
+
     deadline = time.monotonic() + 120
-    while not (tmp_path / "sac" / f"{STUDY}.db").is_file() or not [
-        t for t in load(tmp_path).get_trials() if t.state is TrialState.RUNNING
-    ]:
+    while not running():
         assert worker.poll() is None and time.monotonic() < deadline, worker.communicate()[0].decode()[-3000:]
         time.sleep(0.5)
     time.sleep(2)  # into SB3's learn loop, not between trials
