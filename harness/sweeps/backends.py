@@ -336,11 +336,10 @@ def submit_slurm(
             lines = [line for line in str(exc).splitlines() if line.strip()] or ["no output"]
             raise SweepError(f"sbatch refused the sweep's jobs: {lines[-1].strip()}") from None
     # Which job trains which run (for scancel, and for reading a job's log).
-    from harness.run_record import write_yaml
-    from harness.sweeps.state import read_yaml
+    from harness.run_record import read_mapping, write_yaml
 
     index = sweep_root / "slurm" / "jobs.yml"
-    known = read_yaml(index).get("runs", {})
+    known = read_mapping(index, missing_ok=True).get("runs", {})
     for chunk, submitted in zip(chunks, jobs, strict=True):
         for run_id in chunk:
             known[run_id] = str(submitted.job_id)

@@ -79,18 +79,6 @@ def is_locked(folder: Path) -> bool:
     return True
 
 
-def read_yaml(path: Path) -> dict[str, Any]:
-    """A YAML mapping from ``path`` (``{}`` when missing, empty or not a mapping).
-
-    :raises ConfigError: naming ``path`` when it is unreadable or not valid YAML (see
-        :func:`harness.run_record.read_yaml`).
-    """
-    if not path.is_file():
-        return {}
-    data = run_record.read_yaml(path)
-    return data if isinstance(data, dict) else {}
-
-
 @dataclass
 class RunState:
     """One run's state as its folder tells it.
@@ -140,9 +128,9 @@ def run_state(spec: RunSpec, sweep_root: Path) -> RunState:
     """Read one run's state from its folder."""
     folder = spec.folder(sweep_root)
     if (folder / DONE).is_file():
-        done = read_yaml(folder / DONE)
+        done = run_record.read_mapping(folder / DONE, missing_ok=True)
         return RunState(spec, folder, "done", steps=int(done.get("num_timesteps", spec.n_timesteps)))
-    progress = read_yaml(folder / PROGRESS)
+    progress = run_record.read_mapping(folder / PROGRESS, missing_ok=True)
     steps = int(progress.get("num_timesteps", 0))
     # On this host the lock tells; a run on another node (a Slurm job) only by its heartbeat.
     elsewhere = progress.get("host") not in (None, socket.gethostname())
@@ -153,7 +141,7 @@ def run_state(spec: RunSpec, sweep_root: Path) -> RunState:
         return RunState(spec, folder, "running", steps=steps, steps_per_s=speed, eta_s=eta)
     if (folder / ERROR).is_file():
         return RunState(spec, folder, "failed", steps=steps, detail=last_error_line(folder))
-    pointer = read_yaml(folder / RESUME_DIR / LATEST)
+    pointer = run_record.read_mapping(folder / RESUME_DIR / LATEST, missing_ok=True)
     if pointer:
         return RunState(spec, folder, "interrupted", steps=steps, detail=f"resumes at step {pointer['num_timesteps']}")
     if steps:
@@ -170,7 +158,7 @@ def check_fingerprints(runs: list[RunSpec], sweep_root: Path) -> None:
         path = spec.folder(sweep_root) / FINGERPRINT
         if not path.is_file():
             continue
-        old = read_yaml(path).get("fingerprint", {})
+        old = run_record.read_mapping(path, missing_ok=True).get("fingerprint", {})
         new = spec.fingerprint()
         differ = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if differ:

@@ -32,7 +32,7 @@ from harness.resume import (
 )
 from harness.run_record import atomic_write_bytes, write_yaml
 from harness.sweeps.spec import RunSpec, SweepError, load_sweep
-from harness.sweeps.state import CONSOLE, DONE, ERROR, FINGERPRINT, LOCK, RunLock, check_fingerprints, read_yaml
+from harness.sweeps.state import CONSOLE, DONE, ERROR, FINGERPRINT, LOCK, RunLock, check_fingerprints
 
 EXIT_DONE, EXIT_FAILED, EXIT_STOPPED, EXIT_BUSY = 0, 1, 3, 4
 #: Files a fresh start keeps (everything else in the folder is a leftover of an attempt that
@@ -78,7 +78,7 @@ def _fresh_start(folder: Path) -> None:
 
 def _append_segment(folder: Path, from_step: int) -> int:
     path = folder / "segments.yml"
-    segments = read_yaml(path).get("segments", [])
+    segments = run_record.read_mapping(path, missing_ok=True).get("segments", [])
     segments.append(
         {
             "started_at": run_record.now(),
