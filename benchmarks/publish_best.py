@@ -109,11 +109,12 @@ def main() -> None:
     for entry in entries:
         for policy, stats in baselines[entry["task"]].items():
             entry[f"beats_{policy}"] = beats_interval(results_by_folder[entry["folder"]], stats["ci_high"])
+    # The CPU kind matters: a replay on another kind diverges (tests/test_published.py).
+    machine = run_record.machine()
     index = {
         "command": "python benchmarks/publish_best.py " + " ".join(sys.argv[1:]),
         "commit": run_record.git_state()["commit"],
-        # The CPU kind matters: a replay on another kind diverges (tests/test_published.py).
-        "machine": {key: run_record.machine()[key] for key in ("hostname", "cpu", "cpu_capability", "cpus")},
+        "machine": {key: machine[key] for key in ("hostname", "cpu", "cpu_capability", "cpus")},
         "episodes": args.episodes,
         "eval_seed": DEFAULT_SEED,
         "rule": "beats_<baseline>: the published evaluation's 95% Student-t interval lies above the "

@@ -59,10 +59,13 @@ def test_one_folder_per_algorithm_and_reach_task() -> None:
     assert {p.name for p in HUB.iterdir() if p.is_dir()} == set(FOLDERS)
 
 
+#: This machine's CPU model and torch code path: a replay is bitwise only where they are the recording's.
+HERE = {key: value for key, value in run_record.machine().items() if key in ("cpu", "cpu_capability")}
+
+
 def same_cpu_kind(recorded_machine: dict[str, Any]) -> bool:
     """Whether this machine's CPU model and torch code path are the ones that recorded an evaluation."""
-    here = run_record.machine()
-    return all(recorded_machine.get(key) == here[key] for key in ("cpu", "cpu_capability"))
+    return all(recorded_machine.get(key) == value for key, value in HERE.items())
 
 
 @pytest.mark.parametrize("name", sorted(FOLDERS))
