@@ -12,15 +12,16 @@ rollout; here policy and value share one Adam step (``vf_coef`` weights the valu
 from __future__ import annotations
 
 from sb3_contrib import TRPO
-from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
+from stable_baselines3 import DDPG, PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
 from drqv2 import DrQV2
+from vpg import VPG
 from harness.errors import choice_error
 
 ALGOS: dict[str, type[BaseAlgorithm]] = {
-    "vpg": A2C,
+    "vpg": VPG,
     "trpo": TRPO,
     "ppo": PPO,
     "ddpg": DDPG,

@@ -29,6 +29,7 @@ from stable_baselines3.common.buffers import DictRolloutBuffer, ReplayBuffer, Ro
 from drqv2 import DrQV2
 from drqv2.buffers import FrameStackReplayBuffer, check_buffer_kwargs
 from drqv2.config import HYPERPARAM_CHECKS
+from harness import normalization
 from harness.algos import get_algo
 from harness.errors import ConfigError, as_config_error, check_int, choice_error
 from harness.run_record import read_yaml
@@ -49,12 +50,13 @@ HYPERPARAMS_DIR = _bundled_hyperparams_dir()
 PROTOCOLS = ("default", "paper")
 
 #: Keys the harness consumes itself (the rest go to the algorithm's constructor).
-HARNESS_KEYS = frozenset({"n_timesteps", "n_envs", "policy", "policy_kwargs", "env_kwargs", "noise_type", "noise_std"})
+HARNESS_KEYS = frozenset(
+    {"n_timesteps", "n_envs", "policy", "policy_kwargs", "env_kwargs", "noise_type", "noise_std", "normalize", "normalize_kwargs"}
+)
 
 #: rl-zoo keys we do not take, and what to use instead (one place per job).
 REJECTED_KEYS = {
     "frame_stack": "set env_kwargs: {frame_stack: k}; frames are stacked inside the env",
-    "normalize": "observation normalisation is not used by this benchmark",
     "env_wrapper": "the wrapper stack is fixed by wrappers.make_env; set env_kwargs",
     "vec_env_wrapper": "the wrapper stack is fixed by wrappers.make_env; set env_kwargs",
     "callback": "callbacks come from the CLI flags",
@@ -296,7 +298,7 @@ _COMMON: dict[str, Rule] = {
     "gamma": _float(0.0, 1.0, open_low=True),
 }
 
-#: SB3's OnPolicyAlgorithm's keys that A2C, PPO and TRPO all take.
+#: SB3's OnPolicyAlgorithm's keys that VPG, PPO and TRPO all take.
 _ON_POLICY: dict[str, Rule] = {
     **_COMMON,
     "n_steps": _int(1),
@@ -324,10 +326,12 @@ _OFF_POLICY: dict[str, Rule] = {
 ALGO_RULES: dict[str, dict[str, Rule]] = {
     "vpg": {
         **_ON_POLICY,
-        # A2C takes a float: "auto" is SAC's learned coefficient.
         "ent_coef": _float(0.0),
-        "vf_coef": _float(0.0),
-        "max_grad_norm": _float(0.0, open_low=True),
+        "vf_learning_rate": _float(0.0, open_low=True),
+        "n_vf_steps": _int(1),
+        "vf_batch_size": _optional(_int(2)),
+        "vf_lambda": _float(0.0, 1.0),
+        "max_grad_norm": _optional(_float(0.0, open_low=True)),
     },
     "ppo": {
         **_ON_POLICY,
@@ -335,7 +339,7 @@ ALGO_RULES: dict[str, dict[str, Rule]] = {
         "n_epochs": _int(1),
         "clip_range": _schedule,
         "clip_range_vf": _optional(_schedule),
-        "ent_coef": _float(0.0),  # a float, as A2C's
+        "ent_coef": _float(0.0),  # a float: "auto" is SAC's learned coefficient
         "vf_coef": _float(0.0),
         "max_grad_norm": _float(0.0, open_low=True),
         "target_kl": _optional(_float(0.0, open_low=True)),
@@ -399,15 +403,32 @@ def constructor_defaults(algo_cls: type[BaseAlgorithm]) -> dict[str, Any]:
     }
 
 
+def policy_arguments(policy_cls: type) -> set[str]:
+    """The keyword arguments a policy class takes (``policy_kwargs`` keys).
+
+    A subclass whose ``__init__`` passes ``**kwargs`` on takes its parents' arguments too, so
+    the signatures are collected up the MRO until one takes no ``**kwargs``.
+    """
+    allowed: set[str] = set()
+    for cls in policy_cls.__mro__:
+        if "__init__" not in vars(cls):
+            continue
+        params = inspect.signature(vars(cls)["__init__"]).parameters
+        allowed |= {
+            n
+            for n, p in params.items()
+            if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)
+            and n not in ("self", "observation_space", "action_space", "lr_schedule")
+        }
+        if not any(p.kind is p.VAR_KEYWORD for p in params.values()):
+            break
+    return allowed
+
+
 def _check_policy_kwargs(algo: str, algo_cls: type[BaseAlgorithm], policy: str, kwargs: Any) -> dict[str, Any]:
     if not isinstance(kwargs, dict):
         raise ConfigError(f"hyperparameter policy_kwargs must be a mapping, got {kwargs!r}")
-    policy_cls = algo_cls.policy_aliases[policy]
-    allowed = {
-        n
-        for n in inspect.signature(policy_cls.__init__).parameters
-        if n not in ("self", "observation_space", "action_space", "lr_schedule")
-    }
+    allowed = policy_arguments(algo_cls.policy_aliases[policy])
     choices = {
         "activation_fn": ACTIVATIONS,
         "optimizer_class": OPTIMIZERS,
@@ -482,12 +503,23 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
         out["policy_kwargs"] = _check_policy_kwargs(algo, algo_cls, policy, out["policy_kwargs"])
     _check_replay_buffer(algo_cls, out)
     with as_config_error():
-        check_env_kwargs(task.name, out.get("env_kwargs") or {})
+        settings = check_env_kwargs(task.name, out.get("env_kwargs") or {})
+    _check_normalize(out, settings.observation.value, defaults.get("gamma"))
     return out
 
 
+def _check_normalize(out: dict[str, Any], observation: str, default_gamma: Any) -> None:
+    # rl-zoo's normalize (harness.normalization); its string form becomes the mapping it spells.
+    if "normalize" not in out and "normalize_kwargs" not in out:
+        return
+    gamma = out.get("gamma", default_gamma)
+    normalization.normalize_kwargs(out.get("normalize"), out.get("normalize_kwargs"), gamma, observation)
+    if isinstance(out.get("normalize"), str):
+        out["normalize"] = parse_value(out["normalize"])
+
+
 #: Keys checked after the per-key rules, because their check depends on another key (the policy).
-_CHECKED_AFTER = frozenset({"policy", "policy_kwargs"})
+_CHECKED_AFTER = frozenset({"policy", "policy_kwargs", "normalize", "normalize_kwargs"})
 
 
 def _check_replay_buffer(algo_cls: type[BaseAlgorithm], out: dict[str, Any]) -> None:

@@ -4,7 +4,14 @@
 
 - ``read_hyperparameters``: the entry was already loaded and validated by ``harness.config``
   (no ``eval``, unknown keys rejected before anything is built);
-- ``_preprocess_hyperparams``: whitelisted names become classes before rl-zoo sees them;
+- ``_preprocess_hyperparams``: whitelisted names become classes before rl-zoo sees them, and
+  ``normalize``/``normalize_kwargs`` become the checked ``VecNormalize`` arguments
+  (:mod:`harness.normalization`; rl-zoo ``eval``s a string);
+- ``_maybe_normalize``: statistics are loaded only for a model that continues (rl-zoo also
+  loads a ``vecnormalize.pkl`` it finds relative to the working directory), and a continued
+  model whose run normalised but whose statistics are missing is an error, not a fresh start;
+- ``create_callbacks``: the best model's statistics are kept apart (``vecnormalize_best.pkl``;
+  rl-zoo's ``vecnormalize.pkl`` is overwritten at the end) and checkpoints save theirs;
 - ``create_envs``: evaluation envs get their own seeds (rl-zoo reuses the training seed, so
   evaluation episodes replayed the training env's first starts);
 - ``learn``: continuing with ``-i`` keeps the step counter (rl-zoo restarts it, and with it
@@ -28,10 +35,13 @@ from rl_zoo3.exp_manager import ExperimentManager
 from rl_zoo3.utils import get_latest_run_id
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
-from harness import run_record
-from harness.config import ResolvedHyperparams, materialize
+from harness import normalization, run_record
+from harness.algos import get_algo
+from harness.config import ResolvedHyperparams, constructor_defaults, materialize
+from harness.errors import ConfigError
 from harness.resume import RecordEpisodes
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import TaskSpec
@@ -58,6 +68,28 @@ class TaskName(EnvironmentName):  # type: ignore[misc]
         name = str.__new__(cls, task.name)
         name._gym_id = task.gym_id
         return name
+
+
+class SaveBestStats(BaseCallback):
+    """Called on each new best evaluation: save the training env's ``VecNormalize`` statistics.
+
+    Writes rl-zoo's ``vecnormalize.pkl`` (which the final save overwrites, as in rl-zoo) and
+    ``vecnormalize_best.pkl``, which stays the statistics of ``best_model.zip``.
+
+    :param params_path: the run's ``<run>/<task>/`` folder.
+    """
+
+    def __init__(self, params_path: Path) -> None:
+        super().__init__(verbose=0)
+        self.params_path = params_path
+
+    def _on_step(self) -> bool:
+        stats = self.model.get_vec_normalize_env()
+        if stats is not None:
+            self.params_path.mkdir(parents=True, exist_ok=True)
+            stats.save(str(self.params_path / normalization.STATS_FILE))
+            stats.save(str(self.params_path / normalization.BEST_STATS_FILE))
+        return True
 
 
 class Experiment(ExperimentManager):
@@ -119,7 +151,55 @@ class Experiment(ExperimentManager):
         return hyperparams, saved
 
     def _preprocess_hyperparams(self, hyperparams: dict[str, Any]) -> Any:
-        return super()._preprocess_hyperparams(materialize(hyperparams))
+        hyperparams = materialize(hyperparams)
+        extra = hyperparams.pop("normalize_kwargs", None)
+        if "normalize" in hyperparams:
+            gamma = hyperparams.get("gamma", constructor_defaults(get_algo(self.resolved.algo)).get("gamma"))
+            observation = check_env_kwargs(self.resolved.task.name, self.env_kwargs).observation.value
+            kwargs = normalization.normalize_kwargs(hyperparams.pop("normalize"), extra, gamma, observation)
+            if kwargs is not None:
+                # rl-zoo's _preprocess_normalization takes a mapping as VecNormalize's arguments.
+                hyperparams["normalize"] = kwargs
+        return super()._preprocess_hyperparams(hyperparams)
+
+    def stats_for_continuing(self) -> Path:
+        """Where the statistics of the ``-i`` model are (:func:`harness.normalization.stats_path`)."""
+        return normalization.stats_path(Path(self.trained_agent), self.resolved.task.name)
+
+    def _maybe_normalize(self, env: VecEnv, eval_env: bool) -> VecEnv:
+        continuing = bool(self.trained_agent) and not self.resuming
+        if not self.normalize:
+            if continuing and self.stats_for_continuing().is_file():
+                raise ConfigError(
+                    f"-i {self.trained_agent}: its run normalised observations ({self.stats_for_continuing()}), "
+                    "but these hyperparameters do not; add normalize: true"
+                )
+            return env
+        kwargs = dict(self.normalize_kwargs)
+        if eval_env:
+            kwargs.update(norm_reward=False, training=False)
+        if not continuing:
+            # A fresh run, or an exact resume (harness.resume restores the statistics itself).
+            return VecNormalize(env, **kwargs)
+        stats = normalization.load_stats(self.stats_for_continuing(), origin=f"-i {self.trained_agent}")
+        stats.set_venv(env)
+        stats.training = not eval_env
+        stats.norm_reward = bool(kwargs.get("norm_reward", True))
+        return stats
+
+    def create_callbacks(self) -> None:
+        """rl-zoo's callbacks; with ``normalize``, every saved model gets its statistics beside it."""
+        super().create_callbacks()
+        if not self.normalize:
+            return
+        for callback in self.callbacks:
+            if isinstance(callback, CheckpointCallback):
+                callback.save_vecnormalize = True  # rl_model_vecnormalize_<k>_steps.pkl
+            if isinstance(callback, EvalCallback):
+                on_best = SaveBestStats(Path(self.params_path))
+                on_best.parent = callback
+                callback.callback = on_best
+                callback.callback_on_new_best = on_best
 
     def create_envs(self, n_envs: int, eval_env: bool = False, no_log: bool = False) -> VecEnv:
         """Build the vec env; evaluation envs are seeded apart from the training ones.

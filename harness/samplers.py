@@ -12,8 +12,10 @@ suggested for them) and keep the given value. ``-params policy_kwargs:...`` pins
 The spaces are meant for this benchmark (125-step Jaco episodes at action repeat 2, small
 per-trial budgets): discount factors between 0.9 and 0.999, networks from 64x64 to 400x300,
 update-to-data ratio 1 for the off-policy methods (``gradient_steps`` follows ``train_freq``).
-Choices that define an algorithm stay fixed: VPG keeps Adam, one step per rollout, no entropy
-bonus and no gradient clipping; DrQ-v2 keeps its augmentation and n-step returns of 1 to 5.
+The on-policy three also search rl-zoo's ``normalize`` (observations of state vectors, rewards;
+never images), the number of envs and the rollout size, and the initial log-std.
+Choices that define an algorithm stay fixed: VPG keeps one full-batch policy step per rollout
+and its reward-to-go value targets; DrQ-v2 keeps its augmentation and n-step returns of 1 to 5.
 """
 
 from __future__ import annotations
@@ -114,7 +116,18 @@ OFF_POLICY_NETS = {"small": [64, 64], "medium": [256, 256], "big": [400, 300]}
 ON_POLICY_NETS = {
     "small": {"pi": [64, 64], "vf": [64, 64]},
     "medium": {"pi": [256, 256], "vf": [256, 256]},
+    "big": {"pi": [400, 300], "vf": [400, 300]},
 }
+#: rl-zoo's ``normalize`` (VecNormalize) choices: state vectors may normalise observations,
+#: camera images never (harness.normalization), so pixel tasks choose reward scaling only.
+NORMALIZE_FEATURES: dict[str, Any] = {
+    "off": False,
+    "obs": {"norm_obs": True, "norm_reward": False},
+    "obs_reward": True,
+}
+NORMALIZE_PIXELS: dict[str, Any] = {"off": False, "reward": {"norm_obs": False, "norm_reward": True}}
+#: Transitions per rollout (all envs together); ``n_steps`` is this divided by ``n_envs``.
+ROLLOUT_SIZES = (512, 1024, 2048, 4096, 8192)
 
 
 def _learning_starts(s: Space) -> None:
@@ -160,13 +173,19 @@ def sample_ddpg(s: Space) -> None:
     _exploration_noise(s)
 
 
-def _rollout(s: Space, n_steps: Sequence[int]) -> None:
-    s.categorical("n_steps", n_steps)
+def _rollout(s: Space, rollout_sizes: Sequence[int] = ROLLOUT_SIZES) -> None:
+    # What every on-policy learner here shares: normalisation, envs per rollout, rollout size,
+    # discounts, network and initial exploration (a larger std explores the reach targets more).
+    s.named("normalize", NORMALIZE_FEATURES if s.modality is Modality.FEATURES else NORMALIZE_PIXELS)
+    s.categorical("n_envs", [1, 2, 4, 8])
+    if s.free("n_steps"):
+        rollout = int(s.choose("rollout_size", list(rollout_sizes)))
+        s.derived("n_steps", max(1, rollout // int(s.current("n_envs") or 1)))
     s.one_minus("gamma", 0.001, 0.1)
     s.one_minus("gae_lambda", 0.001, 0.1)
     s.named("policy_kwargs.net_arch", ON_POLICY_NETS)
     s.categorical("policy_kwargs.activation_fn", ["Tanh", "ReLU"])
-    s.real("policy_kwargs.log_std_init", -2.0, 0.0)
+    s.real("policy_kwargs.log_std_init", -2.0, 0.5)
 
 
 def _batch_size(s: Space) -> None:
@@ -180,8 +199,8 @@ def _batch_size(s: Space) -> None:
 
 
 def sample_ppo(s: Space) -> None:
-    """PPO: rl-zoo's space, with batch sizes that fit the rollout and a log-std search."""
-    _rollout(s, [256, 512, 1024, 2048, 4096])
+    """PPO: rl-zoo's space plus normalisation, envs, rollout size and initial log-std."""
+    _rollout(s)
     _batch_size(s)
     s.real("learning_rate", 1e-5, 2e-3, log=True)
     s.categorical("n_epochs", [5, 10, 20])
@@ -191,8 +210,11 @@ def sample_ppo(s: Space) -> None:
 
 
 def sample_trpo(s: Space) -> None:
-    """TRPO: rl-zoo's space (critic lr and updates, CG steps, KL limit)."""
-    _rollout(s, [512, 1024, 2048, 4096])
+    """TRPO: rl-zoo's space (critic lr and updates, CG steps, KL limit) plus the on-policy common space.
+
+    sb3-contrib's TRPO has no entropy bonus, so none is searched.
+    """
+    _rollout(s)
     _batch_size(s)
     s.real("learning_rate", 1e-4, 3e-3, log=True)
     s.categorical("n_critic_updates", [5, 10, 20, 30])
@@ -201,14 +223,16 @@ def sample_trpo(s: Space) -> None:
 
 
 def sample_vpg(s: Space) -> None:
-    """VPG (A2C as VPG): rollout length, step size, discounts, value weight and network.
+    """VPG: the on-policy common space, the two learning rates, value steps and an entropy bonus.
 
-    Not searched, because they make it VPG: Adam, one step per rollout, normalised advantages,
-    no entropy bonus, no gradient clipping (``hyperparams/*/vpg.yml``).
+    Not searched, because they make it VPG: one full-batch policy step per rollout, normalised
+    advantages, value targets the discounted reward-to-go (``vpg/vpg.py``).
     """
-    _rollout(s, [500, 1000, 2000, 4000])
+    _rollout(s)
     s.real("learning_rate", 1e-5, 3e-3, log=True)
-    s.real("vf_coef", 0.25, 1.0)
+    s.real("vf_learning_rate", 1e-4, 3e-3, log=True)
+    s.categorical("n_vf_steps", [20, 40, 80])
+    s.categorical("ent_coef", [0.0, 1e-4, 1e-3, 1e-2])
 
 
 def sample_drqv2(s: Space) -> None:

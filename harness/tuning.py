@@ -51,7 +51,7 @@ from optuna.trial import FrozenTrial, TrialState
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
 from harness import run_record
 from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
@@ -377,6 +377,9 @@ class Tuner:
             problem = non_finite(run.model)
             if problem is not None:
                 raise NonFiniteTrainingError(f"{problem} at step {run.model.num_timesteps}")
+            # With normalize, the evaluation env plays with the training env's current statistics
+            # (frozen, raw rewards), as EvalCallback does for a training run.
+            sync_envs_normalization(run.model.get_env(), run.eval_env)
             result = evaluate_policy(
                 run.model, run.eval_env, n_eval_episodes=self.args.eval_episodes, deterministic=True, warn=False
             )

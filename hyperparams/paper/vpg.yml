@@ -1,23 +1,23 @@
-# RMBench "paper" protocol, VPG: SB3's A2C configured as vanilla policy gradient.
+# RMBench "paper" protocol, VPG (vpg/: Spinning Up's vanilla policy gradient, which the paper runs).
 # Pixels: MLP 512-256-128 (tanh) on the flattened 84x84x3 frame, 1 frame, action repeat 1,
-# 400k env steps, one policy step per 2000-step rollout (PROTOCOL.md).
+# 400k env steps; per 2000-step rollout one full-batch policy step (Adam, lr 3e-4) and 80
+# full-batch value steps (Adam, lr 1e-3) on the discounted reward-to-go; GAE 0.95 advantages,
+# normalised over the batch; separate policy and value networks.
 # Fixes of the original code (do not reproduce):
 #  - pixels are scaled to [0, 1] (SB3 normalize_images) instead of raw 0..255 into tanh units;
 #  - the 250-step time limit is a truncation: SB3 bootstraps through it.
-# Not expressible with A2C: the separate value optimiser (80 steps at lr 1e-3 per rollout);
-# policy and value share one Adam step at lr 3e-4 with vf_coef 0.5.
 default: &pixels
   n_timesteps: 400000
   policy: MlpPolicy
   n_steps: 2000
   learning_rate: 3.0e-4
+  vf_learning_rate: 1.0e-3
+  n_vf_steps: 80
+  vf_lambda: 1.0           # value targets: discounted reward-to-go, as the original
   gamma: 0.99
   gae_lambda: 0.95
   normalize_advantage: true
-  use_rms_prop: false      # Adam, as the original
   ent_coef: 0.0
-  vf_coef: 0.5
-  max_grad_norm: 1.0e+10   # the original clips nothing
   policy_kwargs:
     net_arch: {pi: [512, 256, 128], vf: [512, 256, 128]}
     activation_fn: Tanh

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Tuning study of one on-policy algorithm on reach_site_features (issue 21):
+#   TPE over the sampler's space (harness/samplers.py: rl-zoo's normalize, n_envs, rollout size,
+#   initial log-std, entropy bonus where the algorithm has one, batch size, learning rates,
+#   discounts, GAE lambda, network), median pruner; each trial trains 2 seeds x BUDGET agent
+#   steps, evaluated (10 deterministic episodes per seed) every BUDGET/6 steps; the objective is
+#   the seed mean of the final evaluation. Trial k uses seeds 2k and 2k+1.
+# The study lives in $OUT/<algo>/<algo>-reach_site_features.db (SQLite): run the same command
+# again to add trials until --max-total-trials; a worker stopped with SIGTERM marks its trial FAIL.
+#   bash benchmarks/tune_onpolicy.sh ppo      # one core; ~25 min per trial that is not pruned
+#   python benchmarks/summarize_onpolicy_tuning.py ppo   # -> results/onpolicy_tuning/ppo/
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ALGO=${1:?usage: tune_onpolicy.sh vpg|trpo|ppo}
+PY=${PY:-.venv/bin/python}
+OUT=${OUT:-logs/tune_onpolicy}
+TRIALS=${TRIALS:-16}
+BUDGET=${BUDGET:-300000}
+export OMP_NUM_THREADS=1
+TASK=reach_site_features
+
+mkdir -p "$OUT/$ALGO"
+{
+  echo "commit: $(git rev-parse HEAD)"
+  echo "dirty: $(if git diff --quiet HEAD -- harness wrappers drqv2 vpg hyperparams; then echo false; else echo true; fi)"
+  echo "started: $(date -u +%FT%TZ)"
+  echo "machine: $(hostname), $(nproc --all) CPU cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+} >> "$OUT/$ALGO/meta.txt"
+study=("$PY" -m harness.train --algo "$ALGO" --env "$TASK" -optimize -n "$BUDGET" --max-total-trials "$TRIALS"
+  --n-seeds 2 --n-evaluations 6 --eval-episodes 10 --sampler tpe --pruner median --n-startup-trials 5
+  --seed 0 --num-threads 1 -f "$OUT" --study-name "$ALGO-$TASK" --export-best "$OUT/$ALGO/best.yml")
+echo "study: ${study[*]}" >> "$OUT/$ALGO/meta.txt"
+"${study[@]}"
+echo "stopped: $(date -u +%FT%TZ)" >> "$OUT/$ALGO/meta.txt"
