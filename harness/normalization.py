@@ -179,10 +179,9 @@ def state_of(vec_normalize: Any) -> dict[str, Any]:
     """Everything of a training ``VecNormalize`` that exact resume must put back (copies)."""
     import copy
 
-    return {
-        name: copy.deepcopy(getattr(vec_normalize, name))
-        for name in ("obs_rms", "ret_rms", "returns", "old_obs", "old_reward", "training", "norm_obs", "norm_reward")
-    }
+    # old_obs and old_reward exist once the env has been reset or stepped.
+    names = ("obs_rms", "ret_rms", "returns", "old_obs", "old_reward", "training", "norm_obs", "norm_reward")
+    return {name: copy.deepcopy(vars(vec_normalize)[name]) for name in names if name in vars(vec_normalize)}
 
 
 def set_state(vec_normalize: Any, state: dict[str, Any]) -> None:

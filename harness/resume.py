@@ -8,8 +8,9 @@ A checkpoint is a folder ``<run>/resume/ckpt-<steps>/`` with
 - ``replay_buffer.pkl`` for off-policy algorithms (``FrameStackReplayBuffer`` included);
 - ``state.pkl``: what SB3's save leaves out: python, numpy, torch (and CUDA) random states, the
   action space's and the action noise's state, the last observation and episode starts, the
-  state of every env (training and evaluation), the callbacks' state (evaluation history, best
-  score, call counters) and the bytes of the monitor and ``evaluations.npz`` files.
+  state of every env (training and evaluation), ``VecNormalize``'s running statistics and
+  returns (``normalize``), the callbacks' state (evaluation history, best score, call counters)
+  and the bytes of the monitor and ``evaluations.npz`` files.
 
 An env's state is the start of its current episode (the seed, or the dm_env's random state just
 before its unseeded reset) plus the actions taken since: :class:`EpisodeRecorder` records both,
@@ -45,8 +46,9 @@ from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import TrainFrequencyUnit
-from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecTransposeImage
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize, VecTransposeImage
 
+from harness import normalization
 from harness.errors import HarnessError
 from harness.run_record import atomic_write_bytes, fsync_dir, read_mapping, write_yaml
 
@@ -164,13 +166,24 @@ def _vec_wrappers(venv: VecEnv) -> list[VecEnvWrapper]:
     return chain
 
 
+#: VecEnv wrappers whose state a checkpoint keeps (VecNormalize: its running statistics and returns).
+SUPPORTED_VEC_WRAPPERS = (VecTransposeImage, VecNormalize)
+
+
 def _check_vec_wrappers(venv: VecEnv) -> None:
     for wrapper in _vec_wrappers(venv):
-        if not isinstance(wrapper, VecTransposeImage):
+        if not isinstance(wrapper, SUPPORTED_VEC_WRAPPERS):
             raise ResumeError(
                 f"exact resume does not support the VecEnv wrapper {type(wrapper).__name__} (its state is not saved); "
-                "supported: VecTransposeImage"
+                f"supported: {', '.join(cls.__name__ for cls in SUPPORTED_VEC_WRAPPERS)}"
             )
+
+
+def _vec_normalize(venv: VecEnv) -> VecNormalize | None:
+    found = [wrapper for wrapper in _vec_wrappers(venv) if isinstance(wrapper, VecNormalize)]
+    if len(found) > 1:
+        raise ResumeError("exact resume supports one VecNormalize per env, found several")
+    return found[0] if found else None
 
 
 def snapshot_vec_env(venv: VecEnv) -> list[dict[str, Any]]:
@@ -180,13 +193,24 @@ def snapshot_vec_env(venv: VecEnv) -> list[dict[str, Any]]:
     return snapshots
 
 
-def restore_vec_env(venv: VecEnv, snapshots: list[dict[str, Any]]) -> Any:
+def restore_vec_env(
+    venv: VecEnv, snapshots: list[dict[str, Any]], normalize_state: dict[str, Any] | None = None
+) -> Any:
     """Put every env of ``venv`` back into a snapshot's state; return the batched observation.
 
     ``venv.reset()`` first uses up the seeds SB3 set for the next reset (they were used long
-    ago in the original run), through the public API.
+    ago in the original run), through the public API. The episodes are replayed below the
+    VecEnv wrappers; a ``VecNormalize`` then gets the checkpoint's statistics back
+    (``normalize_state``: the reset and nothing else touched them), and the observation is
+    normalised and transposed as the wrappers would have.
+
+    :raises ResumeError: when ``venv`` normalises and ``normalize_state`` is missing, or the reverse.
     """
     _check_vec_wrappers(venv)
+    vec_normalize = _vec_normalize(venv)
+    if (vec_normalize is None) != (normalize_state is None):
+        have = "normalises" if vec_normalize is not None else "does not normalise"
+        raise ResumeError(f"this run {have} observations (VecNormalize) and the checkpoint does not match")
     if len(snapshots) != venv.num_envs:
         raise ResumeError(f"the checkpoint has {len(snapshots)} envs, this run {venv.num_envs}")
     never_reset = [snap["start"] is None for snap in snapshots]
@@ -201,8 +225,12 @@ def restore_vec_env(venv: VecEnv, snapshots: list[dict[str, Any]]) -> Any:
         obs = {key: np.stack([o[key] for o in per_env]) for key in per_env[0]}
     else:
         obs = np.stack(per_env)
+    if vec_normalize is not None and normalize_state is not None:
+        normalization.set_state(vec_normalize, normalize_state)
     for wrapper in reversed(_vec_wrappers(venv)):
-        if isinstance(wrapper, VecTransposeImage):
+        if isinstance(wrapper, VecNormalize):
+            obs = wrapper.normalize_obs(obs)
+        elif isinstance(wrapper, VecTransposeImage):
             obs = wrapper.transpose_observations(obs)
     return obs
 
@@ -225,6 +253,8 @@ def _callback_state(callback: BaseCallback) -> dict[str, Any]:
     if isinstance(callback, EvalCallback):
         state.update({name: getattr(callback, name) for name in _EVAL_FIELDS})
         state["eval_env"] = snapshot_vec_env(callback.eval_env)
+        eval_normalize = _vec_normalize(callback.eval_env)
+        state["eval_normalize"] = None if eval_normalize is None else normalization.state_of(eval_normalize)
     return state
 
 
@@ -237,7 +267,7 @@ def _restore_callback(callback: BaseCallback, state: dict[str, Any]) -> None:
     if isinstance(callback, EvalCallback):
         for name in _EVAL_FIELDS:
             setattr(callback, name, state[name])
-        restore_vec_env(callback.eval_env, state["eval_env"])
+        restore_vec_env(callback.eval_env, state["eval_env"], state.get("eval_normalize"))
 
 
 def _random_states(model: BaseAlgorithm) -> dict[str, Any]:
@@ -448,6 +478,7 @@ class ResumeCallback(BaseCallback):
         if folder.exists():
             shutil.rmtree(folder)
         folder.mkdir()
+        vec_normalize = _vec_normalize(model.get_env())  # type: ignore[arg-type]
         files = {}
         for pattern in KEPT_FILE_PATTERNS:
             for path in sorted(self.run_folder.glob(pattern)):
@@ -460,6 +491,7 @@ class ResumeCallback(BaseCallback):
             "last_original_obs": getattr(model, "_last_original_obs", None),
             "episode_num": model._episode_num,
             "train_env": snapshot_vec_env(model.get_env()),  # type: ignore[arg-type]
+            "normalize": None if vec_normalize is None else normalization.state_of(vec_normalize),
             "callbacks": [_callback_state(cb) for cb in self.tracked],
             "next_checkpoint": (steps // self.checkpoint_freq + 1) * self.checkpoint_freq,
             "elapsed_s": self.elapsed(),
@@ -505,7 +537,7 @@ def restore(
             raise ResumeError("the checkpoint's replay buffer was not loaded")
         expand_replay_buffer(model.replay_buffer)
     # The replayed observation and the saved one must agree: a cheap end-to-end check.
-    obs = restore_vec_env(env, state["train_env"])
+    obs = restore_vec_env(env, state["train_env"], state.get("normalize"))
     if not _same_obs(obs, state["last_obs"]):
         raise ResumeError("replaying the checkpoint's episodes gave other observations than it saved")
     model._last_obs = state["last_obs"]

@@ -95,6 +95,18 @@ def monitor_rows(folder: Path) -> list[tuple[str, str]]:
     return [(line.split(",")[0], line.split(",")[1]) for line in lines]
 
 
+def assert_same_stats(a: Path, b: Path) -> None:
+    """Two VecNormalize files hold the same running statistics, bit for bit."""
+    import pickle
+
+    with a.open("rb") as fa, b.open("rb") as fb:
+        sa, sb = pickle.load(fa), pickle.load(fb)
+    for name in ("obs_rms", "ret_rms"):
+        ra, rb = getattr(sa, name), getattr(sb, name)
+        assert ra.count == rb.count, f"{name}.count differs between {a} and {b}"
+        assert np.array_equal(ra.mean, rb.mean) and np.array_equal(ra.var, rb.var), f"{name} differs: {a}, {b}"
+
+
 def assert_same_run(a: Path, b: Path, task: str) -> None:
     """Two run folders hold the same final parameters, optimizer states, episodes and evaluations."""
     ta, tb = model_tensors(a / f"{task}.zip"), model_tensors(b / f"{task}.zip")

@@ -20,7 +20,15 @@ import yaml
 from harness.resume import latest_checkpoint, load_state
 from harness.sweep import main
 from harness.sweeps.spec import load_sweep
-from tests.sweep_helpers import ROOT, TINY_PARAMS, assert_same_run, run_sweep, sweep_cmd, write_sweep
+from tests.sweep_helpers import (
+    ROOT,
+    TINY_PARAMS,
+    assert_same_run,
+    assert_same_stats,
+    run_sweep,
+    sweep_cmd,
+    write_sweep,
+)
 
 SWEEPS = ROOT / "benchmarks" / "sweeps"
 
@@ -232,6 +240,14 @@ RESUME_CASES = {
         "eval": {"freq": 80, "episodes": 1, "n_envs": 1},
     },
 }
+# rl-zoo's normalize: VecNormalize's running statistics and returns cross the checkpoint.
+RESUME_CASES["ppo-normalize"] = {
+    **RESUME_CASES["ppo"],
+    "algos": ["ppo"],
+    "algo_params": {"ppo": {**TINY_PARAMS["ppo"], "normalize": True}},
+}
+# VPG's second optimizer (the value function's) is saved and restored with the model.
+RESUME_CASES["vpg"] = {"tasks": ["reach_site_features"], "n_timesteps": 400}
 # The background batch draw (drqv2.prefetch): its waiting batch crosses the checkpoint.
 RESUME_CASES["drqv2-prefetch"] = {
     **RESUME_CASES["drqv2"],
@@ -257,6 +273,9 @@ def test_killed_and_resumed_run_equals_uninterrupted_run(case: str, tmp_path: Pa
     assert checkpoint is not None and not (folder / "done.yml").exists()
     assert _worker(sweep, run, resumed).wait(timeout=600) == 0
     assert_same_run(reference / algo / f"{task}_1", folder, task)
+    if settings.get("algo_params", {}).get(algo, {}).get("normalize"):
+        for name in ("vecnormalize.pkl", "vecnormalize_best.pkl"):
+            assert_same_stats(reference / algo / f"{task}_1" / task / name, folder / task / name)
     segments = yaml.safe_load((folder / "segments.yml").read_text())["segments"]
     assert len(segments) == 2 and segments[1]["from_step"] > 0
     assert all(len(segment["commit"] or "x" * 40) == 40 for segment in segments)
