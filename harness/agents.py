@@ -41,6 +41,8 @@ class AgentSource:
     :param record: the run's ``run.yml`` (empty for baselines and bare model files).
     :param settings_source: where ``env_kwargs`` come from: ``run.yml``, rl-zoo's
         ``env_kwargs.yml``/``config.yml``, ``protocol`` (baselines), or ``""`` (nothing recorded).
+    :param stats: the ``VecNormalize`` statistics the model needs, when its run normalised
+        (``harness.normalization``; the file may be missing, which :func:`load_stats` refuses).
     """
 
     algo: str
@@ -52,6 +54,7 @@ class AgentSource:
     folder: Path | None = None
     record: dict[str, Any] = field(default_factory=dict)
     settings_source: str = "run.yml"
+    stats: Path | None = None
 
 
 def wrapper_kwargs(settings: dict[str, Any]) -> dict[str, Any]:
@@ -138,14 +141,63 @@ def from_model_file(
         zoo = _zoo_env_kwargs(model)
         if zoo is not None:
             kwargs, where = zoo
-            return AgentSource(algo, name, kwargs, model, origin or str(model), trusted, settings_source=where)
+            return _with_stats(
+                AgentSource(algo, name, kwargs, model, origin or str(model), trusted, settings_source=where)
+            )
         # Nothing records the wrappers it was trained with: evaluate() refuses to guess them.
         return AgentSource(algo, name, {}, model, origin or str(model), trusted, settings_source="")
     if algo is not None and algo != source.algo:
         raise ConfigError(f"--algo {algo!r} does not match {str(model)!r}, which {source.algo!r} trained")
     if task is not None and wrappers.resolve_task(task).name != source.task:
         raise ConfigError(f"--env {task!r} does not match {str(model)!r}, which was trained on {source.task!r}")
-    return source
+    return _with_stats(source)
+
+
+def _config_of(model: Path, folder: Path | None) -> dict[str, Any]:
+    # The resolved hyperparameters: beside run.yml (our layout), else rl-zoo's <task>/config.yml.
+    candidates = [folder / "config.yml"] if folder is not None else []
+    candidates += [model.parent / "config.yml", *sorted(model.parent.glob("*/config.yml"))]
+    for path in candidates:
+        if path.is_file():
+            data = run_record.read_zoo_yaml(path)
+            if isinstance(data, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
+                data = {str(k): v for k, v in data}
+            return data if isinstance(data, dict) else {}
+    return {}
+
+
+def _with_stats(source: AgentSource) -> AgentSource:
+    """``source`` with the path of its normalisation statistics, when its run normalised."""
+    from dataclasses import replace
+
+    from harness import normalization
+
+    if source.model_path is None or not normalization.run_normalizes(_config_of(source.model_path, source.folder)):
+        return source
+    stats = normalization.stats_path(source.model_path, source.task)
+    if source.model_path.name == "best_model.zip" and not stats.is_file():
+        # A run written by rl-zoo keeps one file for the best and the final model (its #278).
+        fallback = stats.with_name(normalization.STATS_FILE)
+        if fallback.is_file():
+            import sys
+
+            print(
+                f"note: no {stats.name}; using {fallback} (rl-zoo keeps one file for best and final)", file=sys.stderr
+            )
+            stats = fallback
+    return replace(source, stats=stats)
+
+
+def load_stats(source: AgentSource) -> Any:
+    """The frozen ``VecNormalize`` statistics of ``source``'s model, or ``None`` when it needs none.
+
+    :raises ConfigError: when its run normalised and the file is missing or unreadable.
+    """
+    from harness import normalization
+
+    if source.stats is None:
+        return None
+    return normalization.load_stats(source.stats, origin=source.origin, trusted=source.trusted)
 
 
 def _checkpoint_steps(path: Path) -> int:

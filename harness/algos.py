@@ -17,8 +17,8 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
 from drqv2 import DrQV2
-from vpg import VPG
 from harness.errors import choice_error
+from vpg import VPG
 
 ALGOS: dict[str, type[BaseAlgorithm]] = {
     "vpg": VPG,

@@ -51,7 +51,17 @@ PROTOCOLS = ("default", "paper")
 
 #: Keys the harness consumes itself (the rest go to the algorithm's constructor).
 HARNESS_KEYS = frozenset(
-    {"n_timesteps", "n_envs", "policy", "policy_kwargs", "env_kwargs", "noise_type", "noise_std", "normalize", "normalize_kwargs"}
+    {
+        "n_timesteps",
+        "n_envs",
+        "policy",
+        "policy_kwargs",
+        "env_kwargs",
+        "noise_type",
+        "noise_std",
+        "normalize",
+        "normalize_kwargs",
+    }
 )
 
 #: rl-zoo keys we do not take, and what to use instead (one place per job).

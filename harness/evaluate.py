@@ -35,6 +35,7 @@ from harness.agents import (
     from_model_file,
     from_run_folder,
     load_model,
+    load_stats,
     make_env,
 )
 from harness.algos import ALGOS
@@ -91,6 +92,17 @@ class Evaluation:
         }
 
 
+def model_policy(model: Any, stats: Any, deterministic: bool) -> Policy:
+    """``model``'s actions for one observation, normalised by its frozen ``VecNormalize`` ``stats`` when given.
+
+    The statistics are the run's own (``harness.agents.load_stats``), so the model sees what
+    its evaluation callback showed it during training.
+    """
+    if stats is None:
+        return lambda obs: model.predict(obs, deterministic=deterministic)[0]
+    return lambda obs: model.predict(stats.normalize_obs(obs), deterministic=deterministic)[0]
+
+
 def evaluate(
     source: AgentSource,
     n_episodes: int = 10,
@@ -110,6 +122,7 @@ def evaluate(
     video_path = check_video_path(video) if video is not None else None
     env_kwargs = env_settings(source, env_overrides)
     model = load_model(source, device) if source.algo not in BASELINES else None
+    stats = load_stats(source) if model is not None else None
     env = make_env(source, env_kwargs, video_size if video_path else None)
     try:
         policy: Policy
@@ -117,7 +130,7 @@ def evaluate(
             policy = baseline_policy(source.algo, env, seed)
         else:
             check_spaces(model, env, source)
-            policy = lambda obs: model.predict(obs, deterministic=deterministic)[0]  # noqa: E731
+            policy = model_policy(model, stats, deterministic)
         recorder = FrameRecorder(video_episodes, video_max_frames) if video_path else None
         stats = play_episodes(env, policy, n_episodes, seed, recorder)
     finally:

@@ -27,15 +27,15 @@ import datetime as dt
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import yaml
 from huggingface_sb3 import EnvironmentName
 from rl_zoo3.exp_manager import ExperimentManager
 from rl_zoo3.utils import get_latest_run_id
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
+from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from harness import normalization, run_record
@@ -185,11 +185,11 @@ class Experiment(ExperimentManager):
         stats.set_venv(env)
         stats.training = not eval_env
         stats.norm_reward = bool(kwargs.get("norm_reward", True))
-        return stats
+        return cast(VecEnv, stats)
 
     def create_callbacks(self) -> None:
         """rl-zoo's callbacks; with ``normalize``, every saved model gets its statistics beside it."""
-        super().create_callbacks()
+        super().create_callbacks()  # type: ignore[no-untyped-call]
         if not self.normalize:
             return
         for callback in self.callbacks:

@@ -55,7 +55,9 @@ def _as_mapping(key: str, value: Any) -> dict[str, Any]:
 
         value = parse_value(value)
     if not isinstance(value, dict):
-        raise ConfigError(f"hyperparameter {key} must be true, false or a mapping of VecNormalize arguments, got {value!r}")
+        raise ConfigError(
+            f"hyperparameter {key} must be true, false or a mapping of VecNormalize arguments, got {value!r}"
+        )
     return dict(value)
 
 
@@ -153,7 +155,7 @@ def stats_path(model: Path, task: str) -> Path:
 
     - ``<run>/best_model.zip``: ``<run>/<task>/vecnormalize_best.pkl``;
     - ``<run>/rl_model_<k>_steps.zip`` (``--save-freq``): SB3's ``<run>/rl_model_vecnormalize_<k>_steps.pkl``;
-    - a hub folder (``vec_normalize.pkl`` beside the model): that file;
+    - a hub folder (``vec_normalize.pkl`` beside the model, no ``<task>/`` folder): that file;
     - any other zip (the final ``<run>/<task>.zip``): ``<zip folder>/<task>/vecnormalize.pkl``.
     """
     import re
@@ -164,8 +166,8 @@ def stats_path(model: Path, task: str) -> Path:
     checkpoint = re.fullmatch(r"rl_model_(\d+)_steps\.zip", model.name)
     if checkpoint is not None:
         return folder / f"rl_model_vecnormalize_{checkpoint.group(1)}_steps.pkl"
-    if (folder / HUB_STATS_FILE).is_file():
-        return folder / HUB_STATS_FILE
+    if (folder / HUB_STATS_FILE).is_file() or not (folder / task).is_dir():
+        return folder / HUB_STATS_FILE  # a hub folder: config files beside the model
     return folder / task / STATS_FILE
 
 

@@ -4,6 +4,7 @@
         --repo-id ORG/sac-reach_site_features [--output-dir DIR] [--offline]
 
 The folder holds ``<algo>-<task>.zip``, ``config.yml``, ``args.yml``, ``env_kwargs.yml``,
+``vec_normalize.pkl`` (the ``VecNormalize`` statistics, when the run normalised),
 ``run.yml`` (seed, budget, commit, machine), ``results.json`` (a fresh evaluation),
 ``train_eval_metrics.zip`` (monitor and evaluation logs), ``replay.mp4`` and ``README.md`` (the
 model card). ``python -m harness.evaluate --repo-id ORG/NAME --trust-pickles`` loads it back.
@@ -25,11 +26,12 @@ from typing import Any
 import yaml
 
 from harness import run_record
-from harness.agents import AgentSource, check_repo_id, from_run_folder
+from harness.agents import AgentSource, check_repo_id, from_run_folder, load_stats
 from harness.cli_args import parse_args
 from harness.config import check_device
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
+from harness.normalization import HUB_STATS_FILE
 
 #: The files this command writes; earlier copies are removed first so nothing stale remains.
 HUB_FILES = (
@@ -42,6 +44,7 @@ HUB_FILES = (
     "train_eval_metrics.zip",
     "replay.mp4",
     "README.md",
+    "vec_normalize.pkl",
 )
 
 
@@ -152,6 +155,10 @@ def write_hub_folder(
         if (source.folder / name).is_file():
             shutil.copy(source.folder / name, out / name)
     run_record.write_yaml(out / "env_kwargs.yml", source.env_kwargs)
+    if source.stats is not None:
+        # rl-zoo's hub name; harness.evaluate and rl-zoo's loader read it back.
+        load_stats(source)  # refuses a missing or unreadable file before anything else is written
+        shutil.copy(source.stats, out / HUB_STATS_FILE)
     run = source.model_path.parent
     with zipfile.ZipFile(out / "train_eval_metrics.zip", "w", zipfile.ZIP_DEFLATED) as metrics:
         for log in sorted([*run.glob("*.monitor.csv"), *run.glob("evaluations.npz")]):

@@ -379,7 +379,9 @@ class Tuner:
                 raise NonFiniteTrainingError(f"{problem} at step {run.model.num_timesteps}")
             # With normalize, the evaluation env plays with the training env's current statistics
             # (frozen, raw rewards), as EvalCallback does for a training run.
-            sync_envs_normalization(run.model.get_env(), run.eval_env)
+            train_env = run.model.get_env()
+            if train_env is not None:
+                sync_envs_normalization(train_env, run.eval_env)
             result = evaluate_policy(
                 run.model, run.eval_env, n_eval_episodes=self.args.eval_episodes, deterministic=True, warn=False
             )

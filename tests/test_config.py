@@ -141,7 +141,7 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
 
 
 def test_paper_protocol_settings() -> None:
-    # The settings PROTOCOL.md lists; a change to the YAML that breaks one must fail here.
+    # The paper's settings (hyperparams/paper/); a change to the YAML that breaks one must fail here.
     sac = resolve_hyperparams("sac", resolve_task("reach_site"), "paper").hyperparams
     assert sac["learning_rate"] == 1e-3 and sac["ent_coef"] == 0.2 and sac["batch_size"] == 100
     assert (sac["learning_starts"], sac["train_freq"], sac["gradient_steps"], sac["tau"]) == (
@@ -174,7 +174,8 @@ def test_paper_protocol_settings() -> None:
         10,
     )
     vpg = resolve_hyperparams("vpg", resolve_task("reach_duplo"), "paper").hyperparams
-    assert vpg["n_steps"] == 2000 and vpg["use_rms_prop"] is False and vpg["gae_lambda"] == 0.95
+    assert vpg["n_steps"] == 2000 and vpg["gae_lambda"] == 0.95 and vpg["learning_rate"] == 3e-4
+    assert (vpg["n_vf_steps"], vpg["vf_learning_rate"], vpg["vf_lambda"]) == (80, 1e-3, 1.0)
     assert vpg["policy_kwargs"]["activation_fn"] == "Tanh" and vpg["policy_kwargs"]["log_std_init"] == -0.5
 
 

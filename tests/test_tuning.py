@@ -191,7 +191,10 @@ def test_every_sampler_writes_valid_hyperparameters(algo: str) -> None:
         if "train_freq" in sampled:
             assert hp["gradient_steps"] == hp["train_freq"]
         if algo == "vpg":
-            assert hp["use_rms_prop"] is False and hp["ent_coef"] == 0.0, "VPG stays VPG"
+            assert {"vf_lambda", "normalize_advantage", "vf_batch_size"}.isdisjoint(sampled), "VPG stays VPG"
+        if algo in ("vpg", "trpo", "ppo"):
+            assert hp["n_steps"] * hp["n_envs"] in samplers.ROLLOUT_SIZES
+            assert hp["normalize"] in samplers.NORMALIZE_FEATURES.values()
         yaml.safe_dump(_plain(hp))  # the exported YAML needs plain types
 
 

@@ -18,7 +18,7 @@ from vpg import VPG, lambda_returns
 def _model(n_steps: int = 40, **kwargs: object) -> VPG:
     env = make_vec_env("Pendulum-v1", n_envs=2, seed=0)
     params = {"policy_kwargs": {"net_arch": [16]}, "seed": 0, "n_steps": n_steps, **kwargs}
-    return VPG("MlpPolicy", env, **params)  # type: ignore[arg-type]
+    return VPG("MlpPolicy", env, **params)
 
 
 def _collect(model: VPG) -> None:
@@ -104,7 +104,7 @@ def test_lambda_returns_with_gae_lambda_are_sb3s_returns() -> None:
     _collect(model)
     buffer = model.rollout_buffer
     with th.no_grad():
-        last = model.policy.predict_values(th.as_tensor(model._last_obs)).numpy().flatten()  # type: ignore[arg-type]
+        last = model.policy.predict_values(th.as_tensor(model._last_obs)).numpy().flatten()
     ours = lambda_returns(
         buffer.rewards,
         buffer.values,
@@ -151,7 +151,7 @@ def test_the_policy_step_is_one_adam_step_of_the_policy_loss() -> None:
     clone.policy.load_state_dict(model.policy.state_dict())
     loss, _ = clone.policy_loss(obs, actions, advantages)
     clone.policy.optimizer.zero_grad()
-    loss.backward()
+    loss.backward()  # type: ignore[no-untyped-call]
     clone.policy.optimizer.step()
     model.train()
     # The full-batch loss does not depend on the order get() shuffles the rollout into.
@@ -172,7 +172,9 @@ def test_save_and_load_keep_both_optimizers(tmp_path: Path) -> None:
     model.save(tmp_path / "vpg.zip")
     loaded = VPG.load(tmp_path / "vpg.zip")
     assert _adam_steps(loaded.policy.value_optimizer) == _adam_steps(model.policy.value_optimizer) == {4}
-    for a, b in zip(model.policy.value_optimizer.state.values(), loaded.policy.value_optimizer.state.values(), strict=True):
+    for a, b in zip(
+        model.policy.value_optimizer.state.values(), loaded.policy.value_optimizer.state.values(), strict=True
+    ):
         th.testing.assert_close(a["exp_avg"], b["exp_avg"])
     assert loaded.n_vf_steps == 2 and loaded.vf_learning_rate == model.vf_learning_rate
 
@@ -199,4 +201,4 @@ def test_vpg_learns_cartpole() -> None:
     model = VPG("MlpPolicy", env, n_steps=500, learning_rate=3e-3, seed=0, policy_kwargs={"net_arch": [64, 64]})
     model.learn(60_000)
     mean, _ = evaluate_policy(model, make_vec_env("CartPole-v1", n_envs=1, seed=100), n_eval_episodes=10)
-    assert mean >= 200, mean
+    assert isinstance(mean, float) and mean >= 200, mean

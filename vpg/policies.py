@@ -33,8 +33,9 @@ class VPGPolicy(ActorCriticPolicy):
 
     value_optimizer: th.optim.Optimizer
 
-    def __init__(self, *args: Any, share_features_extractor: bool = False, **kwargs: Any) -> None:
-        super().__init__(*args, share_features_extractor=share_features_extractor, **kwargs)
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("share_features_extractor", False)
+        super().__init__(*args, **kwargs)
 
     def _build(self, lr_schedule: Schedule) -> None:
         super()._build(lr_schedule)

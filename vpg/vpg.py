@@ -30,7 +30,7 @@ value function gets a single step per rollout at the policy's learning rate.
 from __future__ import annotations
 
 import math
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar, TypeVar, cast
 
 import numpy as np
 import torch as th
@@ -40,7 +40,6 @@ from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.utils import explained_variance, obs_as_tensor, update_learning_rate
-from torch.nn import functional as F
 
 from vpg.policies import CnnPolicy, MlpPolicy, MultiInputPolicy, VPGPolicy
 
@@ -81,7 +80,7 @@ def lambda_returns(
         delta = rewards[step] + gamma * next_values * next_non_terminal - values[step]
         last = delta + gamma * lam * next_non_terminal * last
         advantages[step] = last
-    return (advantages + values).astype(np.float32)
+    return np.asarray(advantages + values, dtype=np.float32)
 
 
 class VPG(OnPolicyAlgorithm):
@@ -113,7 +112,7 @@ class VPG(OnPolicyAlgorithm):
     :param _init_setup_model: build the networks now.
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {  # type: ignore[misc]
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
         "MlpPolicy": MlpPolicy,
         "CnnPolicy": CnnPolicy,
         "MultiInputPolicy": MultiInputPolicy,
@@ -227,11 +226,11 @@ class VPG(OnPolicyAlgorithm):
 
     def value_loss(self, observations: Any, returns: th.Tensor) -> th.Tensor:
         """Mean squared error of the value function against ``returns``."""
-        return F.mse_loss(self.policy.predict_values(observations).flatten(), returns)
+        return th.nn.functional.mse_loss(self.policy.predict_values(observations).flatten(), returns)
 
     def _step(self, optimizer: th.optim.Optimizer, loss: th.Tensor, params: list[th.nn.Parameter]) -> None:
         optimizer.zero_grad()
-        loss.backward()
+        loss.backward()  # type: ignore[no-untyped-call]
         if math.isfinite(self.max_grad_norm):
             th.nn.utils.clip_grad_norm_(params, self.max_grad_norm)
         optimizer.step()
@@ -262,10 +261,9 @@ class VPG(OnPolicyAlgorithm):
             order = np.arange(size) if batch == size else np.random.permutation(size)
             for start in range(0, size - batch + 1, batch):
                 index = th.as_tensor(order[start : start + batch], device=self.device)
+                all_obs = cast(Any, data.observations)  # a dict of tensors for dict observation spaces
                 observations = (
-                    {key: obs[index] for key, obs in data.observations.items()}
-                    if isinstance(data.observations, dict)
-                    else data.observations[index]
+                    {key: obs[index] for key, obs in all_obs.items()} if isinstance(all_obs, dict) else all_obs[index]
                 )
                 value_loss = self.value_loss(observations, data.returns[index])
                 self._step(self.policy.value_optimizer, value_loss, value_params)
