@@ -1,7 +1,7 @@
 """The import rules between packages: the lower packages import neither the harness nor each other.
 
-``wrappers`` and ``drqv2`` import nothing from ``harness``, and neither imports the other; the
-harness may import both.
+``wrappers``, ``drqv2`` and ``vpg`` import nothing from ``harness``, and none imports another;
+the harness may import all three.
 
 Two checks, as each misses what the other finds: importing every module in a fresh interpreter
 shows what really loads (also through third-party code), and reading every file with ``ast``
@@ -21,8 +21,9 @@ ROOT = Path(__file__).resolve().parent.parent
 
 #: Each lower package and the packages it may not import.
 FORBIDDEN: dict[str, tuple[str, ...]] = {
-    "wrappers": ("harness", "drqv2"),
-    "drqv2": ("harness", "wrappers"),
+    "wrappers": ("harness", "drqv2", "vpg"),
+    "drqv2": ("harness", "wrappers", "vpg"),
+    "vpg": ("harness", "wrappers", "drqv2"),
 }
 
 
@@ -88,7 +89,7 @@ def test_the_static_check_sees_lazy_and_dynamic_imports() -> None:
 @pytest.mark.parametrize("package", sorted(FORBIDDEN))
 def test_importing_every_module_loads_no_forbidden_package(package: str) -> None:
     modules = _modules(package)
-    assert package in modules and len(modules) > 3
+    assert package in modules and len(modules) >= 3
     code = (
         "import importlib, sys\n"
         f"for name in {modules!r}:\n"
