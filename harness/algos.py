@@ -1,10 +1,8 @@
 """The algorithm registry: ``--algo`` names and the classes behind them.
 
-``vpg`` is SB3's A2C configured as vanilla policy gradient by its YAML (``hyperparams/*/vpg.yml``):
-one gradient step per long rollout (A2C always takes exactly one), Adam instead of RMSprop,
-GAE lambda 0.95, normalised advantages, no entropy bonus and no gradient clipping. What A2C
-cannot express: the original trains the value net with its own optimizer for 80 steps per
-rollout; here policy and value share one Adam step (``vf_coef`` weights the value loss).
+``vpg`` is this project's VPG (``vpg/``): the paper's (Spinning Up's) vanilla policy gradient,
+one policy step per rollout with its own optimizer and the value function fitted by a second
+optimizer for ``n_vf_steps`` steps.
 
 ``drqv2`` is this project's DrQ-v2 (``drqv2/``), pixel tasks only.
 """

@@ -240,7 +240,7 @@ def test_every_entry_of_every_shipped_file_validates(protocol: str, algo: str, k
 @pytest.mark.parametrize("algo", ["ppo", "vpg"])
 @pytest.mark.parametrize("value", ["auto", "auto_0.1"])
 def test_ent_coef_must_be_a_number_for_ppo_and_vpg(algo: str, value: str) -> None:
-    # PPO and A2C take a float; "auto" is SAC's learned coefficient and would fail in training.
+    # PPO and VPG take a float; "auto" is SAC's learned coefficient and would fail in training.
     with pytest.raises(ConfigError) as info:
         resolve_hyperparams(algo, resolve_task("reach_site_features"), overrides={"ent_coef": value})
     assert str(info.value) == f"hyperparameter ent_coef must be a number, got {value!r} (str)"
