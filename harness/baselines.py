@@ -1,6 +1,6 @@
 """Reference policies every report carries: uniform random actions and the zero action.
 
-RMBench's table sits near these levels on most tasks (PROTOCOL.md), so a number means little
+RMBench's table sits near these levels on most tasks (docs/protocol.md), so a number means little
 without them. Both run through the same env construction and episode loop as trained agents.
 """
 

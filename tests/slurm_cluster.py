@@ -1,8 +1,7 @@
 """A real single-node Slurm cluster for tests (munged, slurmctld, slurmd on this machine).
 
-Follows ``shared/reference/slurm-single-node.md``: Debian's ``slurm-wlm`` and ``munge``, the
-daemons as root, a minimal ``slurm.conf`` in a temporary folder named by ``SLURM_CONF``, no
-accounting daemon. Everything it starts, it stops.
+Debian's ``slurm-wlm`` and ``munge`` (``.ci/run`` installs them), the daemons as root, a
+minimal ``slurm.conf`` in a temporary folder named by ``SLURM_CONF``, no accounting daemon. Everything it starts, it stops.
 """
 
 from __future__ import annotations

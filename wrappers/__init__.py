@@ -4,7 +4,7 @@ Import this package before anything that imports dm_control, mujoco rendering or
 
 1. With a CUDA build of torch (which ships triton), importing dm_control under EGL/OSMesa
    before triton makes the first torch optimizer segfault (Mesa's LLVM clashes with
-   triton's; PROTOCOL.md). Loading ``torch._dynamo`` first avoids it.
+   triton's; docs/protocol.md). Loading ``torch._dynamo`` first avoids it.
 2. dm_control reads ``MUJOCO_GL`` once at import; :func:`select_gl_backend` sets it first.
 """
 

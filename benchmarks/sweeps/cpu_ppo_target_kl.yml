@@ -1,7 +1,7 @@
 # Diagnostic for issue 11: is PPO's unbounded step why it does not learn reach_site_features?
 # At 1M agent steps its KL per update grew from 0.03 to 0.8, the clip fraction to 0.80 and the
 # policy's std collapsed from 0.605 to 0.29 (results/cpu_features/onpolicy_long/). The paper's
-# PPO stops each update's epochs at KL 0.015 (PROTOCOL.md); this is the default_features PPO
+# PPO stops each update's epochs at KL 0.015 (docs/protocol.md); this is the default_features PPO
 # entry with that one change (SB3's target_kl stops the epochs at 1.5 x target_kl), seed 0 and
 # budget and evaluations of cpu_onpolicy_long, so the two runs compare step for step.
 #   python -m harness.sweep plan benchmarks/sweeps/cpu_ppo_target_kl.yml

@@ -1,5 +1,5 @@
 # "default" protocol, DrQ-v2: the reference configuration (facebookresearch/drqv2 @ c0c650b;
-# PROTOCOL.md "DrQ-v2 reference") on this project's pixel tasks, frame stack 3, action repeat 2.
+# docs/protocol.md, "DrQ-v2 reference") on this project's pixel tasks, frame stack 3, action repeat 2.
 # n_timesteps counts agent steps (500k agent steps = 1M control steps), like the other defaults.
 #
 # Replay: FrameStackReplayBuffer stores each 3x84x84 frame once (about 21.9 KB per transition

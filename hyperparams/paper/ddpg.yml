@@ -1,6 +1,6 @@
 # RMBench "paper" protocol, DDPG. MLP 512-256-128 (ReLU) on the flattened frame, 400k steps,
 # 10000 random-action steps first, 50 updates every 50 env steps, Gaussian noise 0.1,
-# lr 1e-3, tau 0.005, batch 100, gamma 0.99 (paper text, PROTOCOL.md).
+# lr 1e-3, tau 0.005, batch 100, gamma 0.99 (paper text; docs/protocol.md).
 # Paper text vs code: the paper says tanh for all six MLP algorithms; the original DDPG/TD3/SAC
 # code uses ReLU, and we follow the code. The paper's curves average ten 2000-step blocks
 # ("episodes"): `harness.report --curve-style paper`.

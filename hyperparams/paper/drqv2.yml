@@ -1,5 +1,5 @@
 # RMBench "paper" protocol, DrQ-v2: the reference configuration (facebookresearch/drqv2 @ c0c650b,
-# PROTOCOL.md "DrQ-v2 reference"), frame stack 3, action repeat 2, and the paper's per-task
+# docs/protocol.md, "DrQ-v2 reference"), frame stack 3, action repeat 2, and the paper's per-task
 # settings: lr 8e-5 on place_brick, place_cradle, stack_2_bricks_moveable_base; exploration std
 # linear(1.0,0.1,100000) on lift_brick, lift_large_box, reach_site, stack_2_bricks and
 # linear(1.0,0.1,500000) elsewhere. Schedules count agent steps (100000 agent steps = 200k frames).

@@ -1,0 +1,44 @@
+"""The repository stands alone: what its docs, comments and YAML files cite is in the repository."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+#: Files that live outside a clone (the team's shared reference folder), and how they were cited.
+OUTSIDE = re.compile(r"PROTOCOL\.md|shared/reference|\.\./shared")
+LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
+
+
+def _tracked(*suffixes: str) -> list[Path]:
+    out = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    return [ROOT / name for name in out.splitlines() if name.endswith(suffixes) and (ROOT / name).is_file()]
+
+
+def test_nothing_cites_files_outside_the_repository() -> None:
+    bad = []
+    for path in _tracked(".py", ".md", ".yml", ".yaml", ".toml", ".cfg", ".sh", "Makefile"):
+        if path == Path(__file__).resolve():
+            continue
+        for number, line in enumerate(path.read_text(errors="replace").splitlines(), start=1):
+            if OUTSIDE.search(line):
+                bad.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()[:80]}")
+    assert not bad, "\n".join(bad)
+
+
+def test_relative_markdown_links_resolve() -> None:
+    broken = []
+    for path in _tracked(".md"):
+        for target in LINK.findall(path.read_text()):
+            if re.match(r"[a-z]+://|mailto:", target):
+                continue
+            if not (path.parent / target).exists():
+                broken.append(f"{path.relative_to(ROOT)} -> {target}")
+    assert not broken, "\n".join(broken)
+
+
+def test_the_check_can_fail() -> None:
+    assert OUTSIDE.search("see PROTOCOL.md") and OUTSIDE.search("[paper](../shared/reference/x.tex)")
+    assert LINK.findall("a [b](docs/x.md#y) and [c](https://e.org)") == ["docs/x.md", "https://e.org"]
