@@ -1,7 +1,8 @@
 """A real single-node Slurm cluster for tests (munged, slurmctld, slurmd on this machine).
 
 Debian's ``slurm-wlm`` and ``munge`` (``.ci/run`` installs them), the daemons as root, a
-minimal ``slurm.conf`` in a temporary folder named by ``SLURM_CONF``, no accounting daemon. Everything it starts, it stops.
+minimal ``slurm.conf`` in a temporary folder named by ``SLURM_CONF``, no accounting daemon.
+Everything it starts, it stops.
 """
 
 from __future__ import annotations
