@@ -437,3 +437,24 @@ def test_algos_expected_on_a_task_are_those_with_a_bundled_entry(task: str) -> N
             continue
         with_entry.append(algo)
     assert algos_for(task) == with_entry
+
+
+def test_the_same_runs_give_the_same_report_bytes(tmp_path: Path) -> None:
+    # The across-task IQM interval is a bootstrap: seeded, so a regenerated report differs
+    # from the committed one only where its runs do (and the caller's numpy stream is untouched).
+    logs = tmp_path / "logs"
+    for seed in range(3):
+        for task in ("reach_site_features", "reach_duplo_features"):
+            evals = [(200, [float(seed + 1)]), (400, [float(3 * seed + len(task) % 5)])]
+            make_run(logs, "sac", task, seed, [(1.0 + seed, 100)] * 4, evals=evals)
+            make_run(logs, "td3", task, seed, [(2.0 * seed, 100)] * 4, evals=evals)
+    np.random.seed(123)
+    before = np.random.get_state()[1].copy()
+    texts = []
+    for out in (tmp_path / "a", tmp_path / "b"):
+        build_report(logs, out, baseline_episodes=0, command="python -m harness.report -f logs -o out")
+        texts.append({p.name: p.read_bytes() for p in sorted(out.iterdir())})
+    assert np.array_equal(np.random.get_state()[1], before)
+    assert texts[0].keys() == texts[1].keys() and "iqm.csv" in texts[0]
+    differing = [name for name in texts[0] if texts[0][name] != texts[1][name]]
+    assert not differing, differing

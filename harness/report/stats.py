@@ -113,12 +113,21 @@ def iqm_with_ci(scores: np.ndarray, reps: int = BOOTSTRAP_REPS, seed: int = 0) -
     def iqm(x: np.ndarray) -> np.ndarray:
         return np.array([metrics.aggregate_iqm(x)])
 
-    with warnings.catch_warnings():
-        # rliable passes arch a RandomState, which arch deprecates; the draws are the same.
-        warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
-        point, interval = rly.get_interval_estimates(
-            {"x": scores}, iqm, reps=reps, random_state=np.random.RandomState(seed)
-        )
+    # rliable's StratifiedBootstrap draws its resamples from numpy's *global* generator
+    # (update_indices calls np.random.choice), whatever random_state it is given: seed that
+    # generator for the call and put the caller's state back, so a report is the same bytes
+    # for the same runs.
+    saved = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():
+            # rliable passes arch a RandomState, which arch deprecates.
+            warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
+            point, interval = rly.get_interval_estimates(
+                {"x": scores}, iqm, reps=reps, random_state=np.random.RandomState(seed)
+            )
+    finally:
+        np.random.set_state(saved)
     return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
 
 
