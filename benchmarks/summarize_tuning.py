@@ -1,10 +1,13 @@
-"""Summarise benchmarks/tune_sac.sh: the study's trials, best vs default, and the fresh-seed check.
+"""Summarise a tuning recipe's study: its trials, best vs default, and (when run) the fresh-seed check.
 
-Reads only what the recipe wrote (the SQLite study, ``meta.txt``, the fresh runs' ``run.yml`` and
-``evaluations.npz``) and writes ``<results>/summary.md`` plus a copy of the exported best YAML.
-Every number in the summary comes from those files.
+Reads only what the recipe wrote (the SQLite study, ``meta.txt``, the exported best YAML, and
+for ``benchmarks/tune_sac.sh`` the fresh runs' ``run.yml`` and ``evaluations.npz``) and writes
+``<results>/summary.md`` plus a copy of the exported best YAML. Every number in the summary
+comes from those files.
 
     python benchmarks/summarize_tuning.py --study-dir logs/tune_sac --results results/tuning
+    python benchmarks/summarize_tuning.py --algo ppo --recipe "bash benchmarks/tune_onpolicy.sh ppo" \
+        --study-dir logs/tune_onpolicy --results results/onpolicy_tuning/ppo
 """
 
 from __future__ import annotations
@@ -25,7 +28,6 @@ from harness.config import load_yaml, resolve_hyperparams
 from harness.tuning import trials_table
 
 TASK = "reach_site_features"
-STUDY = f"sac-{TASK}"
 ARMS = {
     "best": "best trial's exported YAML (`-conf best.yml`)",
     "default": "default entry (`hyperparams/default/sac.yml`, default_features)",
@@ -33,9 +35,9 @@ ARMS = {
 }
 
 
-def _fresh_runs(folder: Path) -> list[dict[str, Any]]:
+def _fresh_runs(folder: Path, algo: str) -> list[dict[str, Any]]:
     runs = []
-    for run in sorted((folder / "sac").glob(f"{TASK}_*")):
+    for run in sorted((folder / algo).glob(f"{TASK}_*")):
         record = run_record.read_mapping(run / TASK / "run.yml")
         evaluations = np.load(run / "evaluations.npz")
         last = evaluations["results"][-1]
@@ -62,13 +64,22 @@ def _value(value: Any) -> str:
     return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
 
 
-def summarize(study_dir: Path, results: Path) -> str:
+def _first(*paths: Path) -> Path:
+    # The SAC recipe writes its files in the study folder, the on-policy one in <folder>/<algo>/.
+    for path in paths:
+        if path.is_file():
+            return path
+    raise FileNotFoundError(f"none of {[str(p) for p in paths]} exists")
+
+
+def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "bash benchmarks/tune_sac.sh") -> str:
     """Build the Markdown summary (and copy the best YAML into ``results``)."""
-    storage = f"sqlite:///{study_dir / 'sac' / STUDY}.db"
-    study = optuna.load_study(study_name=STUDY, storage=storage)
+    name = f"{algo}-{TASK}"
+    storage = f"sqlite:///{study_dir / algo / name}.db"
+    study = optuna.load_study(study_name=name, storage=storage)
     setup = study.user_attrs["setup"]
-    meta = (study_dir / "meta.txt").read_text().strip()
-    states = {s.name: len(study.get_trials(states=(s,))) for s in (TrialState.COMPLETE, TrialState.PRUNED)}
+    meta = _first(study_dir / algo / "meta.txt", study_dir / "meta.txt").read_text().strip()
+    states = {s.name: len(study.get_trials(states=(s,))) for s in TrialState}
     walls = [t.user_attrs.get("wall_time_s") for t in study.trials if t.user_attrs.get("wall_time_s")]
     durations = [
         (t.datetime_complete - t.datetime_start).total_seconds()
@@ -76,15 +87,18 @@ def summarize(study_dir: Path, results: Path) -> str:
         if t.datetime_complete and t.datetime_start
     ]
     best = study.best_trial
-    best_entry = load_yaml(study_dir / "best.yml")[TASK]
-    default_entry = resolve_hyperparams("sac", wrappers.resolve_task(TASK)).hyperparams
+    best_file = _first(study_dir / algo / "best.yml", study_dir / "best.yml")
+    best_entry = load_yaml(best_file)[TASK]
+    default_entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK)).hyperparams
     results.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(study_dir / "best.yml", results / "sac_reach_site_features_best.yml")
+    shutil.copyfile(best_file, results / f"{algo}_{TASK}_best.yml")
+    other = ", ".join(f"{n} {k.lower()}" for k, n in states.items() if n and k not in ("COMPLETE", "PRUNED"))
 
     out = [
-        "# Tuning SAC on reach_site_features: a 20-trial Optuna study and a fresh-seed check",
+        f"# Tuning {algo.upper()} on {TASK}: a {len(study.trials)}-trial Optuna study"
+        + (" and a fresh-seed check" if (study_dir / "fresh").is_dir() else ""),
         "",
-        "Recipe: `bash benchmarks/tune_sac.sh` (exact commands below, from its `meta.txt`).",
+        f"Recipe: `{recipe}` (exact commands below, from its `meta.txt`).",
         "",
         "```",
         meta,
@@ -97,15 +111,16 @@ def summarize(study_dir: Path, results: Path) -> str:
         f"{setup['n_evaluations']} equal chunks with {setup['eval_episodes']} deterministic episodes per seed; "
         "objective: mean over the seeds of the last evaluation. TPE sampler (5 random startup trials), "
         "median pruner (5 startup trials).",
-        f"- Trials: {len(study.trials)} ({states['COMPLETE']} complete, {states['PRUNED']} pruned); "
+        f"- Trials: {len(study.trials)} ({states['COMPLETE']} complete, {states['PRUNED']} pruned"
+        + (f", {other}" if other else "")
+        + "); "
         f"wall time per trial {min(durations):.0f}-{max(durations):.0f} s, "
         f"{sum(durations) / 60:.1f} min in all, one torch thread"
         + (f" (trial-measured: {sum(w for w in walls if w) / 60:.1f} min for completed trials)." if walls else "."),
-        "- This is a very small budget: the default SAC entry starts learning only after 5000 steps, and "
-        "TD3 needs ~60k steps to learn this task clearly (tests/test_learning.py). What the study can find "
-        f"at this budget is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is large "
-        "(reach_site pays only within ~10 cm of the target; a random policy averages ~5 per episode, "
-        "mostly from episodes that start near it).",
+        "- For scale: TD3 needs ~60k steps to learn this task clearly (tests/test_learning.py). What a "
+        f"study can find is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is "
+        "large (reach_site pays only within ~10 cm of the target; a random policy averages ~4-5 per "
+        "episode, mostly from episodes that start near it).",
         "",
         "## Trials",
         "",
@@ -125,8 +140,14 @@ def summarize(study_dir: Path, results: Path) -> str:
         out.append(f"| {key} | {_value(a)} | {_value(b)}{mark} |")
     out += [
         "",
-        "`n_timesteps` in the exported file is the tuning budget (the default entry's is the full "
-        "300k); the fresh runs below all use `-n` with the tuning budget.",
+        f"`n_timesteps` in the exported file is the tuning budget (the default entry's: "
+        f"{default_entry.get('n_timesteps')}).",
+        "",
+    ]
+    if not (study_dir / "fresh").is_dir():
+        return "\n".join(out)
+    out += [
+        "The fresh runs below all use `-n` with the tuning budget.",
         "",
         "## Fresh seeds",
         "",
@@ -140,7 +161,7 @@ def summarize(study_dir: Path, results: Path) -> str:
     provenance: set[tuple[str, bool]] = set()
     machines: set[str] = set()
     for arm, label in ARMS.items():
-        runs = _fresh_runs(study_dir / "fresh" / arm)
+        runs = _fresh_runs(study_dir / "fresh" / arm, algo)
         if not runs:
             out.append(f"| {label} | - | not run | | | |")
             continue
@@ -175,8 +196,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--study-dir", type=Path, default=Path("logs/tune_sac"))
     parser.add_argument("--results", type=Path, default=Path("results/tuning"))
+    parser.add_argument("--algo", default="sac", help="the study <algo>-reach_site_features")
+    parser.add_argument("--recipe", default="bash benchmarks/tune_sac.sh", help="the command that ran the study")
     args = parser.parse_args()
-    text = summarize(args.study_dir, args.results)
+    text = summarize(args.study_dir, args.results, args.algo, args.recipe)
     (args.results / "summary.md").write_text(text)
     print(text)
 
