@@ -17,7 +17,9 @@ from harness.errors import run_cli
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     """Parse the demo's flags."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__.splitlines()[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     parser.add_argument("--task", default="reach_site", help="task to play an episode of")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--render-quality", default="default", choices=["default", "fast"])

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from harness import threads
 from harness.agents import (
     AgentSource,
     baseline_source,
@@ -144,7 +145,11 @@ def evaluate(
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI flags (rl-zoo's ``enjoy`` names where they exist)."""
-    p = argparse.ArgumentParser(prog="python -m harness.evaluate", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m harness.evaluate",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     p.add_argument("--algo", help=f"one of: {', '.join([*ALGOS, *BASELINES])}")
     p.add_argument("--env", help="task name (required with -f or --algo random/zero)")
     p.add_argument("-f", "--folder", default=None, help="log folder of runs (rl-zoo layout)")
@@ -162,7 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--stochastic", action="store_true", help="sample actions instead of the policy's mode")
     p.add_argument("--env-kwargs", nargs="+", help="env options, key:value, over the run's")
     p.add_argument("--device", default="auto", help="torch device")
-    p.add_argument("--num-threads", type=int, default=-1, help="torch threads (-1: torch's default)")
+    threads.add_argument(p)
     p.add_argument("--json", default=None, help="write the result as JSON to this file ('-': standard output)")
     p.add_argument("--video", default=None, help="write the first episodes as .mp4 or .gif")
     p.add_argument("--video-episodes", type=int, default=1, help="episodes to film")
@@ -263,14 +268,11 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input."""
 
     def body() -> None:
-        import torch
-
         from harness.config import parse_key_values
 
         args = parse_args(Args, build_parser(), argv)
-        if args.num_threads > 0:
-            torch.set_num_threads(args.num_threads)
         source = source_from_args(args)
+        threads.apply(args.num_threads, source.task)
         result = evaluate(
             source,
             args.n_episodes,

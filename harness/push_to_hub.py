@@ -25,7 +25,7 @@ from typing import Any
 
 import yaml
 
-from harness import run_record
+from harness import run_record, threads
 from harness.agents import AgentSource, check_repo_id, from_run_folder, load_stats
 from harness.cli_args import parse_args
 from harness.config import check_device
@@ -199,7 +199,11 @@ def upload(folder: Path, repo_id: str, commit_message: str) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI flags (rl-zoo's ``push_to_hub`` names where they exist)."""
-    p = argparse.ArgumentParser(prog="python -m harness.push_to_hub", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m harness.push_to_hub",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     p.add_argument("--algo", required=True, help="algorithm of the run")
     p.add_argument("--env", required=True, help="task of the run")
     p.add_argument("-f", "--folder", required=True, help="log folder of runs (rl-zoo layout)")
@@ -212,7 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first evaluation episode")
     p.add_argument("--video-length", type=int, default=250, help="frames of replay.mp4 (0: no video)")
     p.add_argument("--device", default="auto", help="torch device")
-    p.add_argument("--num-threads", type=int, default=-1, help="torch threads (-1: torch's default)")
+    threads.add_argument(p)
     p.add_argument("-m", "--commit-message", default="Upload rmbench-sb3 agent", help="hub commit message")
     return p
 
@@ -251,12 +255,9 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input or a failed upload."""
 
     def body() -> None:
-        import torch
-
         args = parse_args(Args, build_parser(), argv)
-        if args.num_threads > 0:
-            torch.set_num_threads(args.num_threads)
         source = from_run_folder(args.algo, args.env, args.folder, args.exp_id, load_best=args.load_best)
+        threads.apply(args.num_threads, source.task)
         output = args.output_dir or Path(str(source.model_path)).parent / "hub"
         folder = write_hub_folder(
             source,

@@ -41,10 +41,16 @@ SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI with its four subcommands."""
-    p = argparse.ArgumentParser(prog="python -m harness.sweep", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m harness.sweep",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     sub = p.add_subparsers(dest="command", required=True)
 
-    run = sub.add_parser("run", help="train every run that is not done")
+    run = sub.add_parser(
+        "run", help="train every run that is not done", formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     run.add_argument("sweep", help="sweep file (benchmarks/sweeps/*.yml)")
     run.add_argument("-f", "--log-folder", default="logs", help="root of sweep folders")
     run.add_argument("--backend", default="local", choices=["local", "slurm"], help="where runs execute")
@@ -67,23 +73,33 @@ def build_parser() -> argparse.ArgumentParser:
     slurm.add_argument("--array-parallelism", type=int, default=256, help="array tasks running at once")
     slurm.add_argument("--wait", action="store_true", help="wait until every submitted run has ended")
 
-    status = sub.add_parser("status", help="what each run of a sweep is doing")
+    status = sub.add_parser(
+        "status", help="what each run of a sweep is doing", formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     status.add_argument("sweep")
     status.add_argument("-f", "--log-folder", default="logs")
     status.add_argument("--json", action="store_true", help="JSON on stdout")
 
-    plan = sub.add_parser("plan", help="what a sweep costs before launching it")
+    plan = sub.add_parser(
+        "plan", help="what a sweep costs before launching it", formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     plan.add_argument("sweep")
     plan.add_argument("--device", default="cpu", help="speed rows to use: cpu or cuda")
     plan.add_argument("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
 
-    collect = sub.add_parser("collect", help="copy finished runs' small files (no models or checkpoints) elsewhere")
+    collect = sub.add_parser(
+        "collect",
+        help="copy finished runs' small files (no models or checkpoints) elsewhere",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     collect.add_argument("sweep")
     collect.add_argument("-f", "--log-folder", default="logs")
     collect.add_argument("--to", required=True, help="destination log folder (the sweep folder is made inside it)")
     collect.add_argument("--keep-models", action="store_true", help="also copy the final model zips")
 
-    worker = sub.add_parser("worker", help="(internal) train one run of a sweep")
+    worker = sub.add_parser(
+        "worker", help="(internal) train one run of a sweep", formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     worker.add_argument("sweep")
     worker.add_argument("--run", required=True, help="algo/task/seed")
     worker.add_argument("--sweep-root", required=True)

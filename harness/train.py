@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
-from harness import tuning
+from harness import threads, tuning
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, check_device, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, check_int, run_cli
@@ -30,14 +30,20 @@ if TYPE_CHECKING:
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI, flag for flag as ``rl_zoo3.train`` where they overlap."""
-    p = argparse.ArgumentParser(prog="python -m harness.train", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m harness.train",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     p.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
     p.add_argument("--env", required=True, help="task name (reach_site, reach_site_features, ...) or gym id")
     p.add_argument("--protocol", default="default", help=f"bundled hyperparameter set: {', '.join(PROTOCOLS)}")
     p.add_argument("-tb", "--tensorboard-log", default="", help="TensorBoard log dir")
     p.add_argument("-i", "--trained-agent", default="", help="continue training from this .zip")
-    p.add_argument("-n", "--n-timesteps", type=int, default=-1, help="override the budget (agent steps)")
-    p.add_argument("--num-threads", type=int, default=-1, help="torch threads (-1: torch's default)")
+    p.add_argument(
+        "-n", "--n-timesteps", type=int, default=-1, help="budget in agent steps (-1: the entry's n_timesteps)"
+    )
+    threads.add_argument(p)
     p.add_argument("--log-interval", type=int, default=-1, help="-1: algorithm default, -2: none")
     p.add_argument("--eval-freq", type=int, default=25000, help="evaluate every N steps (<= 0: never)")
     p.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation")
@@ -136,6 +142,8 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
     check_env_kwargs(task.name, {**resolved.env_kwargs, **eval_env_kwargs})
     if args.seed < 0:
         args.seed = int(np.random.default_rng().integers(2**31 - 1))
+        if not args.optimize_hyperparameters:
+            print(f"Seed {args.seed} (drawn; recorded in run.yml; --seed {args.seed} repeats it)", file=sys.stderr)
     return {
         "resolved": resolved,
         "eval_env_kwargs": eval_env_kwargs or None,
@@ -170,15 +178,13 @@ def build_experiment(args: argparse.Namespace, **experiment_kwargs: Any) -> tupl
     :param experiment_kwargs: extra Experiment arguments (the sweep's run folder and record).
     :raises ConfigError: for invalid input (before anything is built).
     """
-    import torch
     from stable_baselines3.common.utils import set_random_seed
 
     from harness.experiment import Experiment
 
     kwargs = prepare(args)
     register_with_rl_zoo()
-    if args.num_threads > 0:
-        torch.set_num_threads(args.num_threads)
+    threads.apply(args.num_threads, args.env)
     set_random_seed(args.seed)
     experiment = Experiment(args, **kwargs, **experiment_kwargs)
     setup = experiment.setup_experiment()

@@ -53,7 +53,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
-from harness import run_record
+from harness import run_record, threads
 from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
@@ -605,14 +605,11 @@ def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
 
 def optimize(args: argparse.Namespace, prepare: Callable[[argparse.Namespace], dict[str, Any]]) -> str:
     """The ``-optimize`` path of ``harness.train``: validate, run the study, return the export path."""
-    import torch
-
     from harness.algos import register_with_rl_zoo
 
     kwargs = prepare(args)
     register_with_rl_zoo()
-    if args.num_threads > 0:
-        torch.set_num_threads(args.num_threads)
+    threads.apply(args.num_threads, args.env)
     tuner = Tuner(args, kwargs)
     tuner.run()
     return str(tuner.export_path)

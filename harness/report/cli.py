@@ -36,7 +36,11 @@ from harness.report.curves import CURVE_STYLES
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI flags."""
-    p = argparse.ArgumentParser(prog="python -m harness.report", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m harness.report",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     p.add_argument("-f", "--log-folder", required=True, help="root of the run folders")
     p.add_argument("-o", "--output", required=True, help="folder to write the report into")
     p.add_argument("--baseline-episodes", type=int, default=30, help="episodes per baseline and task (0: none)")

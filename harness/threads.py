@@ -1,0 +1,51 @@
+"""``--num-threads``: how many torch threads a command uses, one rule for every CLI.
+
+rl-zoo's default (-1) leaves torch's default, one thread per core. On this project's 2-core
+machines that is slow for the ``_features`` tasks: their MLPs are too small to gain from a
+second thread, and two OpenMP threads spinning beside any other process slow a run several-fold
+(a first ``harness.train --algo ppo --env reach_site_features -n 2000`` took 82 s with torch's
+default and 15 s with one thread while another process ran). So the default here is ``0``,
+*auto*: one thread for ``_features`` tasks, torch's default for pixel tasks (convolutions do
+gain from every core when the run is alone). ``-1`` keeps torch's default, ``N > 0`` sets N.
+The count used is recorded in ``run.yml`` (``machine.torch_threads``).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import wrappers
+from harness.errors import check_int
+from wrappers.registry import Modality
+
+AUTO = 0
+TORCH_DEFAULT = -1
+HELP = "torch threads: 0 = auto (1 for _features tasks, torch's default for pixel tasks), -1 = torch's default, N"
+
+
+def add_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--num-threads`` (default: auto) to ``parser``."""
+    parser.add_argument("--num-threads", type=int, default=AUTO, help=HELP)
+
+
+def threads_for(value: int, task: str | None) -> int | None:
+    """The torch thread count ``--num-threads value`` means for ``task`` (``None``: torch's default).
+
+    :raises ConfigError: for a value below -1.
+    """
+    check_int("--num-threads", value, TORCH_DEFAULT)
+    if value > 0:
+        return value
+    if value == TORCH_DEFAULT or task is None:
+        return None
+    return 1 if wrappers.resolve_task(task).modality is Modality.FEATURES else None
+
+
+def apply(value: int, task: str | None) -> int:
+    """Set torch's threads as ``--num-threads value`` says for ``task``; return the count in use."""
+    import torch
+
+    count = threads_for(value, task)
+    if count is not None:
+        torch.set_num_threads(count)
+    return int(torch.get_num_threads())
