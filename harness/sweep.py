@@ -311,7 +311,8 @@ def command_status(args: StatusArgs) -> int:
     share = 100 * done_steps / total_steps
     print(f"totals: {_counts_text(counts)}; {done_steps}/{total_steps} agent steps ({share:.1f}%)")
     print(f"logs: {root}/<algo>/<task>_<seed+1>/ (console.log, error.txt, run.yml)")
-    print(f"report: python -m harness.report -f {root}")
+    # report's -f is one sweep's folder (sweep's -f is the root of sweep folders): spelled out.
+    print(f"report: python -m harness.report -f {root} -o {root / 'report'}")
     return 0
 
 

@@ -6,8 +6,10 @@ import contextlib
 import json
 import os
 import random
+import shlex
 import signal
 import subprocess
+import sys
 import time
 import zipfile
 from pathlib import Path
@@ -400,6 +402,19 @@ def test_failed_run_keeps_its_traceback_and_the_sweep_goes_on(tmp_path: Path) ->
     failed = next(line for line in status.splitlines() if line.startswith("ppo/reach_site_features/0"))
     assert "failed" in failed and "UnpicklingError" in failed
     assert "Traceback" in (folder / "error.txt").read_text()
+    # The report command status prints works as printed (the finished run's report).
+    hint = next(line for line in status.splitlines() if line.startswith("report: "))
+    command = shlex.split(hint.removeprefix("report: "))
+    assert command[:3] == ["python", "-m", "harness.report"]
+    result = subprocess.run(
+        [sys.executable, *command[1:], "--baseline-episodes", "2"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+    assert (logs / "tiny" / "report" / "report.md").is_file()
     # Not retried unless asked.
     assert "0 to train" in run_sweep("run", str(sweep), "-f", str(logs)).stdout
 

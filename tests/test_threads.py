@@ -56,7 +56,9 @@ def test_a_drawn_seed_is_printed_and_recorded_and_auto_threads_is_one(tmp_path: 
         assert torch.get_num_threads() == 1
     finally:
         torch.set_num_threads(before)
-    record = yaml.safe_load((tmp_path / "ppo" / "reach_site_features_1" / "reach_site_features" / "run.yml").read_text())
+    record = yaml.safe_load(
+        (tmp_path / "ppo" / "reach_site_features_1" / "reach_site_features" / "run.yml").read_text()
+    )
     err = capsys.readouterr().err
     assert f"Seed {record['seed']} (drawn" in err
     assert record["machine"]["torch_threads"] == 1
