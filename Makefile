@@ -32,20 +32,29 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
-# A small real example: one random pixel episode of reach_site, then a short TD3 run on
-# reach_site_features (5000 updates, about a minute on 2 CPU cores) written to
-# logs/demo/td3/reach_site_features_<N>/, then 5 evaluation episodes of it with a video of the first.
-# Learning this task takes ~60k steps (tests/test_learning.py): last, the published TD3 agent of
-# results/cpu_features/hub/ (100k steps) plays 5 episodes, with a video of the first.
+# A small real example, each step saying what its numbers mean: one random pixel episode of
+# reach_site; a short TD3 run on reach_site_features (6000 agent steps, about a minute on 2 CPU
+# cores) written to logs/demo/td3/reach_site_features_<N>/ and evaluated with a video; last, the
+# published TD3 agent of results/cpu_features/hub/ (100k steps) against the random and
+# zero-action policies on the same 10 episodes.
 demo: setup
+	@echo "== 1/4 reach_site from pixels, one episode of uniform random actions: what no learning scores"
 	$(PY) -m harness.demo --skip-build-all
+	@echo "== 2/4 TD3 on reach_site_features for 6000 agent steps: far below the ~60k where it starts to"
+	@echo "   reach the target (tests/test_learning.py), so expect returns at the random policy's level"
 	$(PY) -m harness.train --algo td3 --env reach_site_features -n 6000 --eval-freq 6000 --eval-episodes 5 \
-	  -f logs/demo --seed 0 -P --verbose 0 --num-threads 1 \
+	  -f logs/demo --seed 0 -P --verbose 0 \
 	  -params learning_starts:1000 batch_size:128 "policy_kwargs:{net_arch: [128, 128]}"
-	$(PY) -m harness.evaluate --algo td3 --env reach_site_features -f logs/demo -n 5 --num-threads 1 \
+	@echo "== 3/4 that agent, 5 episodes, a video of the first"
+	$(PY) -m harness.evaluate --algo td3 --env reach_site_features -f logs/demo -n 5 \
 	  --env-kwargs render_quality:fast --video logs/demo/td3-reach_site_features.mp4
+	@echo "== 4/4 the published TD3 agent (100k agent steps) and the two baselines on the same 10 episodes:"
+	@echo "   a reach episode scores near 200 when the arm reaches the target and near 0 when it does not"
 	$(PY) -m harness.evaluate --model results/cpu_features/hub/td3-reach_site_features/td3-reach_site_features.zip \
-	  -n 5 --num-threads 1 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
+	  -n 10 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
+	$(PY) -m harness.evaluate --algo random --env reach_site_features -n 10
+	$(PY) -m harness.evaluate --algo zero --env reach_site_features -n 10
+	@echo "== the published agent's 50-episode evaluation against both baselines: results/cpu_features/hub/index.yml"
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -246,6 +246,13 @@ def from_run_folder(
     else:
         model = run / f"{name}.zip"
     if not model.is_file():
+        if load_best and (run / f"{name}.zip").is_file():
+            args = run_record.read_mapping(run / name / "args.yml", missing_ok=True)
+            raise ConfigError(
+                f"{str(run)!r} finished without a best_model.zip: it is written at each new best evaluation, "
+                f"every --eval-freq steps (this run: {args.get('eval_freq', '?')}, budget "
+                f"{args.get('n_timesteps', '?')}); leave out --load-best for its final model"
+            )
         raise ConfigError(f"model file {str(model)!r} does not exist (an unfinished run?)")
     return from_model_file(model, algo, name, origin=str(model))
 

@@ -261,7 +261,48 @@ def report(result: Evaluation) -> str:
     ]
     if result.video:
         lines.append(f"video: {result.video} ({result.video_frames} frames)")
+    note = recorded_note(result)
+    if note:
+        lines.append(note)
     return "\n".join(lines)
+
+
+def recorded_note(result: Evaluation) -> str | None:
+    """How this evaluation compares with the ``results.json`` a hub folder ships, or ``None`` without one.
+
+    Replays of the recorded episodes match bitwise only on the kind of CPU that recorded them
+    (contact dynamics amplify last-bit differences over an episode), so the note says which.
+    """
+    from harness import run_record
+
+    folder = result.source.folder
+    path = folder / "results.json" if folder is not None else None
+    if path is None or not path.is_file():
+        return None
+    recorded = json.loads(path.read_text())
+    n = min(len(recorded.get("returns", [])), len(result.stats.returns))
+    if recorded.get("seed") != result.seed or not n:
+        mean = recorded.get("mean_return", float("nan"))
+        return (
+            f"results.json: {recorded.get('n_episodes')} other episodes (seed {recorded.get('seed')}), mean {mean:.3f}"
+        )
+    same = np.allclose(recorded["returns"][:n], result.stats.returns[:n], rtol=0, atol=1e-6)
+    then = recorded.get("eval_machine") or {}
+    now = run_record.machine()
+
+    def kind(m: dict[str, Any]) -> str:
+        return f"{m.get('cpu', '?')} ({m.get('cpu_capability', '?')})"
+
+    if same:
+        return f"results.json: these {n} episodes match the recorded ones (recorded on {kind(then)})"
+    where = (
+        f"recorded on {kind(then)}, this machine is {kind(now)}: on another CPU kind the episodes differ and only "
+        "the distribution of returns is comparable"
+        if kind(then) != kind(now)
+        else f"recorded on this CPU kind ({kind(now)}) and still different: another model, settings or code?"
+    )
+    then_mean = float(np.mean(recorded["returns"][:n]))
+    return f"results.json: the first {n} episodes differ from the recorded ones (mean {then_mean:.3f}); {where}"
 
 
 def main(argv: list[str] | None = None) -> int:

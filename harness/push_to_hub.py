@@ -82,6 +82,8 @@ def model_card_body(source: AgentSource, repo_id: str, results: dict[str, Any], 
     mean, std = results["mean_return"], results["std_return"]
     git = record.get("git") or {}
     machine = record.get("machine") or {}
+    recorded = results.get("eval_machine") or {}
+    eval_cpu = f"{recorded.get('cpu', 'an unrecorded CPU')} ({recorded.get('cpu_capability', '?')})"
     body = f"""
 # {source.algo.upper()} on RMBench `{source.task}`
 
@@ -89,16 +91,28 @@ A {source.algo} agent trained with rmbench-sb3 (Stable-Baselines3 on the
 dm_control Jaco manipulation tasks) on `{source.task}`: {record.get("num_timesteps")} agent steps,
 seed {record.get("seed")}, protocol `{record.get("protocol")}` (entry `{record.get("hyperparams_entry")}`).
 
-Evaluation ({results["n_episodes"]} episodes, {"deterministic" if results["deterministic"] else "stochastic"},
-first seed {results["seed"]}): **{mean:.2f} +/- {std:.2f}**.
+Evaluation of this one agent (seed {record.get("seed")}): {results["n_episodes"]} fresh episodes,
+{"deterministic" if results["deterministic"] else "stochastic"} actions, first episode seed {results["seed"]}:
+**{mean:.2f} +/- {std:.2f}** (mean +/- std over episodes; `results.json` holds every return). A
+benchmark table reports something else: the mean over seeds of each seed's final evaluation.
+Recorded on {eval_cpu}; a replay matches these returns episode for episode only on that kind of
+CPU, elsewhere the distribution of returns agrees (contact dynamics amplify last-bit differences).
 
 ## Use
+
+From this folder, as shipped (no hub needed):
+
+```bash
+python -m harness.evaluate --model {source.algo}-{source.task}.zip -n 10 --seed {results["seed"]}
+```
+
+Once the folder is uploaded to the hub as `{repo_id}`:
 
 ```bash
 python -m harness.evaluate --repo-id {repo_id} --trust-pickles -n 10
 ```
 
-Loading unpickles objects saved in the zip: only pass `--trust-pickles` for authors you trust.
+Loading a downloaded zip unpickles objects saved in it: only pass `--trust-pickles` for authors you trust.
 
 ## Environment
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shlex
 import shutil
 import zipfile
 from pathlib import Path
@@ -13,6 +14,7 @@ import pytest
 
 from harness import agents, evaluate, push_to_hub, run_record
 from harness.baselines import run_baseline
+from harness.errors import ConfigError
 from harness.train import main as train_main
 from tests.hub_cache import fill_hub_cache
 from tests.test_train import tiny_args
@@ -124,7 +126,7 @@ def test_baselines_run_through_the_same_path(capsys: pytest.CaptureFixture[str],
 
 
 def test_push_to_hub_writes_the_folder_and_evaluate_loads_it_offline(
-    logs: Path, tmp_path: Path, offline_hub: Path, capsys: pytest.CaptureFixture[str]
+    logs: Path, tmp_path: Path, offline_hub: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     folder = tmp_path / "hub"
     argv = ["--algo", "td3", "--env", TASK, "-f", str(logs), "--repo-id", "me/td3-test", "--output-dir", str(folder)]
@@ -150,6 +152,36 @@ def test_push_to_hub_writes_the_folder_and_evaluate_loads_it_offline(
     again = json.loads(out.read_text())
     assert again["origin"] == "hub:me/td3-test"
     assert again["returns"] == pytest.approx(results["returns"])  # same model, same seeds
+    # The card's "Use" command for the folder as shipped works offline, run inside the folder.
+    use = next(line for line in card.splitlines() if line.startswith("python -m harness.evaluate --model "))
+    monkeypatch.chdir(folder)
+    capsys.readouterr()
+    assert evaluate.main(shlex.split(use)[3:]) == 0
+    printed = capsys.readouterr().out
+    assert "results.json: these 2 episodes match the recorded ones" in printed
+
+
+def test_evaluate_says_when_the_recorded_episodes_differ(logs: Path, tmp_path: Path) -> None:
+    source = agents.from_run_folder("td3", TASK, logs)
+    folder = push_to_hub.write_hub_folder(source, "me/x", tmp_path / "hub", n_eval_episodes=2, video_length=0)
+    recorded = json.loads((folder / "results.json").read_text())
+    recorded["returns"] = [r + 1.0 for r in recorded["returns"]]
+    recorded["eval_machine"] = {"cpu": "Some Other CPU", "cpu_capability": "AVX512"}
+    (folder / "results.json").write_text(json.dumps(recorded))
+    result = evaluate.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 2)
+    note = evaluate.recorded_note(result)
+    assert note is not None and "differ from the recorded ones" in note
+    assert "Some Other CPU (AVX512), this machine is" in note and "distribution of returns" in note
+    other_seed = evaluate.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 1, seed=5)
+    assert "other episodes" in str(evaluate.recorded_note(other_seed))
+
+
+def test_load_best_of_a_run_that_never_evaluated_says_why(tmp_path: Path) -> None:
+    args = tiny_args("td3", TASK, tmp_path, steps=100, seed=2)
+    args[args.index("--eval-freq") + 1] = "-1"
+    assert train_main(args) == 0
+    with pytest.raises(ConfigError, match=r"finished without a best_model\.zip.*every --eval-freq steps"):
+        agents.from_run_folder("td3", TASK, tmp_path, load_best=True)
 
 
 def test_missing_hub_repo_offline_is_one_line(offline_hub: Path, capsys: pytest.CaptureFixture[str]) -> None:
