@@ -45,7 +45,6 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
-from stable_baselines3.common.type_aliases import TrainFrequencyUnit
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize, VecTransposeImage
 
 from harness import normalization
@@ -404,6 +403,8 @@ class ResumeCallback(BaseCallback):
         self.heartbeat_s = heartbeat_s
         self.next_checkpoint = checkpoint_freq
         self.stop_requested = False
+        #: Stop requests received: the second stops at once, without a checkpoint.
+        self.stop_count = 0
         self.stopped_at_checkpoint = False
         self.restore_states: dict[str, Any] | None = None
         #: Seconds trained before this process started (from the checkpoint), for speeds and ETAs.
@@ -412,18 +413,13 @@ class ResumeCallback(BaseCallback):
         self._segment_steps = 0
         self._last_heartbeat = 0.0
 
-    # -- stopping: a signal handler calls request_stop(); off-policy runs reach a boundary within
-    # -- a few steps and checkpoint there, on-policy ones stop at once (their last checkpoint stays).
+    # -- stopping: a signal handler calls request_stop(). Every algorithm runs on to its next
+    # -- rollout boundary (on-policy: the end of the current rollout and its update) and
+    # -- checkpoints there, so a clean stop loses no step; a second request stops at once.
     def request_stop(self) -> None:
-        """Stop training at the next safe point (called from a signal handler)."""
+        """Stop training at the next safe point (called from a signal handler); a second call stops now."""
         self.stop_requested = True
-
-    def _frequent_boundaries(self) -> bool:
-        model = self.model
-        if not isinstance(model, OffPolicyAlgorithm):
-            return False
-        # SB3 turns train_freq into a TrainFreq (frequency, unit) in _setup_model.
-        return getattr(model.train_freq, "unit", None) == TrainFrequencyUnit.STEP
+        self.stop_count += 1
 
     def _on_training_start(self) -> None:
         self._segment_start = time.time()
@@ -445,7 +441,7 @@ class ResumeCallback(BaseCallback):
         now = time.time()
         if now - self._last_heartbeat >= self.heartbeat_s:
             self.write_progress()
-        return not (self.stop_requested and (self.stopped_at_checkpoint or not self._frequent_boundaries()))
+        return not (self.stop_requested and (self.stopped_at_checkpoint or self.stop_count >= 2))
 
     def elapsed(self) -> float:
         """Training seconds so far, over every segment of the run."""

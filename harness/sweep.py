@@ -235,8 +235,8 @@ def command_run(args: RunArgs) -> int:
         return 0
     sweep_file = Path(args.sweep)
     if args.backend == "local":
-        codes = backends.run_local(sweep_file, root, todo, args.workers, args.threads_per_run)
-        return _summary(codes)
+        codes, stop_signal = backends.run_local(sweep_file, root, todo, args.workers, args.threads_per_run)
+        return _summary(codes, stop_signal)
     options = backends.SlurmOptions(
         partition=args.partition,
         time_min=args.time,
@@ -282,12 +282,21 @@ def _counts_text(counts: Counter[str]) -> str:
     return ", ".join(f"{counts[k]} {k}" for k in order if counts.get(k))
 
 
-def _summary(codes: dict[str, int]) -> int:
+def _summary(codes: dict[str, int], stop_signal: int | None = None) -> int:
+    """Print what this call did; return the exit code of ``sweep run``.
+
+    0: every run done (or held by another worker); 1: a run failed or crashed; ``128 + N`` when
+    signal N stopped the sweep cleanly (130 for Ctrl-C, 143 for SIGTERM), as shells report it.
+    """
     from harness.sweeps.backends import describe_exit
+    from harness.sweeps.worker import EXIT_BUSY, EXIT_DONE, EXIT_STOPPED
 
     words = Counter(describe_exit(c).split(" (")[0].split(":")[0] for c in codes.values())
     print("finished this call: " + ", ".join(f"{n} {w}" for w, n in sorted(words.items())))
-    if any(c not in (0, 4) for c in codes.values()):
+    clean = (EXIT_DONE, EXIT_BUSY, EXIT_STOPPED, -1)
+    if stop_signal is not None and all(c in clean for c in codes.values()):
+        return 128 + stop_signal
+    if any(c not in (EXIT_DONE, EXIT_BUSY) for c in codes.values()):
         return 1
     return 0
 

@@ -420,23 +420,32 @@ def test_failed_run_keeps_its_traceback_and_the_sweep_goes_on(tmp_path: Path) ->
 
 
 @pytest.mark.slow
-def test_ctrl_c_stops_runs_resumably(tmp_path: Path) -> None:
-    sweep = write_sweep(tmp_path, algos=["sac"], seeds=[0], n_timesteps=2000, checkpoint_freq=100)
+@pytest.mark.parametrize("algo", ["sac", "ppo"])
+def test_ctrl_c_stops_runs_resumably(algo: str, tmp_path: Path) -> None:
+    # A clean stop checkpoints where it stops (on-policy runs: after the current rollout and its
+    # update, not back at the last periodic checkpoint); console, status and segments.yml name
+    # the same step, and `sweep run` exits 130 as a shell does for Ctrl-C.
+    sweep = write_sweep(tmp_path, algos=[algo], seeds=[0], n_timesteps=2000, checkpoint_freq=1000)
     logs = tmp_path / "logs"
-    folder = logs / "tiny" / "sac" / "reach_site_features_1"
+    folder = logs / "tiny" / algo / "reach_site_features_1"
     parent = subprocess.Popen(
         sweep_cmd("run", str(sweep), "-f", str(logs)), cwd=ROOT, stdout=subprocess.PIPE, text=True
     )
     deadline = time.time() + 300
-    while not (folder / "resume" / "latest.yml").is_file():
+    monitor = folder / "0.monitor.csv"
+    while not monitor.is_file() or len(monitor.read_text().splitlines()) < 4:  # two 125-step episodes
         assert time.time() < deadline and parent.poll() is None
         time.sleep(0.05)
     parent.send_signal(signal.SIGINT)
     out, _ = parent.communicate(timeout=120)
-    assert parent.returncode == 1 and "stopped, resumable" in out
+    assert parent.returncode == 130 and "stopped, resumable" in out
+    at = yaml.safe_load((folder / "resume" / "latest.yml").read_text())["num_timesteps"]
+    assert 250 <= at < 1000, "checkpointed where it stopped, not at the periodic checkpoint (1000)"
+    assert f"stopped; resumes at step {at} " in (folder / "console.log").read_text()
     status = run_sweep("status", str(sweep), "-f", str(logs)).stdout
-    assert "interrupted" in status and "resumes at step" in status
+    assert "interrupted" in status and f"resumes at step {at}" in status
     run_sweep("run", str(sweep), "-f", str(logs))
+    assert yaml.safe_load((folder / "segments.yml").read_text())["segments"][1]["from_step"] == at
     assert (folder / "done.yml").is_file()
     assert len(yaml.safe_load((folder / "segments.yml").read_text())["segments"]) == 2
 

@@ -132,17 +132,20 @@ class Launcher:
 
 def run_local(
     sweep_file: Path, sweep_root: Path, runs: Sequence[RunSpec], workers: int, threads: int
-) -> dict[str, int]:
-    """Train ``runs`` with ``workers`` processes at a time; return each run's exit code.
+) -> tuple[dict[str, int], int | None]:
+    """Train ``runs`` with ``workers`` processes at a time.
 
-    Ctrl-C (SIGINT) or SIGTERM stops every run at its next safe point (each keeps its last
-    checkpoint) and starts no more; a second one kills them at once.
+    Ctrl-C (SIGINT) or SIGTERM stops every run at its next safe point (each checkpoints there
+    and keeps it) and starts no more; a second one kills them at once.
+
+    :return: each run's exit code, and the signal that stopped the sweep (``None``: none did).
     """
     launcher = Launcher(sweep_file, sweep_root, threads)
-    signals = {"count": 0}
+    signals: dict[str, int] = {"count": 0}
 
     def on_signal(signum: int, frame: FrameType | None) -> None:
         signals["count"] += 1
+        signals.setdefault("first", signum)
         if signals["count"] == 1:
             print("stopping: every run stops at its next safe point (Ctrl-C again to kill them)", file=sys.stderr)
             launcher.stop()
@@ -167,7 +170,7 @@ def run_local(
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    return codes
+    return codes, signals.get("first")
 
 
 def describe_exit(code: int) -> str:

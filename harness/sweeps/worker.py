@@ -22,6 +22,7 @@ from typing import Any
 
 from harness import run_record
 from harness.resume import (
+    LATEST,
     RESUME_DIR,
     ResumeCallback,
     clean_stale_checkpoints,
@@ -152,9 +153,13 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
         restore(model, experiment.callbacks, resume_callback, state)
     experiment.callbacks.append(resume_callback)
     experiment.learn(model)
-    if resume_callback.stop_requested or experiment.interrupted:
+    stopped = resume_callback.stop_requested or experiment.interrupted
+    if stopped and model.num_timesteps < spec.n_timesteps:
+        # A stop that came after the last step is no stop: the run finishes below.
         experiment.write_run_record(status="interrupted")
-        print(f"{spec.run_id}: stopped at step {model.num_timesteps}; resumable from its last checkpoint", flush=True)
+        pointer = folder / RESUME_DIR / LATEST
+        at = run_record.read_mapping(pointer).get("num_timesteps", 0) if pointer.is_file() else 0
+        print(f"{spec.run_id}: stopped; resumes at step {at} (its last checkpoint)", flush=True)
         return EXIT_STOPPED
     experiment.save_trained_model(model)
     record = experiment.run_record("finished", model)
