@@ -19,7 +19,7 @@ from typing import Any
 
 import wrappers
 from harness import run_record
-from harness.algos import get_algo
+from harness.algos import class_for_model, get_algo
 from harness.baselines import check_baseline
 from harness.errors import ConfigError, check_int
 
@@ -292,6 +292,19 @@ def baseline_source(policy: str, task: str, env_kwargs: dict[str, Any] | None = 
     return AgentSource(policy, name, dict(settings), origin=f"baseline:{policy}", settings_source="protocol")
 
 
+def saved_policy_module(path: Path) -> str | None:
+    """The module of the policy class an SB3 zip records (``None`` when unreadable: loading then says why)."""
+    import json
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError):
+        return None
+    module = data.get("policy_class", {}).get("__module__") if isinstance(data, dict) else None
+    return str(module) if module else None
+
+
 def load_model(source: AgentSource, device: str = "auto") -> Any:
     """Load the model of ``source``; refuse untrusted files and turn load failures into one line."""
     if source.model_path is None:
@@ -301,7 +314,12 @@ def load_model(source: AgentSource, device: str = "auto") -> Any:
             f"{source.origin}: loading {source.model_path.name} unpickles code from a downloaded file; "
             "pass --trust-pickles if you trust its author"
         )
-    cls = get_algo(source.algo)
+    cls = class_for_model(source.algo, saved_policy_module(source.model_path))
+    if cls is not get_algo(source.algo):
+        import sys
+
+        print(f"note: {source.model_path.name} was saved by the earlier {source.algo} ({cls.__name__}); loaded with it",
+              file=sys.stderr)  # fmt: skip
     # Schedules are only used by training; not unpickling them also survives Python upgrades.
     custom_objects = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
     try:

@@ -202,3 +202,15 @@ def test_vpg_learns_cartpole() -> None:
     model.learn(60_000)
     mean, _ = evaluate_policy(model, make_vec_env("CartPole-v1", n_envs=1, seed=100), n_eval_episodes=10)
     assert isinstance(mean, float) and mean >= 200, mean
+
+
+def test_models_of_the_earlier_a2c_based_vpg_still_load() -> None:
+    # Until commit 6785fcb ``vpg`` was SB3's A2C (its policies: SB3's ActorCriticPolicy); the
+    # zip's recorded policy module tells the two apart, so published agents keep loading.
+    from stable_baselines3 import A2C
+
+    from harness.algos import class_for_model
+
+    assert class_for_model("vpg", "stable_baselines3.common.policies") is A2C
+    assert class_for_model("vpg", "vpg.policies") is VPG
+    assert class_for_model("ppo", "stable_baselines3.common.policies") is get_algo("ppo")
