@@ -1,0 +1,15 @@
+# Issue 21: do VPG, TRPO and PPO learn the reach tasks within 1M agent steps with their
+# default_features entries (tuned on reach_site_features: results/onpolicy_tuning/)? 3 seeds,
+# both reach tasks, the table's evaluation (10 deterministic episodes) every 50k steps.
+#   python -m harness.sweep plan benchmarks/sweeps/cpu_onpolicy_1m.yml
+#   python -m harness.sweep run benchmarks/sweeps/cpu_onpolicy_1m.yml -f results/onpolicy_1m/runs --workers 2
+#   python -m harness.report -f results/onpolicy_1m/runs/cpu_onpolicy_1m -o results/onpolicy_1m
+name: cpu_onpolicy_1m
+description: VPG, TRPO, PPO x reach_site, reach_duplo (_features) x seeds 0-2, 1M agent steps, default protocol
+protocol: default
+algos: [vpg, trpo, ppo]
+tasks: [reach_site_features, reach_duplo_features]
+seeds: [0, 1, 2]
+n_timesteps: 1000000
+eval: {freq: 50000, episodes: 10, n_envs: 1}
+checkpoint_freq: 50000
