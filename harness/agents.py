@@ -130,6 +130,13 @@ def from_model_file(
         raise ConfigError(f"model file {str(model)!r} does not exist")
     if not zipfile.is_zipfile(model):
         raise ConfigError(f"model file {str(model)!r} is not a zip saved by Stable-Baselines3 (corrupt or truncated?)")
+    with zipfile.ZipFile(model) as archive:
+        names = archive.namelist()
+    if "data" not in names:
+        shown = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+        raise ConfigError(
+            f"model file {str(model)!r} is a zip but not a Stable-Baselines3 model (no 'data' entry; it holds {shown})"
+        )
     folder = _find_config_folder(model)
     source = _source_from_run_record(model, folder, origin or str(model), trusted) if folder else None
     if source is None:

@@ -212,7 +212,21 @@ def command_run(args: RunArgs) -> int:
             raise
         root = new_sweep_root(Path(args.log_folder), sweep.name)
         print(f"settings differ from {Path(args.log_folder) / sweep.name}: new sweep folder {root}")
+    options = None
     if args.backend == "slurm":
+        # Every flag is checked now, even when nothing is left to submit.
+        options = backends.SlurmOptions(
+            partition=args.partition,
+            time_min=args.time,
+            account=args.account,
+            qos=args.qos,
+            constraint=args.constraint,
+            cpus_per_task=args.cpus_per_job,
+            mem_gb=args.mem_gb,
+            gpus_per_node=args.gpus_per_job,
+            runs_per_job=args.runs_per_job,
+            array_parallelism=args.array_parallelism,
+        )
         backends.require_sbatch()
     cores = os.cpu_count() or 1
     per_machine = args.workers if args.backend == "local" else args.runs_per_job
@@ -237,18 +251,8 @@ def command_run(args: RunArgs) -> int:
     if args.backend == "local":
         codes, stop_signal = backends.run_local(sweep_file, root, todo, args.workers, args.threads_per_run)
         return _summary(codes, stop_signal)
-    options = backends.SlurmOptions(
-        partition=args.partition,
-        time_min=args.time,
-        account=args.account,
-        qos=args.qos,
-        constraint=args.constraint,
-        cpus_per_task=args.cpus_per_job,
-        mem_gb=args.mem_gb,
-        gpus_per_node=args.gpus_per_job,
-        runs_per_job=args.runs_per_job,
-        array_parallelism=args.array_parallelism,
-    )
+    if options is None:
+        raise SweepError("internal: the Slurm options were not built")
     jobs = backends.submit_slurm(sweep_file, root, todo, args.threads_per_run, options)
     print(
         f"submitted {len(jobs)} Slurm array tasks ({', '.join(sorted({str(j.job_id).split('_')[0] for j in jobs}))}); "
@@ -389,6 +393,9 @@ def command_collect(args: CollectArgs) -> int:
     sweep = load_sweep(args.sweep)
     root = _root(args.log_folder, sweep)
     target = Path(args.to) / sweep.name
+    if target.resolve().is_relative_to(root.resolve()):
+        # A copy inside the sweep folder would be read as more runs of it (a seed counted twice).
+        raise SweepError(f"--to {args.to}: {target} is inside the sweep folder {root}; collect to a folder outside it")
     ignore = [p for p in LARGE_OR_LIVE if not (args.keep_models and p == "*.zip")]
     copied = 0
     for state in (run_state(r, root) for r in sweep.runs):

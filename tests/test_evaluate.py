@@ -218,6 +218,8 @@ def test_upload_failure_is_one_line_and_keeps_the_folder(
         (["--model", "{tmp}/missing.zip"], "missing.zip' does not exist"),
         (["--model", "{tmp}/corrupt.zip"], "corrupt.zip' is not a zip"),
         (["--model", "{tmp}/truncated/model.zip"], "cannot load model"),
+        # A hub folder's train_eval_metrics.zip: a zip, not a model.
+        (["--model", "{tmp}/metrics/train_eval_metrics.zip"], "is a zip but not a Stable-Baselines3 model"),
         (["--model", "{run}/best_model.zip", "--env-kwargs", "frame_stack:2"], "was trained on observation space"),
         (["--model", "{run}/best_model.zip", "--algo", "sac"], "which 'td3' trained"),
         (["--model", "{run}/best_model.zip", "--repo-id", "a/b"], "give exactly one of"),
@@ -237,6 +239,9 @@ def test_bad_input_is_one_line_naming_the_problem(
     with zipfile.ZipFile(tmp_path / "truncated" / "model.zip", "w") as broken:
         broken.writestr("data", "{not json")
     shutil.copy(run_dir(logs) / TASK / "run.yml", tmp_path / "truncated" / "run.yml")
+    (tmp_path / "metrics").mkdir()
+    with zipfile.ZipFile(tmp_path / "metrics" / "train_eval_metrics.zip", "w") as metrics:
+        metrics.write(run_dir(logs) / "evaluations.npz", "evaluations.npz")
     filled = [a.format(logs=logs, tmp=tmp_path, run=run_dir(logs)) for a in argv]
     assert evaluate.main(filled) == 2
     err = capsys.readouterr().err

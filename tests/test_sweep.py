@@ -140,6 +140,9 @@ def test_missing_required_key(tmp_path: Path, capsys: Any) -> None:
             "an --only key must be one of ['algo', 'task', 'seed'], got 'algoo'. Did you mean: 'algo'?",
         ),
         (["--only", "algo=sac"], "matches no run of this sweep"),
+        # Slurm's flags are checked before the run states (also when every run is done).
+        (["--backend", "slurm", "--time", "0"], "--time must be an integer >= 1, got 0"),
+        (["--backend", "slurm", "--gpus-per-job", "-1"], "--gpus-per-job must be an integer >= 0, got -1"),
     ],
 )
 def test_bad_flags(flags: list[str], message: str, tmp_path: Path, capsys: Any) -> None:
@@ -200,6 +203,10 @@ def test_collect_copies_small_files_and_the_models_when_asked(tmp_path: Path, ca
     assert main([*collect, "--keep-models"]) == 0
     assert "copied 1 finished runs" in capsys.readouterr().out
     assert (run / "reach_site_features.zip").is_file()
+    # A copy inside the sweep folder would be read as a second seed of it: refused.
+    assert main(["collect", str(sweep), "-f", str(logs), "--to", str(logs / "tiny" / "copy")]) == 2
+    assert "is inside the sweep folder" in capsys.readouterr().err
+    assert not (logs / "tiny" / "copy").exists()
 
 
 # --------------------------------------------------------------------------- runs and resume

@@ -21,6 +21,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
+from harness.errors import check_int
 from harness.sweeps.spec import RunSpec, SweepError
 from harness.sweeps.state import CONSOLE
 
@@ -213,6 +214,19 @@ class SlurmOptions:
     gpus_per_node: int = 0
     runs_per_job: int = 1
     array_parallelism: int = 256
+
+    def __post_init__(self) -> None:
+        """Check every count, so a bad flag is refused before anything is looked at or submitted."""
+        for flag, value, minimum in (
+            ("--time", self.time_min, 1),
+            ("--cpus-per-job", self.cpus_per_task, 1),
+            ("--mem-gb", self.mem_gb, 1),
+            ("--gpus-per-job", self.gpus_per_node, 0),
+            ("--runs-per-job", self.runs_per_job, 1),
+            ("--array-parallelism", self.array_parallelism, 1),
+        ):
+            if value is not None:
+                check_int(flag, value, minimum, SweepError)
 
 
 def require_sbatch() -> None:
