@@ -458,3 +458,42 @@ def test_the_same_runs_give_the_same_report_bytes(tmp_path: Path) -> None:
     assert texts[0].keys() == texts[1].keys() and "iqm.csv" in texts[0]
     differing = [name for name in texts[0] if texts[0][name] != texts[1][name]]
     assert not differing, differing
+
+
+def _finished(folder: Path, when: str) -> None:
+    path = next(folder.glob("*/run.yml"))
+    record = yaml.safe_load(path.read_text())
+    path.write_text(yaml.safe_dump({**record, "finished_at": when}))
+
+
+def test_one_seed_in_two_run_folders_is_refused_or_the_newer_taken(tmp_path: Path) -> None:
+    # rl-zoo users rerun a seed: logs/sac/task_1 and task_2 both seeded 0 are one seed, not two.
+    logs = tmp_path / "logs"
+    old = make_run(logs, "sac", "reach_site_features", 0, [(1.0, 100)] * 4, evals=[(400, [1.0])], exp_id=1)
+    new = make_run(logs, "sac", "reach_site_features", 0, [(5.0, 100)] * 4, evals=[(400, [5.0])], exp_id=2)
+    _finished(old, "2026-12-01T00:00:00+00:00")
+    _finished(new, "2026-12-02T00:00:00+00:00")
+    with pytest.raises(ConfigError, match=r"seed 0: 2 run folders with the same settings .*reach_site_features_1"):
+        build_report(logs, tmp_path / "out", baseline_episodes=0)
+    path = build_report(logs, tmp_path / "out", baseline_episodes=0, duplicates="newest")
+    text = path.read_text()
+    assert "(n=1)" in text and "(n=2)" not in text
+    assert f"left out: {old}" in text
+    with (tmp_path / "out" / "final.csv").open() as handle:
+        assert [float(r["final_return"]) for r in csv.DictReader(handle)] == [5.0]
+
+
+def test_several_folders_report_together_and_a_copy_in_both_counts_once(tmp_path: Path) -> None:
+    a, b = tmp_path / "a", tmp_path / "b"
+    make_run(a, "sac", "reach_site_features", 0, [(1.0, 100)] * 4, evals=[(400, [1.0])])
+    make_run(b, "td3", "reach_site_features", 0, [(2.0, 100)] * 4, evals=[(400, [2.0])])
+    make_run(b, "td3", "reach_site_features", 1, [(3.0, 100)] * 4, evals=[(400, [3.0])])
+    text = build_report([a, b, b], tmp_path / "out", baseline_episodes=0).read_text()  # b twice: read once
+    assert "(n=2)" in text and "td3" in text and "sac" in text
+    assert report.main(["-f", str(a), "-f", str(b), "-o", str(tmp_path / "cli"), "--baseline-episodes", "0"]) == 0
+    # A copy of a run in a second folder is the same seed again: refused.
+    import shutil
+
+    shutil.copytree(b / "td3", a / "td3")
+    with pytest.raises(ConfigError, match="would count one seed twice"):
+        build_report([a, b], tmp_path / "out2", baseline_episodes=0)

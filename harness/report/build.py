@@ -8,13 +8,13 @@ from pathlib import Path
 from harness.errors import ConfigError
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
 from harness.report.reference import baseline_cells, load_paper
-from harness.report.runs import ALGO_ORDER, algos_for, group, load_runs, row_task
+from harness.report.runs import ALGO_ORDER, algos_for, group, load_runs, row_task, unique_runs
 from harness.report.stats import aggregates, final_scores, mer_cells
 from harness.report.tables import final_markdown, mer_markdown, mer_rows, provenance, summary_lines, write_csv
 
 
 def build_report(
-    log_folder: Path,
+    log_folder: Path | Sequence[Path],
     out: Path,
     *,
     baseline_episodes: int = 30,
@@ -24,11 +24,25 @@ def build_report(
     command: str = "",
     refuse_mixed: bool = False,
     curve_style: str = "default",
+    duplicates: str = "error",
 ) -> Path:
-    """Write every file of the report for the runs under ``log_folder`` into ``out``; return ``report.md``."""
-    runs, skipped = load_runs(log_folder)
+    """Write every file of the report for the runs under ``log_folder`` (one or several) into ``out``.
+
+    Runs of several folders are grouped as those of one (never pooled unless alike); one seed
+    found twice is an error, or with ``duplicates="newest"`` the newer run (:func:`unique_runs`).
+
+    :return: the path of ``report.md``.
+    """
+    folders = [log_folder] if isinstance(log_folder, Path) else list(log_folder)
+    runs, skipped = [], []
+    for folder in folders:
+        found, left = load_runs(folder)
+        runs += found
+        skipped += left
+    runs, duplicate_notes = unique_runs(runs, duplicates)
     if not runs:
-        raise ConfigError(f"no finished runs under {str(log_folder)!r}" + (f" (skipped: {skipped})" if skipped else ""))
+        where = ", ".join(repr(str(f)) for f in folders)
+        raise ConfigError(f"no finished runs under {where}" + (f" (skipped: {skipped})" if skipped else ""))
     out.mkdir(parents=True, exist_ok=True)
     grouped = group(runs, refuse_mixed)
     mer = mer_cells(grouped)
@@ -100,8 +114,8 @@ def build_report(
         "",
         "## Partial data",
         "",
-        *(f"- {line}" for line in [*missing, *notes, *(f"skipped {s}" for s in skipped)]),
-        "" if (missing or notes or skipped) else "- none: every algorithm ran on every task",
+        *(f"- {line}" for line in [*missing, *notes, *duplicate_notes, *(f"skipped {s}" for s in skipped)]),
+        "" if (missing or notes or skipped or duplicate_notes) else "- none: every algorithm ran on every task",
         "",
     ]
     path = out / "report.md"

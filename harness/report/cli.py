@@ -32,6 +32,7 @@ from harness.cli_args import parse_args
 from harness.errors import ConfigError, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
+from harness.report.runs import DUPLICATE_POLICIES
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,7 +42,13 @@ def build_parser() -> argparse.ArgumentParser:
         description=__doc__.splitlines()[0],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("-f", "--log-folder", required=True, help="root of the run folders")
+    p.add_argument(
+        "-f",
+        "--log-folder",
+        required=True,
+        action="append",
+        help="a folder of run folders (a sweep's folder, rl-zoo's logs/); repeat -f to report several together",
+    )
     p.add_argument("-o", "--output", required=True, help="folder to write the report into")
     p.add_argument("--baseline-episodes", type=int, default=30, help="episodes per baseline and task (0: none)")
     p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
@@ -58,6 +65,12 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="fail when the runs of a cell differ in protocol, env settings or budget (default: split the row)",
     )
+    p.add_argument(
+        "--duplicates",
+        default="error",
+        choices=DUPLICATE_POLICIES,
+        help="two run folders of one seed with the same settings: refuse, or keep the newer (listed in the report)",
+    )
     return p
 
 
@@ -68,7 +81,7 @@ class Args:
     ``iqm_tasks`` ``None``: every task; ``paper_csv`` ``None``: the bundled copy.
     """
 
-    log_folder: str
+    log_folder: list[str]
     output: str
     baseline_episodes: int
     baseline_seed: int
@@ -76,11 +89,13 @@ class Args:
     paper_csv: str | None
     curve_style: str
     refuse_mixed: bool
+    duplicates: str
 
     def __post_init__(self) -> None:
         """Refuse a log folder that does not exist, before anything is read or written."""
-        if not Path(self.log_folder).is_dir():
-            raise ConfigError(f"log folder {self.log_folder!r} does not exist")
+        for folder in self.log_folder:
+            if not Path(folder).is_dir():
+                raise ConfigError(f"log folder {folder!r} does not exist")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -90,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
         args = parse_args(Args, build_parser(), argv)
         command = "python -m harness.report " + " ".join(argv if argv is not None else sys.argv[1:])
         path = build_report(
-            Path(args.log_folder),
+            [Path(f) for f in args.log_folder],
             Path(args.output),
             baseline_episodes=args.baseline_episodes,
             baseline_seed=args.baseline_seed,
@@ -98,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
             paper_csv=Path(args.paper_csv) if args.paper_csv else None,
             command=command,
             refuse_mixed=args.refuse_mixed,
+            duplicates=args.duplicates,
             curve_style=args.curve_style,
         )
         print(f"wrote {path}")

@@ -152,6 +152,57 @@ def settings_of(run: Run) -> dict[str, Any]:
     }
 
 
+#: ``--duplicates`` policies: refuse two runs of one seed, or keep the newer and list the other.
+DUPLICATE_POLICIES = ("error", "newest")
+
+
+def _finished_at(run: Run) -> str:
+    return str(run.record.get("finished_at") or run.record.get("started_at") or "")
+
+
+def unique_runs(runs: Iterable[Run], policy: str = "error") -> tuple[list[Run], list[str]]:
+    """The runs with no seed counted twice, and a note for every run left out.
+
+    Two run folders with the same algorithm, task, seed and settings (:func:`settings_of`) are
+    one seed, not two: a rerun (rl-zoo's ``task_1`` and ``task_2`` both seeded 0), a copy in a
+    second folder, or the same folder reached through two ``-f``. Pooling both would narrow the
+    interval with a seed that is not independent.
+
+    :param policy: ``error`` (refuse, naming both folders) or ``newest`` (keep the run that
+        finished last).
+    :raises ConfigError: for duplicates under ``error``, or an unknown policy.
+    """
+    if policy not in DUPLICATE_POLICIES:
+        from harness.errors import choice_error
+
+        raise choice_error("--duplicates", policy, DUPLICATE_POLICIES)
+    by_key: dict[tuple[str, str, int, str], list[Run]] = defaultdict(list)
+    seen: set[Path] = set()
+    for run in runs:
+        if run.folder.resolve() in seen:
+            continue  # one folder reached through two -f: the same run, read once
+        seen.add(run.folder.resolve())
+        key = (run.algo, run.task, run.seed, repr(sorted(settings_of(run).items())))
+        by_key[key].append(run)
+    kept: list[Run] = []
+    notes: list[str] = []
+    for (algo, task, seed, _), same in by_key.items():
+        if len(same) > 1 and policy == "error":
+            listed = " and ".join(str(r.folder) for r in same)
+            raise ConfigError(
+                f"{algo} on {task} seed {seed}: {len(same)} run folders with the same settings ({listed}) would count "
+                "one seed twice; remove one, or pass --duplicates newest to keep the newer"
+            )
+        newest = max(same, key=_finished_at)
+        kept.append(newest)
+        notes += [
+            f"duplicate of {newest.folder} ({algo} on {task} seed {seed}) left out: {r.folder}"
+            for r in same
+            if r is not newest
+        ]
+    return kept, notes
+
+
 def row_task(row: str) -> str:
     """The task of a table row (a split row is ``task [key=value, ...]``)."""
     return row.split(" [", 1)[0]
