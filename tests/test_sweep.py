@@ -457,6 +457,44 @@ def test_ctrl_c_stops_runs_resumably(algo: str, tmp_path: Path) -> None:
     assert len(yaml.safe_load((folder / "segments.yml").read_text())["segments"]) == 2
 
 
+@pytest.mark.slow
+def test_a_supervisor_killed_alone_leaves_no_orphan_and_its_runs_resume(tmp_path: Path) -> None:
+    # kill -9 of the supervisor only (its workers run in their own sessions, so nothing else
+    # reaches them): each worker sees its parent gone, stops at its next safe point with a
+    # checkpoint, and the next `sweep run` resumes it instead of finding it "running".
+    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0], n_timesteps=4000, checkpoint_freq=1000)
+    logs = tmp_path / "logs"
+    folder = logs / "tiny" / "ppo" / "reach_site_features_1"
+    parent = subprocess.Popen(sweep_cmd("run", str(sweep), "-f", str(logs)), cwd=ROOT, stdout=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while not (folder / "progress.yml").is_file():
+        assert time.time() < deadline and parent.poll() is None
+        time.sleep(0.05)
+    worker = int(yaml.safe_load((folder / "progress.yml").read_text())["pid"])
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+    deadline = time.time() + 120
+    while _alive(worker):
+        assert time.time() < deadline, "the worker went on training without its supervisor"
+        time.sleep(0.1)
+    console = (folder / "console.log").read_text()
+    assert "is gone: stopping at the next safe point" in console and "stopped; resumes at step" in console
+    status = run_sweep("status", str(sweep), "-f", str(logs)).stdout
+    assert "interrupted" in status
+    run_sweep("run", str(sweep), "-f", str(logs))
+    assert (folder / "done.yml").is_file()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie is dead, only not yet reaped (its parent was the killed supervisor).
+    state = Path(f"/proc/{pid}/stat")
+    return not (state.is_file() and state.read_text().split(") ", 1)[-1].startswith("Z"))
+
+
 def test_a_checkpoint_half_written_when_killed_is_ignored_and_cleaned(tmp_path: Path) -> None:
     from harness.resume import clean_stale_checkpoints
     from harness.run_record import write_yaml

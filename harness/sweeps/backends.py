@@ -153,7 +153,8 @@ def run_local(
         else:
             launcher.stop(signal.SIGKILL)
 
-    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    # SIGHUP (a closed terminal or ssh connection) stops the sweep as SIGTERM does.
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     codes: dict[str, int] = {}
     try:
         with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:

@@ -14,6 +14,7 @@ import shutil
 import signal
 import socket
 import sys
+import threading
 import time
 import traceback
 from pathlib import Path
@@ -139,6 +140,7 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
 
     resume_callback = ResumeCallback(folder, spec.checkpoint_freq, [])
     _install_stop_handlers(resume_callback)
+    watch_parent(resume_callback)
     extra = {
         "n_timesteps": spec.n_timesteps,
         "sweep": {"name": spec.sweep, "file": run_record.project_path(sweep_file), "run": spec.run_id},
@@ -188,8 +190,36 @@ def _install_stop_handlers(callback: ResumeCallback) -> None:
         print(f"received signal {signum}: stopping at the next safe point", file=sys.stderr, flush=True)
         callback.request_stop()
 
-    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGUSR2):
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGUSR2):
         signal.signal(sig, handler)
+
+
+#: Seconds between two looks at the parent process.
+PARENT_POLL_S = 1.0
+
+
+def watch_parent(callback: ResumeCallback, poll_s: float = PARENT_POLL_S) -> threading.Thread:
+    """Stop the run at its next safe point when the process that started it is gone.
+
+    Workers run in their own POSIX session (so a terminal's Ctrl-C reaches the supervisor
+    only, which stops them in order), so a supervisor killed with SIGKILL, or a closed ssh
+    connection, would leave them training unsupervised: a second ``sweep run`` would then find
+    them "running" and wait for nothing. When the parent dies the worker is re-parented, its
+    ``os.getppid()`` changes, and it stops as if signalled; a later ``sweep run`` resumes it.
+    """
+    parent = os.getppid()
+
+    def watch() -> None:
+        while not callback.stop_requested:
+            if os.getppid() != parent:
+                print(f"parent process {parent} is gone: stopping at the next safe point", file=sys.stderr, flush=True)
+                callback.request_stop()
+                return
+            time.sleep(poll_s)
+
+    thread = threading.Thread(target=watch, name="watch-parent", daemon=True)
+    thread.start()
+    return thread
 
 
 def worker_main(sweep_file: str, run_id: str, sweep_root: str, threads: int) -> int:
