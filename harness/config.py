@@ -600,6 +600,43 @@ def resolve_hyperparams(
     return ResolvedHyperparams(algo, task, "custom" if conf_file else protocol, str(source), key, hyperparams)
 
 
+#: Keys a continued run cannot change: they define the network the model already has.
+FIXED_WHEN_CONTINUING = ("policy", "policy_kwargs")
+
+
+def resolve_recorded(
+    algo: str,
+    task: TaskSpec,
+    config_path: Path,
+    protocol: str,
+    overrides: dict[str, Any] | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+) -> ResolvedHyperparams:
+    """The hyperparameters a run recorded (its ``config.yml``), with ``overrides`` on top, validated.
+
+    What ``-i`` continues with: the run's own entry, not the protocol's file again (a run tuned
+    with ``-conf best.yml`` must not continue with the defaults).
+
+    :raises ConfigError: when ``overrides`` change the network (:data:`FIXED_WHEN_CONTINUING`),
+        or for anything invalid.
+    """
+    recorded = read_yaml(config_path, _Loader)
+    if isinstance(recorded, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
+        recorded = {str(k): v for k, v in recorded}
+    if not isinstance(recorded, dict):
+        raise ConfigError(f"{str(config_path)!r} must map hyperparameter names to values")
+    for key in FIXED_WHEN_CONTINUING:
+        if key in (overrides or {}) and (overrides or {})[key] != recorded.get(key):
+            raise ConfigError(
+                f"-params {key}: a continued run keeps its network ({key} is {recorded.get(key)!r} in "
+                f"{str(config_path)!r}); train a new run to change it"
+            )
+    merged = {**recorded, **(overrides or {})}
+    merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
+    hyperparams = validate_hyperparams(algo, task, merged)
+    return ResolvedHyperparams(algo, task, protocol, str(config_path), "config.yml", hyperparams)
+
+
 def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
     """Turn the validated names in an entry into the classes SB3 expects (a new dict).
 

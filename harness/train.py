@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness import threads, tuning
 from harness.algos import ALGOS, get_algo, register_with_rl_zoo
-from harness.config import PROTOCOLS, check_device, parse_key_values, resolve_hyperparams
+from harness.config import PROTOCOLS, check_device, parse_key_values, resolve_hyperparams, resolve_recorded
 from harness.errors import ConfigError, check_int, run_cli
 from wrappers.factory import check_env_kwargs
 
@@ -105,6 +105,23 @@ def check_model_zip(path: Path, algo: str) -> None:
         )
 
 
+def recorded_config(model: Path, task: str) -> tuple[Path, str] | None:
+    """The ``config.yml`` of the run a model zip belongs to, and that run's protocol.
+
+    rl-zoo's layout: ``<run>/<task>/config.yml`` beside ``<run>/<task>.zip``, ``best_model.zip``
+    and ``rl_model_<k>_steps.zip``; a hub folder keeps it beside the model. ``None`` for a bare
+    zip (and for the sweep's resume checkpoints, which rebuild the sweep's own settings).
+    """
+    from harness import run_record
+
+    for folder in (model.parent / task, model.parent):
+        config = folder / "config.yml"
+        if config.is_file():
+            record = run_record.read_mapping(folder / "run.yml", missing_ok=True)
+            return config, str(record.get("protocol") or "custom")
+    return None
+
+
 def check_tensorboard() -> None:
     """Import what SB3's TensorBoard output needs, so ``-tb`` fails before anything is built.
 
@@ -138,7 +155,15 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
         overrides = {**tuning.trial_hyperparams(args, task.name), **overrides}
     env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
     eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
-    resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
+    recorded = recorded_config(Path(args.trained_agent), task.name) if args.trained_agent else None
+    if recorded is not None and args.conf_file:
+        raise ConfigError(f"-i {args.trained_agent} continues with its run's {recorded[0]}; -conf cannot replace it")
+    if recorded is not None:
+        config_path, protocol = recorded
+        print(f"Continuing with the hyperparameters of {config_path} (-params on top)", file=sys.stderr)
+        resolved = resolve_recorded(args.algo, task, config_path, protocol, overrides, env_kwargs)
+    else:
+        resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
     check_env_kwargs(task.name, {**resolved.env_kwargs, **eval_env_kwargs})
     if args.seed < 0:
         args.seed = int(np.random.default_rng().integers(2**31 - 1))

@@ -164,7 +164,7 @@ def test_continuing_loads_the_statistics_and_refuses_a_run_without_them(normalis
     assert train_main([*args, "-params", "normalize:true", *TINY]) == 0
     continued = _stats(tmp_path / "ppo" / f"{TASK}_1" / TASK / "vecnormalize.pkl")
     assert continued.obs_rms.count > _stats(normalised_run / TASK / "vecnormalize.pkl").obs_rms.count
-    assert train_main([*args, "-params", *TINY]) == 2  # the run normalised, these settings do not
+    assert train_main([*args, "-params", "normalize:false", *TINY]) == 2  # the run normalised, these settings do not
 
 
 def test_rl_zoos_own_loader_plays_a_normalised_run(normalised_run: Path) -> None:

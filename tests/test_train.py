@@ -134,6 +134,46 @@ def test_continue_training_keeps_counting_and_the_replay_buffer(tmp_path: Path) 
     assert record["continued_from"].endswith(f"{task}_1/{task}.zip")
 
 
+def test_continuing_uses_the_runs_own_hyperparameters(tmp_path: Path, capsys: Any) -> None:
+    # A run trained with its own entry (-conf) continues with that entry, not the protocol's.
+    task = "reach_site_features"
+    conf = tmp_path / "best.yml"
+    conf.write_text(
+        yaml.safe_dump(
+            {
+                task: {
+                    "n_timesteps": 200,
+                    "policy": "MlpPolicy",
+                    "learning_starts": 50,
+                    "batch_size": 16,
+                    "buffer_size": 1000,
+                    "learning_rate": 4.79e-4,
+                    "gradient_steps": 2,
+                    "train_freq": 2,
+                    "policy_kwargs": {"net_arch": [12, 10]},
+                    "env_kwargs": {"action_repeat": 2},
+                }
+            }
+        )
+    )
+    base = ["--algo", "sac", "--env", task, "-n", "100", "-f", str(tmp_path / "logs"), "--verbose", "0"]
+    assert main([*base, "--eval-freq", "-1", "-conf", str(conf)]) == 0
+    first = tmp_path / "logs" / "sac" / f"{task}_1"
+    assert main([*base, "--eval-freq", "-1", "-i", str(first / f"{task}.zip"), "-params", "learning_rate:1e-3"]) == 0
+    assert "Continuing with the hyperparameters of" in capsys.readouterr().err
+    config = yaml.safe_load((tmp_path / "logs" / "sac" / f"{task}_2" / task / "config.yml").read_text())
+    assert config["policy_kwargs"] == {"net_arch": [12, 10]}, "config.yml records the network the model has"
+    assert (config["gradient_steps"], config["learning_starts"], config["learning_rate"]) == (2, 50, 1e-3)
+    model = ALGOS["sac"].load(tmp_path / "logs" / "sac" / f"{task}_2" / f"{task}.zip")
+    assert model.gradient_steps == 2 and [
+        m.out_features for m in model.actor.latent_pi if hasattr(m, "out_features")
+    ] == [12, 10]
+    # The network cannot change on a continued run: one line, exit 2.
+    bad = [*base, "-i", str(first / f"{task}.zip"), "-params", "policy_kwargs:{net_arch: [64, 64]}"]
+    assert main(bad) == 2
+    assert "a continued run keeps its network" in capsys.readouterr().err
+
+
 BAD_INPUT = [
     (["--algo", "sacc"], ("--algo must be one of ['ddpg', ", "], got 'sacc'. Did you mean: 'sac'?")),
     (["--env", "reach_sight"], "unknown task 'reach_sight'. Did you mean: 'reach_site'"),
