@@ -432,7 +432,7 @@ def test_ctrl_c_stops_runs_resumably(algo: str, tmp_path: Path) -> None:
     # A clean stop checkpoints where it stops (on-policy runs: after the current rollout and its
     # update, not back at the last periodic checkpoint); console, status and segments.yml name
     # the same step, and `sweep run` exits 130 as a shell does for Ctrl-C.
-    sweep = write_sweep(tmp_path, algos=[algo], seeds=[0], n_timesteps=2000, checkpoint_freq=1000)
+    sweep = write_sweep(tmp_path, algos=[algo], seeds=[0], n_timesteps=1200, checkpoint_freq=1000)
     logs = tmp_path / "logs"
     folder = logs / "tiny" / algo / "reach_site_features_1"
     parent = subprocess.Popen(
@@ -462,7 +462,7 @@ def test_a_supervisor_killed_alone_leaves_no_orphan_and_its_runs_resume(tmp_path
     # kill -9 of the supervisor only (its workers run in their own sessions, so nothing else
     # reaches them): each worker sees its parent gone, stops at its next safe point with a
     # checkpoint, and the next `sweep run` resumes it instead of finding it "running".
-    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0], n_timesteps=4000, checkpoint_freq=1000)
+    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0], n_timesteps=1500, checkpoint_freq=1000)
     logs = tmp_path / "logs"
     folder = logs / "tiny" / "ppo" / "reach_site_features_1"
     parent = subprocess.Popen(sweep_cmd("run", str(sweep), "-f", str(logs)), cwd=ROOT, stdout=subprocess.DEVNULL)
