@@ -323,7 +323,9 @@ class Tuner:
         theirs = study.user_attrs.get(SETUP_ATTR)
         if theirs is None:
             study.set_user_attr(SETUP_ATTR, mine)
-            study.set_user_attr("command", " ".join(getattr(sys, "orig_argv", sys.argv)))
+            # The interpreter as "python" (as command.txt of a run): a study file names no local path.
+            argv = list(getattr(sys, "orig_argv", ["python", *sys.argv]))
+            study.set_user_attr("command", " ".join(["python", *argv[1:]]))
         elif theirs != mine:
             diff = ", ".join(
                 f"{k}: study {theirs.get(k)!r}, here {mine[k]!r}" for k in mine if theirs.get(k) != mine[k]
