@@ -154,34 +154,66 @@ def main() -> None:
     commit = run_record.git_state()["commit"]
     label = f"{machine['hostname']}: {machine['cpus']} CPUs, {machine['platform']}"
     label += f", {args.jobs} runs side by side x 1 thread"
-    lines = [
-        f"# python benchmarks/sweep_speeds.py --jobs {args.jobs} --window {args.window}",
-        f"# commit {commit}",
-        f"# machine: {label}",
-        f"# wall time {time.time() - started:.0f} s",
-        "",
-        f"{'protocol':<8} {'kind':<9} {'algo':<6} {'steps':>7} {'seconds':>8} {'steps/s':>8}",
-    ]
     for r in results:
         table["speeds"].setdefault(args.device, {}).setdefault(r["protocol"], {}).setdefault(r["kind"], {})
         table["speeds"][args.device][r["protocol"]][r["kind"]][r["algo"]] = r["steps_per_s"]
-        lines.append(
-            f"{r['protocol']:<8} {r['kind']:<9} {r['algo']:<6} {r['steps']:>7} {r['seconds']:>8} {r['steps_per_s']:>8}"
-        )
-    table["machine"] = f"{args.device}: {label}"
     table.setdefault("sources", []).append(
         {
-            "command": f"python benchmarks/sweep_speeds.py --jobs {args.jobs}",
+            "command": f"python benchmarks/sweep_speeds.py --jobs {args.jobs} --window {args.window}",
             "commit": commit,
             "date": run_record.now(),
             "device": args.device,
+            "machine": label,
+            "wall_time_s": round(time.time() - started),
             "rows": keys,
         }
     )
+    table["machine"] = machine_summary(table, args.device)
     SPEEDS.write_text(SPEEDS.read_text().split("machine:")[0] + yaml.safe_dump(table, sort_keys=False))
     report = ROOT / "results" / "benchmarks" / f"sweep_speeds_{args.device}.txt"
-    report.write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    text = speeds_report(table, args.device)
+    report.write_text(text)
+    print(text, end="")
+
+
+def _row_sources(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]]:
+    # The last measurement of each row wins, as in the table.
+    found: dict[str, dict[str, Any]] = {}
+    for source in table.get("sources", []):
+        if source.get("device") == device:
+            for key in source.get("rows", []):
+                found[key] = source
+    return found
+
+
+def machine_summary(table: dict[str, Any], device: str) -> str:
+    """The ``machine`` line of the speeds table: where its rows were measured, and how many per setting."""
+    counts: dict[str, int] = {}
+    for source in _row_sources(table, device).values():
+        label = str(source.get("machine", "?"))
+        counts[label] = counts.get(label, 0) + 1
+    return f"{device}: " + "; ".join(f"{label} ({n} rows)" for label, n in counts.items())
+
+
+def speeds_report(table: dict[str, Any], device: str) -> str:
+    """Every row of the speeds table that ``sweep plan`` uses for ``device``, with the run that measured it."""
+    sources = _row_sources(table, device)
+    lines = [
+        "# Agent steps/s per protocol, observation kind and algorithm: every row of harness/data/speeds.yml",
+        "# that `python -m harness.sweep plan` uses, and the measurement behind it (benchmarks/sweep_speeds.py).",
+        "",
+        f"{'protocol':<8} {'kind':<9} {'algo':<6} {'steps/s':>8}  measured by",
+    ]
+    for protocol, kinds in table["speeds"].get(device, {}).items():
+        for kind, algos in kinds.items():
+            for algo, speed in algos.items():
+                source = sources.get(f"{protocol}/{kind}/{algo}", {})
+                where = (
+                    f"{source.get('command', '?')} at {str(source.get('commit', '?'))[:10]}, {source.get('date', '?')}"
+                )
+                where += f", {source.get('machine', '?')}"
+                lines.append(f"{protocol:<8} {kind:<9} {algo:<6} {speed:>8}  {where}")
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

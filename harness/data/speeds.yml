@@ -1,7 +1,8 @@
 # Agent steps per second of one run, by device, protocol, observation kind and algorithm, used by
 # `python -m harness.sweep plan`. Every row comes from real runs, described under `sources`.
-machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 1 runs side
-  by side x 1 thread'
+machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 2 runs side
+  by side x 1 thread (19 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
+  1 runs side by side x 1 thread (1 rows)'
 slots: 2
 speeds:
   cpu:
@@ -64,9 +65,13 @@ sources:
   - paper/pixels/td3
   - paper/pixels/sac
   - paper/pixels/drqv2
+  machine: 'vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 2 runs side
+    by side x 1 thread'
 - command: python benchmarks/sweep_speeds.py --jobs 1
   commit: afca836ef42d9cb92c6a1c3e703ec12acfb91eca
   date: '2026-12-15T17:17:49+00:00'
   device: cpu
   rows:
   - default/features/td3
+  machine: 'vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 1 runs side
+    by side x 1 thread'
