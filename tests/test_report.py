@@ -209,9 +209,11 @@ def test_report_on_partial_data_labels_it_and_writes_every_file(tmp_path: Path) 
     assert (out / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "budgets differ: 200-400" in text  # sac seeds ran 400 and 200 steps
     assert "(n=1)" in text  # td3 has one seed
-    # DrQ-v2 is pixel-only: a _features task does not miss it.
-    assert "reach_site_features: no runs of vpg, trpo, ppo, ddpg\n" in text
-    assert "reach_duplo_features: no runs of vpg, trpo, ppo, ddpg, td3\n" in text
+    # Missing is judged against what the runs cover (no sweep file here): td3 ran on one task only.
+    assert "reach_site_features: no runs of" not in text
+    assert "reach_duplo_features: no runs of td3\n" in text
+    assert "(1), (2), (3): the best three algorithms of the row" in text
+    assert "from pixels, not comparable" in text  # the paper's rows beside state-vector runs
     assert "**9.000 ± 0.000 (n=1) (1)**" in text  # td3 is best on reach_site_features
     with (out / "mer.csv").open() as handle:
         rows = list(csv.DictReader(handle))
@@ -497,3 +499,21 @@ def test_several_folders_report_together_and_a_copy_in_both_counts_once(tmp_path
     shutil.copytree(b / "td3", a / "td3")
     with pytest.raises(ConfigError, match="would count one seed twice"):
         build_report([a, b], tmp_path / "out2", baseline_episodes=0)
+
+
+def test_missing_algorithms_are_judged_against_the_runs_sweep_file(tmp_path: Path) -> None:
+    logs = tmp_path / "logs"
+    sweep = tmp_path / "two.yml"
+    sweep.write_text(yaml.safe_dump({"name": "two", "algos": ["ppo", "sac"], "tasks": ["x"], "seeds": [0]}))
+    run = make_run(logs, "sac", "reach_site_features", 0, [(1.0, 100)] * 4, evals=[(400, [1.0])])
+    record_path = run / "reach_site_features" / "run.yml"
+    record = yaml.safe_load(record_path.read_text())
+    record_path.write_text(yaml.safe_dump({**record, "sweep": {"name": "two", "file": str(sweep), "run": "r"}}))
+    text = build_report(logs, tmp_path / "out", baseline_episodes=0).read_text()
+    assert "reach_site_features: no runs of ppo\n" in text  # the sweep asked for ppo; nothing else
+
+
+def test_step_ticks_are_short() -> None:
+    from harness.report.plots import step_label
+
+    assert [step_label(v) for v in (0, 500, 20_000, 125_000, 1_500_000)] == ["0", "500", "20k", "125k", "1.5M"]

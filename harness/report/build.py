@@ -5,12 +5,30 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from harness import run_record
 from harness.errors import ConfigError
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
 from harness.report.reference import baseline_cells, load_paper
-from harness.report.runs import ALGO_ORDER, algos_for, group, load_runs, row_task, unique_runs
+from harness.report.runs import ALGO_ORDER, Run, algos_for, group, load_runs, row_task, unique_runs
 from harness.report.stats import aggregates, final_scores, mer_cells
 from harness.report.tables import final_markdown, mer_markdown, mer_rows, provenance, summary_lines, write_csv
+
+
+def expected_algos(runs: Sequence[Run]) -> set[str]:
+    """The algorithms the runs were meant to cover: their sweep files' lists, plus those present.
+
+    A run trained by a sweep records its sweep file (``run.yml`` ``sweep.file``, a project path);
+    a file that cannot be read (a clone without it) adds nothing.
+    """
+    expected = {run.algo for run in runs}
+    files = {str((run.record.get("sweep") or {}).get("file")) for run in runs if run.record.get("sweep")}
+    for name in sorted(files):
+        path = next((p for p in (Path(name), run_record.REPO_ROOT / name) if p.is_file()), None)
+        if path is not None:
+            # Only its list of algorithms is read (no validation: the report imports no learner).
+            algos = run_record.read_mapping(path).get("algos")
+            expected |= {str(a) for a in algos} if isinstance(algos, list) else set()
+    return expected
 
 
 def build_report(
@@ -71,11 +89,14 @@ def build_report(
     plot_curves(grouped, baselines, out / "curves.png", curve_style)
     plot_bars(mer, baselines, out / "bars.png")
     plot_algo_bars(mer, baselines, out / "algo_bars.png")
-    # DrQ-v2 has no state-vector entries, so a _features task never misses it.
+    # Missing means missing from what was asked for: the sweep files the runs came from, else
+    # the algorithms present elsewhere in the report. DrQ-v2 has no state-vector entries, so a
+    # _features task never misses it.
+    expected = expected_algos(runs)
     missing = [
         f"{task}: no runs of {', '.join(absent)}"
         for task, by_algo in grouped.items()
-        if (absent := [a for a in ALGO_ORDER if a in algos_for(row_task(task)) and a not in by_algo])
+        if (absent := [a for a in ALGO_ORDER if a in expected and a in algos_for(row_task(task)) and a not in by_algo])
     ]
     split = [row for row in grouped if row != row_task(row)]
     groups_line = (

@@ -29,6 +29,15 @@ def _panels(n: int) -> tuple[Any, list[Any]]:
     return fig, flat[:n]
 
 
+def step_label(value: float, _position: Any = None) -> str:
+    """A tick label for a step count: 20k, 1.5M (plain digits run into each other at 100000)."""
+    if abs(value) >= 1e6:
+        return f"{value / 1e6:g}M"
+    if abs(value) >= 1e3:
+        return f"{value / 1e3:g}k"
+    return f"{value:g}"
+
+
 def _colors() -> dict[str, Any]:
     import matplotlib
 
@@ -66,6 +75,9 @@ def plot_curves(
             ax.set_xlabel(f"training episode ({PAPER_BLOCK} control steps)")
             ax.set_ylabel("episode reward (10-episode average)")
         else:
+            from matplotlib.ticker import FuncFormatter
+
+            ax.xaxis.set_major_formatter(FuncFormatter(step_label))
             ax.set_xlabel("control steps (0.04 s of simulated time each)")
             ax.set_ylabel(f"episode return ({MOVING_AVERAGE}-episode moving average)")
         ax.legend(fontsize=7)
@@ -117,7 +129,8 @@ def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[
             hatch="///" if algo in STOCHASTIC else None,
             edgecolor="black",
         )
-        ax.text(i, 0, f"{n_tasks} tasks\n{n_runs} runs", ha="center", va="bottom", fontsize=7, color="white")
+        label = f"{n_tasks} task{'s' if n_tasks != 1 else ''}\n{n_runs} run{'s' if n_runs != 1 else ''}"
+        ax.text(i, 0, label, ha="center", va="bottom", fontsize=7, color="white")
     ax.set_xticks(range(len(algos)), [a.upper() if a != "drqv2" else "DrQ-v2" for a in algos])
     for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
         values = [b[policy].mean for b in baselines.values() if policy in b]
@@ -130,8 +143,16 @@ def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[
         title += f"\ntasks differ between algorithms ({counts} of {len(mer)})"
     ax.set_title(title, fontsize=9)
     ax.set_ylabel("MER")
-    if any(baselines.values()):
-        ax.legend(fontsize=7)
+    # The encoding of the bars, then the baseline lines: every mark of the figure is explained.
+    from matplotlib.patches import Patch
+
+    handles = [
+        Patch(facecolor="tab:green", edgecolor="black", label="policy optimization"),
+        Patch(facecolor="tab:blue", edgecolor="black", label="actor-critic"),
+        Patch(facecolor="white", edgecolor="black", hatch="///", label="stochastic policy"),
+        *ax.get_legend_handles_labels()[0],
+    ]
+    ax.legend(handles=handles, fontsize=7)
     fig.tight_layout()
     return fig
 
@@ -156,7 +177,7 @@ def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Ce
             if policy in baselines.get(task, {}):
                 ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=policy)
         ax.set_title(task)
-        ax.set_ylabel("MER")
+        ax.set_ylabel("MER (error bar: population std over seeds)", fontsize=8)
         if baselines.get(task):
             ax.legend(fontsize=7)
     fig.tight_layout()

@@ -29,7 +29,13 @@ def mer_markdown(
     algos = sorted({a for by_algo in mer.values() for a in by_algo}, key=algo_key)
     header = "| task | " + " | ".join(algos) + " | " + " | ".join(BASELINE_ROWS) + " |"
     rule = "|---" * (1 + len(algos) + len(BASELINE_ROWS)) + "|"
-    lines = ["MER (mean training-episode return; mean ± population std over seeds, n = seeds).", "", header, rule]
+    lines = [
+        "MER (mean training-episode return; mean ± population std over seeds, n = seeds). "
+        "(1), (2), (3): the best three algorithms of the row by mean MER, the best in bold.",
+        "",
+        header,
+        rule,
+    ]
     for task, cells in mer.items():
         rank = ranks(cells)
         row = [_fmt_ranked(cells.get(a), rank.get(a)) for a in algos]
@@ -37,9 +43,16 @@ def mer_markdown(
         lines.append(f"| {task} | " + " | ".join(row) + " | " + " | ".join(b.text() if b else "—" for b in base) + " |")
     shown = sorted({paper_task(t) for t in mer if paper_task(t) in paper})
     if shown:
+        # A _features row learns from state vectors: the paper's pixel numbers are another problem.
+        state_only = all(t.split(" [", 1)[0].endswith("_features") for t in mer)
+        what = (
+            "the paper's Table II for the base tasks, **from pixels, not comparable** with these state-vector runs"
+            if state_only
+            else "the paper's Table II for the same tasks"
+        )
         lines += [
             "",
-            "The paper's Table II for the same tasks (84x84 pixels, 5 seeds, 400k env steps; DrQ-v2 62.5k):",
+            f"For reference, {what} (84x84 pixels, 5 seeds, 400k env steps; DrQ-v2 62.5k):",
             "",
             "| task | " + " | ".join(ALGO_ORDER) + " |",
             "|---" * (1 + len(ALGO_ORDER)) + "|",
