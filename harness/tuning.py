@@ -319,6 +319,14 @@ class Tuner:
             direction="maximize",
             load_if_exists=True,
         )
+        existing = len(study.get_trials(deepcopy=False))
+        if existing:
+            # A worker that joins (or restarts) a study with the same --seed would replay the
+            # sampler's first proposals, the ones the study already tried: seed it by the
+            # study's size too, so a restart proposes new points (and the same ones every time).
+            study.sampler = create_sampler(
+                self.args.sampler, self.args.seed + 7919 * existing, self.args.n_startup_trials
+            )
         mine = self.setup()
         theirs = study.user_attrs.get(SETUP_ATTR)
         if theirs is None:

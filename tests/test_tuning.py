@@ -286,6 +286,16 @@ def test_max_total_trials_stops_a_second_worker(tmp_path: Path, capsys: Any) -> 
     assert len(load(tmp_path).trials) == 2
 
 
+def test_a_restarted_worker_with_the_same_seed_proposes_new_points(tmp_path: Path) -> None:
+    # The same command run twice (a session that ends, a requeued job) must not replay the
+    # sampler's first proposals, which the study already tried.
+    args = study_args(tmp_path, "--n-trials", "1", "--pruner", "none", "--sampler", "random", *TINY, steps=100)
+    assert main(args) == 0
+    assert main(args) == 0
+    first, second = load(tmp_path).trials
+    assert first.params != second.params
+
+
 # --------------------------------------------------------------------------- bad input
 
 BAD_INPUT = [
