@@ -494,6 +494,9 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
     allowed = set(defaults) | HARNESS_KEYS
     out: dict[str, Any] = {}
     for key, value in hyperparams.items():
+        if key.endswith("_kwargs") and isinstance(value, str):
+            # rl-zoo's files write policy_kwargs: "dict(net_arch=[400, 300])": read as -params reads it.
+            value = parse_value(value)
         if key in REJECTED_KEYS:
             raise ConfigError(f"hyperparameter {key!r} is not supported here: {REJECTED_KEYS[key]}")
         if key not in allowed:

@@ -9,6 +9,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import pytest
+import yaml
 from gymnasium import spaces
 
 from drqv2.config import HYPERPARAM_CHECKS
@@ -381,3 +382,31 @@ def test_default_pixel_off_policy_entries_store_frames_once(algo: str) -> None:
     assert entry["replay_buffer_class"] == "FrameStackReplayBuffer"
     assert entry["replay_buffer_kwargs"]["frame_stack"] == entry["env_kwargs"]["frame_stack"] == 3
     assert entry["buffer_size"] == 800_000
+
+
+def test_rl_zoos_own_hyperparameter_file_loads_through_conf(tmp_path: Path) -> None:
+    # rl-zoo ships its tuned entries with policy_kwargs as a Python string ("dict(...)"); its PPO
+    # HalfCheetah-v4 entry (normalize, ReLU, log-std -2, separate 256x256 nets) loads as our
+    # task's entry, parsed without eval.
+    import rl_zoo3
+
+    from harness.config import load_yaml
+
+    zoo = load_yaml(Path(rl_zoo3.__file__).parent / "hyperparams" / "ppo.yml")
+    entry = dict(zoo["HalfCheetah-v4"])
+    assert isinstance(entry["policy_kwargs"], str) and entry["policy_kwargs"].strip().startswith("dict(")
+    conf = tmp_path / "zoo_ppo.yml"
+    conf.write_text(yaml.safe_dump({"reach_site_features": entry}))
+    resolved = resolve_hyperparams("ppo", resolve_task("reach_site_features"), conf_file=str(conf))
+    hp = resolved.hyperparams
+    assert hp["policy_kwargs"] == {
+        "log_std_init": -2,
+        "ortho_init": False,
+        "activation_fn": "ReLU",
+        "net_arch": {"pi": [256, 256], "vf": [256, 256]},
+    }
+    assert hp["normalize"] is True and hp["n_timesteps"] == 1_000_000 and hp["gae_lambda"] == 0.92
+    bad = {**entry, "policy_kwargs": "dict(net_arch=__import__('os').getcwd())"}
+    conf.write_text(yaml.safe_dump({"reach_site_features": bad}))
+    with pytest.raises(ConfigError, match="unsupported expression"):
+        resolve_hyperparams("ppo", resolve_task("reach_site_features"), conf_file=str(conf))
