@@ -2,9 +2,10 @@
 
 rl-zoo's default (-1) leaves torch's default, one thread per core. On this project's 2-core
 machines that is slow for the ``_features`` tasks: their MLPs are too small to gain from a
-second thread, and two OpenMP threads spinning beside any other process slow a run several-fold
-(a first ``harness.train --algo ppo --env reach_site_features -n 2000`` took 82 s with torch's
-default and 15 s with one thread while another process ran). So the default here is ``0``,
+second thread, and two OpenMP threads spinning beside any other process slow a run, up to
+several-fold (``results/benchmarks/threads_features.txt``: a 2048-step PPO run beside two other
+training processes took 30-32 s with one thread, 40-95 s with torch's default). So the default
+here is ``0``,
 *auto*: one thread for ``_features`` tasks, torch's default for pixel tasks (convolutions do
 gain from every core when the run is alone). ``-1`` keeps torch's default, ``N > 0`` sets N.
 The count used is recorded in ``run.yml`` (``machine.torch_threads``).
