@@ -64,6 +64,16 @@ def _value(value: Any) -> str:
     return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
 
 
+def _evaluation_lines(study: optuna.Study) -> list[str]:
+    lines = []
+    for t in study.trials:
+        evaluations = t.user_attrs.get("evaluations") or []
+        if evaluations:
+            points = ", ".join(f"{e['step'] // 1000}k: {e['mean']:.1f}" for e in evaluations)
+            lines.append(f"- trial {t.number} ({t.state.name.lower()}): {points}")
+    return lines or ["- none yet"]
+
+
 def _first(*paths: Path) -> Path:
     # The SAC recipe writes its files in the study folder, the on-policy one in <folder>/<algo>/.
     for path in paths:
@@ -125,6 +135,10 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         "## Trials",
         "",
         trials_table(study),
+        "",
+        "Seed mean of each evaluation (agent steps: return), as the pruner saw it:",
+        "",
+        *_evaluation_lines(study),
         "",
         f"## Best trial ({best.number}) against the default entry",
         "",
@@ -191,6 +205,27 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
     return "\n".join(out)
 
 
+def copy_study(study_dir: Path, results: Path, algo: str) -> Path:
+    """Copy the study's SQLite file into ``results`` (SQLite's online backup: safe while workers write).
+
+    A machine without the study's ``logs/`` folder continues it from this copy (copy it back
+    to ``<study dir>/<algo>/``). A command recorded with the interpreter's local path is
+    written back as ``python``, so the published copy names no local path.
+    """
+    import sqlite3
+
+    name = f"{algo}-{TASK}"
+    target = results / f"{name}.db"
+    target.unlink(missing_ok=True)
+    with sqlite3.connect(study_dir / algo / f"{name}.db") as source, sqlite3.connect(target) as copy:
+        source.backup(copy)
+    study = optuna.load_study(study_name=name, storage=f"sqlite:///{target}")
+    words = str(study.user_attrs.get("command", "")).split(" ")
+    if words and Path(words[0]).is_absolute():
+        study.set_user_attr("command", " ".join(["python", *words[1:]]))
+    return target
+
+
 def main() -> None:
     """Write ``summary.md`` for the study in ``--study-dir``."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -198,8 +233,11 @@ def main() -> None:
     parser.add_argument("--results", type=Path, default=Path("results/tuning"))
     parser.add_argument("--algo", default="sac", help="the study <algo>-reach_site_features")
     parser.add_argument("--recipe", default="bash benchmarks/tune_sac.sh", help="the command that ran the study")
+    parser.add_argument("--copy-study", action="store_true", help="also copy the study's SQLite file into --results")
     args = parser.parse_args()
     text = summarize(args.study_dir, args.results, args.algo, args.recipe)
+    if args.copy_study:
+        copy_study(args.study_dir, args.results, args.algo)
     (args.results / "summary.md").write_text(text)
     print(text)
 

@@ -29,6 +29,6 @@ mkdir -p "$OUT/$ALGO"
 study=("$PY" -m harness.train --algo "$ALGO" --env "$TASK" -optimize -n "$BUDGET" --max-total-trials "$TRIALS"
   --n-seeds 2 --n-evaluations 6 --eval-episodes 10 --sampler tpe --pruner median --n-startup-trials 5
   --seed 0 --num-threads 1 -f "$OUT" --study-name "$ALGO-$TASK" --export-best "$OUT/$ALGO/best.yml")
-echo "study: ${study[*]}" >> "$OUT/$ALGO/meta.txt"
+echo "study: python ${study[*]:1}" >> "$OUT/$ALGO/meta.txt"  # the interpreter as python: no local path
 "${study[@]}"
 echo "stopped: $(date -u +%FT%TZ)" >> "$OUT/$ALGO/meta.txt"
