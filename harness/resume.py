@@ -352,16 +352,77 @@ def latest_checkpoint(run_folder: Path) -> Path | None:
 
 
 def clean_stale_checkpoints(run_folder: Path) -> None:
-    """Delete checkpoint folders that ``latest.yml`` does not name (left by a kill mid-write)."""
+    """Delete checkpoint folders that ``latest.yml`` names neither as newest nor as previous.
+
+    Those are left by a kill mid-write. The previous checkpoint is kept until the next one is
+    complete, so a newest checkpoint damaged on disk still leaves one to resume from.
+    """
     resume = run_folder / RESUME_DIR
     if not resume.is_dir():
         return
     keep = latest_checkpoint(run_folder)
+    pointer = read_mapping(resume / LATEST) if (resume / LATEST).is_file() else {}
+    previous = resume / str(pointer["previous"]) if pointer.get("previous") else None
     for child in resume.iterdir():
-        if child.is_dir() and child != keep:
+        if child.is_dir() and child not in (keep, previous):
             shutil.rmtree(child)
         elif child.is_file() and child.name != LATEST:
             child.unlink()
+
+
+def _sizes(folder: Path) -> dict[str, int]:
+    return {path.name: path.stat().st_size for path in sorted(folder.iterdir()) if path.is_file()}
+
+
+def _check_checkpoint(folder: Path, sizes: dict[str, int] | None) -> dict[str, Any]:
+    """Verify a checkpoint folder and return its state; raise ResumeError saying what is wrong."""
+    import zipfile
+
+    if not (folder / "model.zip").is_file() or not (folder / "state.pkl").is_file():
+        raise ResumeError(f"{folder.name} is missing or incomplete")
+    for name, size in (sizes or {}).items():
+        found = (folder / name).stat().st_size if (folder / name).is_file() else None
+        if found != size:
+            raise ResumeError(f"{folder.name}/{name} has {found} bytes, {size} were written")
+    try:
+        with zipfile.ZipFile(folder / "model.zip") as archive:
+            bad = archive.testzip()
+        if bad is not None:
+            raise ResumeError(f"{folder.name}/model.zip: {bad} is damaged")
+        return load_state(folder)
+    except (zipfile.BadZipFile, pickle.UnpicklingError, EOFError, OSError, ValueError, AttributeError) as exc:
+        raise ResumeError(f"{folder.name} is damaged ({type(exc).__name__}: {exc})") from None
+
+
+def usable_checkpoint(run_folder: Path) -> tuple[Path, dict[str, Any]] | None:
+    """The newest checkpoint that verifies (sizes, zip, state), with its state; ``None`` when there is none.
+
+    When the newest is damaged (a disk error cut a file short), the previous one is used and a
+    line on stderr says so; the run then trains again the steps between the two.
+
+    :raises ResumeError: when checkpoints exist but none verifies: never a silent fresh start.
+    """
+    import sys
+
+    pointer_path = run_folder / RESUME_DIR / LATEST
+    if not pointer_path.is_file():
+        return None
+    pointer = read_mapping(pointer_path)
+    candidates = [(str(pointer.get("checkpoint")), pointer.get("sizes"))]
+    if pointer.get("previous"):
+        candidates.append((str(pointer["previous"]), pointer.get("previous_sizes")))
+    problems = []
+    for name, sizes in candidates:
+        folder = run_folder / RESUME_DIR / name
+        try:
+            state = _check_checkpoint(folder, sizes)
+        except ResumeError as exc:
+            problems.append(str(exc))
+            continue
+        if problems:
+            print(f"checkpoint {problems[0]}; resuming from the previous one, {name}", file=sys.stderr, flush=True)
+        return folder, state
+    raise ResumeError(f"no usable checkpoint in {run_folder / RESUME_DIR}: " + "; ".join(problems))
 
 
 def load_state(checkpoint: Path) -> dict[str, Any]:
@@ -504,7 +565,22 @@ class ResumeCallback(BaseCallback):
         for path in written:
             fsync_file(path)
         fsync_dir(folder)
-        write_yaml(resume / LATEST, {"checkpoint": folder.name, "num_timesteps": steps, "written_at": time.time()})
+        # The previous checkpoint stays until this one is complete; latest.yml names both, with
+        # the byte size of each file, so a file cut short later is detected on resume.
+        old = read_mapping(resume / LATEST) if (resume / LATEST).is_file() else {}
+        previous = old.get("checkpoint") if old.get("checkpoint") != folder.name else old.get("previous")
+        record: dict[str, Any] = {
+            "checkpoint": folder.name,
+            "num_timesteps": steps,
+            "written_at": time.time(),
+            "sizes": _sizes(folder),
+        }
+        if previous and (resume / str(previous)).is_dir():
+            record["previous"] = previous
+            record["previous_sizes"] = (
+                old.get("sizes") if previous == old.get("checkpoint") else old.get("previous_sizes")
+            )
+        write_yaml(resume / LATEST, record)
         clean_stale_checkpoints(self.run_folder)
         self.write_progress()
         return folder

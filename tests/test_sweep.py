@@ -407,7 +407,7 @@ def test_failed_run_keeps_its_traceback_and_the_sweep_goes_on(tmp_path: Path) ->
     assert (logs / "tiny" / "ppo" / "reach_site_features_2" / "done.yml").is_file()
     status = run_sweep("status", str(sweep), "-f", str(logs)).stdout
     failed = next(line for line in status.splitlines() if line.startswith("ppo/reach_site_features/0"))
-    assert "failed" in failed and "UnpicklingError" in failed
+    assert "failed" in failed and "no usable checkpoint" in failed and "state.pkl has 12 bytes" in failed
     assert "Traceback" in (folder / "error.txt").read_text()
     # The report command status prints works as printed (the finished run's report).
     hint = next(line for line in status.splitlines() if line.startswith("report: "))
@@ -493,6 +493,49 @@ def _alive(pid: int) -> bool:
     # A zombie is dead, only not yet reaped (its parent was the killed supervisor).
     state = Path(f"/proc/{pid}/stat")
     return not (state.is_file() and state.read_text().split(") ", 1)[-1].startswith("Z"))
+
+
+@pytest.mark.slow
+def test_a_torn_newest_checkpoint_resumes_from_the_previous_one_exactly(tmp_path: Path) -> None:
+    # A disk error cuts the newest state.pkl short after the run was killed: the resume notices
+    # (sizes recorded in latest.yml), takes the previous checkpoint, and still ends equal to an
+    # uninterrupted run; with no good checkpoint at all it stops with the reason, never from step 0.
+    sweep = write_sweep(tmp_path, seeds=[0], **{k: v for k, v in RESUME_CASES["ppo"].items() if k != "tasks"})
+    run, task = "ppo/reach_site_features/0", "reach_site_features"
+    reference, resumed = tmp_path / "reference", tmp_path / "resumed"
+    assert _worker(sweep, run, reference).wait(timeout=600) == 0
+    folder = resumed / "ppo" / f"{task}_1"
+    proc = _worker(sweep, run, resumed)
+    pointer = folder / "resume" / "latest.yml"
+    deadline = time.time() + 300
+    while not (pointer.is_file() and "previous" in (yaml.safe_load(pointer.read_text()) or {})):
+        assert proc.poll() is None and time.time() < deadline, "no second checkpoint before the run ended"
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    record = yaml.safe_load(pointer.read_text())
+    newest = folder / "resume" / record["checkpoint"] / "state.pkl"
+    newest.write_bytes(newest.read_bytes()[: newest.stat().st_size // 2])
+    cmd = sweep_cmd("worker", str(sweep), "--run", run, "--sweep-root", str(resumed), "--threads", "1")
+    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600, check=False)
+    assert result.returncode == 0, result.stderr
+    assert f"resuming from the previous one, {record['previous']}" in result.stderr
+    assert_same_run(reference / "ppo" / f"{task}_1", folder, task)
+
+
+def test_no_usable_checkpoint_is_an_error_not_a_fresh_start(tmp_path: Path) -> None:
+    from harness.resume import ResumeError, usable_checkpoint
+    from harness.run_record import write_yaml
+
+    folder = tmp_path / "run"
+    only = folder / "resume" / "ckpt-000000000100"
+    only.mkdir(parents=True)
+    (only / "model.zip").write_bytes(b"not a zip")
+    (only / "state.pkl").write_bytes(b"not a pickle")
+    write_yaml(folder / "resume" / "latest.yml", {"checkpoint": only.name, "num_timesteps": 100})
+    with pytest.raises(ResumeError, match=r"no usable checkpoint .*ckpt-000000000100 is damaged"):
+        usable_checkpoint(folder)
+    assert usable_checkpoint(tmp_path / "fresh") is None
 
 
 def test_a_checkpoint_half_written_when_killed_is_ignored_and_cleaned(tmp_path: Path) -> None:

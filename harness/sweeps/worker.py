@@ -27,10 +27,9 @@ from harness.resume import (
     RESUME_DIR,
     ResumeCallback,
     clean_stale_checkpoints,
-    latest_checkpoint,
-    load_state,
     restore,
     restore_run_files,
+    usable_checkpoint,
 )
 from harness.run_record import atomic_write_bytes, write_yaml
 from harness.sweeps.spec import RunSpec, SweepError, load_sweep
@@ -123,14 +122,17 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
     from harness.train import build_experiment, build_parser
 
     clean_stale_checkpoints(folder)
-    checkpoint = latest_checkpoint(folder)
+    # The newest checkpoint that verifies (the previous one when it is damaged); an error, never
+    # a silent fresh start, when checkpoints exist and none verifies.
+    found = usable_checkpoint(folder)
+    checkpoint: Path | None = None
     state: dict[str, Any] | None = None
     argv = [*spec.train_args(), "-f", str(sweep_root), "--num-threads", str(threads), "--verbose", "1"]
-    if checkpoint is None:
+    if found is None:
         _fresh_start(folder)
         from_step = 0
     else:
-        state = load_state(checkpoint)
+        checkpoint, state = found
         from_step = int(state["num_timesteps"])
         restore_run_files(folder, state)
         argv += ["-i", str(checkpoint / "model.zip"), "-n", str(spec.n_timesteps - from_step)]
