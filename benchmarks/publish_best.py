@@ -65,8 +65,21 @@ def main() -> None:
     # Reach returns are nearly all-or-nothing per episode (0 or ~200): 10 episodes left a 95%
     # interval of +-60 around a good agent's mean; 50 cost seconds on a _features task.
     p.add_argument("--episodes", type=int, default=50, help="evaluation (and baseline) episodes per folder")
+    p.add_argument(
+        "--cards-only",
+        action="store_true",
+        help="only write each folder's model card again from its files (no evaluation; index.yml unchanged)",
+    )
     args = p.parse_args()
     from harness.baselines import run_baseline
+
+    if args.cards_only:
+        from harness.push_to_hub import rewrite_card
+
+        index = run_record.read_mapping(args.out / "index.yml")
+        for entry in index["folders"]:
+            print(f"wrote {rewrite_card(args.out / entry['folder'], args.org + '/' + entry['folder'])}")
+        return
 
     sweep = load_sweep(args.sweep)
     sweep_folder = args.log_folder / sweep.name

@@ -145,6 +145,23 @@ def write_model_card(
     metadata_save(path, card_metadata(source, results))
 
 
+def rewrite_card(folder: Path, repo_id: str) -> Path:
+    """Write a hub folder's ``README.md`` again from the files it holds (no new evaluation).
+
+    For a card whose wording changed: the numbers are those of its ``results.json``.
+    """
+    from harness.agents import from_model_file
+
+    models = sorted(p for p in folder.glob("*.zip") if p.name != "train_eval_metrics.zip")
+    if len(models) != 1:
+        raise ConfigError(f"{folder} should hold exactly one model zip, found {[p.name for p in models]}")
+    source = from_model_file(models[0])
+    results = run_record.read_mapping(folder / "results.json")
+    hyperparams = run_record.read_mapping(folder / "config.yml", missing_ok=True)
+    write_model_card(folder / "README.md", source, repo_id, results, hyperparams)
+    return folder / "README.md"
+
+
 def write_hub_folder(
     source: AgentSource,
     repo_id: str,
