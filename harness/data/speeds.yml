@@ -1,14 +1,15 @@
 # Agent steps per second of one run, by device, protocol, observation kind and algorithm, used by
 # `python -m harness.sweep plan`. Every row comes from real runs, described under `sources`.
-machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 2 runs side
-  by side x 1 thread (19 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
+machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36, 1 runs side
+  by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
+  2 runs side by side x 1 thread (18 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   1 runs side by side x 1 thread (1 rows)'
 slots: 2
 speeds:
   cpu:
     default:
       features:
-        vpg: 489.5
+        vpg: 212.1
         trpo: 377.01
         ppo: 395.46
         ddpg: 99.68
@@ -75,3 +76,12 @@ sources:
   - default/features/td3
   machine: 'vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36, 1 runs side
     by side x 1 thread'
+- command: python benchmarks/sweep_speeds.py --jobs 1 --window 40.0
+  commit: 35604969f2cf03841f907e7b2ed32898f78664aa
+  date: '2026-12-18T10:02:02+00:00'
+  device: cpu
+  machine: 'vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36, 1 runs side
+    by side x 1 thread'
+  wall_time_s: 52
+  rows:
+  - default/features/vpg
