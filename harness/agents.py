@@ -98,9 +98,7 @@ def _zoo_env_kwargs(model: Path) -> tuple[dict[str, Any], str] | None:
         for path in candidates:
             if not path.is_file():
                 continue
-            data = run_record.read_zoo_yaml(path)
-            if isinstance(data, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
-                data = {str(k): v for k, v in data}
+            data = run_record.read_zoo_config(path)
             if not isinstance(data, dict):
                 continue
             settings = data if name == "env_kwargs.yml" else (data.get("env_kwargs") or {})
@@ -166,9 +164,7 @@ def _config_of(model: Path, folder: Path | None) -> dict[str, Any]:
     candidates += [model.parent / "config.yml", *sorted(model.parent.glob("*/config.yml"))]
     for path in candidates:
         if path.is_file():
-            data = run_record.read_zoo_yaml(path)
-            if isinstance(data, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
-                data = {str(k): v for k, v in data}
+            data = run_record.read_zoo_config(path)
             return data if isinstance(data, dict) else {}
     return {}
 

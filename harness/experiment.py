@@ -168,20 +168,21 @@ class Experiment(ExperimentManager):
 
     def _maybe_normalize(self, env: VecEnv, eval_env: bool) -> VecEnv:
         continuing = bool(self.trained_agent) and not self.resuming
+        stats_path = self.stats_for_continuing() if continuing else None
         if not self.normalize:
-            if continuing and self.stats_for_continuing().is_file():
+            if stats_path is not None and stats_path.is_file():
                 raise ConfigError(
-                    f"-i {self.trained_agent}: its run normalised observations ({self.stats_for_continuing()}), "
+                    f"-i {self.trained_agent}: its run normalised observations ({stats_path}), "
                     "but these hyperparameters do not; add normalize: true"
                 )
             return env
         kwargs = dict(self.normalize_kwargs)
         if eval_env:
             kwargs.update(norm_reward=False, training=False)
-        if not continuing:
+        if stats_path is None:
             # A fresh run, or an exact resume (harness.resume restores the statistics itself).
             return VecNormalize(env, **kwargs)
-        stats = normalization.load_stats(self.stats_for_continuing(), origin=f"-i {self.trained_agent}")
+        stats = normalization.load_stats(stats_path, origin=f"-i {self.trained_agent}")
         stats.set_venv(env)
         stats.training = not eval_env
         stats.norm_reward = bool(kwargs.get("norm_reward", True))

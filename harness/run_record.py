@@ -211,3 +211,11 @@ def read_zoo_yaml(path: Path) -> Any:
     :raises ConfigError: as :func:`read_yaml`.
     """
     return read_yaml(path, _ZooLoader)
+
+
+def read_zoo_config(path: Path) -> Any:
+    """:func:`read_zoo_yaml`, with a ``config.yml`` written as a list of ``[key, value]`` pairs made a mapping."""
+    data = read_zoo_yaml(path)
+    if isinstance(data, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
+        data = {str(k): v for k, v in data}
+    return data
