@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 ALGO=${1:?usage: tune_onpolicy.sh vpg|trpo|ppo}
 PY=${PY:-.venv/bin/python}
 OUT=${OUT:-logs/tune_onpolicy}
-TRIALS=${TRIALS:-16}
+TRIALS=${TRIALS:-8}
 BUDGET=${BUDGET:-300000}
 export OMP_NUM_THREADS=1
 TASK=reach_site_features

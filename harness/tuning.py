@@ -20,7 +20,11 @@ rl-zoo's flags and flow (``ExperimentManager.hyperparameters_optimization``), wi
   refuses workers with another one, so one study never mixes budgets;
 - SIGTERM (``kill``, Slurm's time limit) stops a worker like Ctrl-C: the running trial is
   marked FAIL and the summary printed (rl-zoo's worker dies and leaves the trial RUNNING for
-  good; a background job started by a non-interactive shell ignores Ctrl-C's SIGINT).
+  good; a background job started by a non-interactive shell ignores Ctrl-C's SIGINT);
+- a trial stopped that way has no result, so it does not count towards ``--max-total-trials``
+  and the next worker to open the study queues its parameters again, once (the retry is a new
+  trial with its own seeds; ``retry_of`` names the stopped one). A trial that failed by an
+  error records it (``error``) and is not retried.
 
 Watch a study live with optuna-dashboard (not a dependency): ``optuna-dashboard sqlite:///PATH``.
 """
@@ -65,6 +69,12 @@ PRUNERS = ("median", "halving", "none")
 OVER_BUDGET = "over_max_total_trials"
 #: The study's setup, compared when another worker joins.
 SETUP_ATTR = "setup"
+#: User attribute of a trial stopped by SIGTERM or Ctrl-C (no result; queued again).
+STOPPED = "stopped"
+#: User attribute of a trial that failed by an exception (its type and message; not retried).
+ERROR = "error"
+#: User attribute of a queued retry: the number of the stopped trial it repeats.
+RETRY_OF = "retry_of"
 
 
 # --------------------------------------------------------------------------- CLI and validation
@@ -262,8 +272,32 @@ class _OverBudgetError(Exception):
     """This trial was created after the study reached ``--max-total-trials``; it is not run."""
 
 
+def _was_stopped(trial: FrozenTrial) -> bool:
+    """A FAIL trial that was stopped, not broken: marked so, or (studies older than the mark) no error recorded."""
+    if trial.state != TrialState.FAIL or trial.user_attrs.get(OVER_BUDGET):
+        return False
+    return bool(trial.user_attrs.get(STOPPED)) or ERROR not in trial.user_attrs
+
+
 def _counted(trials: list[FrozenTrial]) -> list[FrozenTrial]:
-    return [t for t in trials if not t.user_attrs.get(OVER_BUDGET)]
+    """The trials that count towards ``--max-total-trials``: not over budget, not stopped."""
+    return [t for t in trials if not t.user_attrs.get(OVER_BUDGET) and not _was_stopped(t)]
+
+
+def requeue_stopped(study: optuna.Study) -> list[int]:
+    """Queue the parameters of every stopped trial that has no retry yet; return their numbers.
+
+    A stopped trial (SIGTERM, Ctrl-C) says nothing about its parameters, so TPE would never come
+    back to them; the retry is enqueued once (``retry_of`` on the new trial).
+    """
+    trials = study.get_trials(deepcopy=False)
+    retried = {t.user_attrs.get(RETRY_OF) for t in trials}
+    queued = []
+    for t in trials:
+        if _was_stopped(t) and t.number not in retried and t.params:
+            study.enqueue_trial(t.params, user_attrs={RETRY_OF: t.number})
+            queued.append(t.number)
+    return queued
 
 
 class Tuner:
@@ -329,6 +363,13 @@ class Tuner:
             )
         mine = self.setup()
         theirs = study.user_attrs.get(SETUP_ATTR)
+        self._check_setup(study, mine, theirs)
+        queued = requeue_stopped(study)
+        if queued and self.args.verbose > 0:
+            print(f"Queued again with the same parameters: stopped trial(s) {queued}", flush=True)
+        return study
+
+    def _check_setup(self, study: optuna.Study, mine: dict[str, Any], theirs: dict[str, Any] | None) -> None:
         if theirs is None:
             study.set_user_attr(SETUP_ATTR, mine)
             # The interpreter as "python" (as command.txt of a run): a study file names no local path.
@@ -339,7 +380,6 @@ class Tuner:
                 f"{k}: study {theirs.get(k)!r}, here {mine[k]!r}" for k in mine if theirs.get(k) != mine[k]
             )
             raise ConfigError(f"study {self.study_name!r} was set up differently ({diff}); pass another --study-name")
-        return study
 
     # ------------------------------------------------------------------ one trial
 
@@ -412,7 +452,23 @@ class Tuner:
         return mean
 
     def objective(self, trial: optuna.Trial) -> float:
-        """Sample, train ``--n-seeds`` seeds with pruning, return the seed mean of the final evaluation."""
+        """Sample, train ``--n-seeds`` seeds with pruning, return the seed mean of the final evaluation.
+
+        Records why a trial ends without a value: ``stopped`` (SIGTERM, Ctrl-C: queued again by
+        the next worker) or ``error`` (an exception: not retried).
+        """
+        try:
+            return self._trial(trial)
+        except (optuna.TrialPruned, _OverBudgetError):
+            raise
+        except KeyboardInterrupt as exc:
+            trial.set_user_attr(STOPPED, str(exc) or "interrupted")
+            raise
+        except Exception as exc:
+            trial.set_user_attr(ERROR, f"{type(exc).__name__}: {exc}")
+            raise
+
+    def _trial(self, trial: optuna.Trial) -> float:
         if self._over_budget(trial):
             trial.set_user_attr(OVER_BUDGET, True)
             trial.study.stop()
@@ -553,11 +609,16 @@ def trials_table(study: optuna.Study) -> str:
         value = "" if t.value is None else f"{t.value:.2f}"
         std = t.user_attrs.get("std")
         params = ", ".join(f"{k}={_format(v)}" for k, v in sorted(t.params.items()))
-        note = (
-            "not run: over --max-total-trials"
-            if t.user_attrs.get(OVER_BUDGET)
-            else t.user_attrs.get("pruned_reason", "")
-        )
+        if t.user_attrs.get(OVER_BUDGET):
+            note = "not run: over --max-total-trials"
+        elif _was_stopped(t):
+            note = "stopped (not counted; queued again)"
+        elif ERROR in t.user_attrs:
+            note = f"error: {t.user_attrs[ERROR]}"
+        else:
+            note = t.user_attrs.get("pruned_reason", "")
+        if RETRY_OF in t.user_attrs:
+            note = f"retry of trial {t.user_attrs[RETRY_OF]}" + (f"; {note}" if note else "")
         lines.append(
             f"| {t.number} | {t.state.name} | {value} | {'' if std is None else f'{std:.2f}'} | "
             f"{t.user_attrs.get('seeds', '')} | {params} | {note} |"

@@ -491,7 +491,44 @@ def test_sigterm_marks_the_running_trial_failed_and_prints_the_summary(tmp_path:
     output = worker.communicate(timeout=120)[0].decode()
     assert worker.returncode == 0, output[-3000:]
     assert "Stopped by signal SIGTERM: finished trials are in the study" in output
-    assert [t.state for t in load(tmp_path).get_trials()] == [TrialState.FAIL]
+    (stopped,) = load(tmp_path).get_trials()
+    assert stopped.state is TrialState.FAIL
+    assert stopped.user_attrs[tuning.STOPPED] == "signal SIGTERM"
+
+
+def _ended(study: optuna.Study, state: TrialState, **attrs: Any) -> None:
+    trial = study.ask({"lr": optuna.distributions.FloatDistribution(1e-5, 1e-2, log=True)})
+    for key, value in attrs.items():
+        trial.set_user_attr(key, value)
+    study.tell(trial, 1.0 if state is TrialState.COMPLETE else None, state=state)
+
+
+def test_a_stopped_trial_is_queued_again_once_and_not_counted() -> None:
+    study = optuna.create_study(direction="maximize")
+    _ended(study, TrialState.COMPLETE)
+    _ended(study, TrialState.FAIL, **{tuning.STOPPED: "signal SIGTERM"})
+    _ended(study, TrialState.FAIL, **{tuning.ERROR: "ValueError: broken"})
+    _ended(study, TrialState.FAIL)  # stopped before the mark existed: no error recorded
+    assert [t.number for t in tuning._counted(study.trials)] == [0, 2], "stopped trials leave the budget"
+    assert tuning.requeue_stopped(study) == [1, 3]
+    assert tuning.requeue_stopped(study) == [], "queued once, not at every restart"
+    retry = study.ask({"lr": optuna.distributions.FloatDistribution(1e-5, 1e-2, log=True)})
+    assert retry.params["lr"] == study.trials[1].params["lr"], "the same parameters"
+    assert retry.user_attrs[tuning.RETRY_OF] == 1
+
+
+def test_a_trial_that_raises_records_its_error(tmp_path: Path) -> None:
+    study = optuna.create_study()
+    tuner = tuning.Tuner.__new__(tuning.Tuner)
+    tuner.args = argparse.Namespace(max_total_trials=None)
+
+    def broken(_trial: optuna.Trial) -> float:
+        raise tuning.ConfigError("bad entry")
+
+    tuner._trial = broken  # type: ignore[method-assign]
+    study.optimize(tuner.objective, n_trials=1, catch=(tuning.ConfigError,))
+    assert study.trials[0].user_attrs[tuning.ERROR] == "ConfigError: bad entry"
+    assert not tuning._was_stopped(study.trials[0]), "an error is not retried"
 
 
 def test_a_schema_race_between_starting_workers_is_retried(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
