@@ -24,8 +24,9 @@ from optuna.trial import TrialState
 
 import wrappers
 from harness import run_record
-from harness.config import load_yaml, resolve_hyperparams
+from harness.config import resolve_hyperparams
 from harness.tuning import trials_table
+from harness.values import load_yaml
 
 TASK = "reach_site_features"
 ARMS = {

@@ -1,43 +1,30 @@
-"""The algorithm registry: ``--algo`` names and the classes behind them.
+"""Algorithm classes behind the ``--algo`` names (the entries are :mod:`harness.registry`'s).
 
 ``vpg`` is this project's VPG (``vpg/``): the paper's (Spinning Up's) vanilla policy gradient,
 one policy step per rollout with its own optimizer and the value function fitted by a second
-optimizer for ``n_vf_steps`` steps.
-
-``drqv2`` is this project's DrQ-v2 (``drqv2/``), pixel tasks only.
+optimizer for ``n_vf_steps`` steps. ``drqv2`` is this project's DrQ-v2 (``drqv2/``), pixel
+tasks only. Installed plug-ins add theirs (``rmbench.algorithms`` entry points).
 """
 
 from __future__ import annotations
 
-from sb3_contrib import TRPO
-from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
+import functools
+
+from stable_baselines3 import A2C
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
-from drqv2 import DrQV2
-from harness.errors import choice_error
-from vpg import VPG
-
-ALGOS: dict[str, type[BaseAlgorithm]] = {
-    "vpg": VPG,
-    "trpo": TRPO,
-    "ppo": PPO,
-    "ddpg": DDPG,
-    "td3": TD3,
-    "sac": SAC,
-    "drqv2": DrQV2,
-}
+from harness import registry
 
 
+@functools.cache
 def get_algo(name: str) -> type[BaseAlgorithm]:
-    """Return the class for ``--algo name``.
+    """Return the class for ``--algo name`` (imported once, from its registry entry).
 
-    :raises ConfigError: naming the known algorithms when ``name`` is not one.
+    :raises ConfigError: naming the registered algorithms when ``name`` is not one, or when a
+        plug-in's class does not import.
     """
-    try:
-        return ALGOS[name]
-    except KeyError:
-        raise choice_error("--algo", name, sorted(ALGOS)) from None
+    cls: type[BaseAlgorithm] = registry.get(name).load_class()
+    return cls
 
 
 #: Models saved by an earlier class behind a name, told apart by the module of the policy class
@@ -57,12 +44,12 @@ def class_for_model(name: str, saved_policy_module: str | None) -> type[BaseAlgo
 
 
 def is_off_policy(name: str) -> bool:
-    """Whether ``--algo name`` learns from a replay buffer."""
-    return issubclass(get_algo(name), OffPolicyAlgorithm)
+    """Whether ``--algo name`` learns from a replay buffer (its registry entry says)."""
+    return registry.get(name).off_policy
 
 
 def register_with_rl_zoo() -> None:
-    """Add our names to rl_zoo3's registry so its experiment code resolves them."""
+    """Add every registered name to rl_zoo3's registry so its experiment code resolves them."""
     from rl_zoo3.utils import ALGOS as ZOO_ALGOS
 
-    ZOO_ALGOS.update(ALGOS)
+    ZOO_ALGOS.update({name: get_algo(name) for name in registry.names()})

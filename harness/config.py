@@ -1,52 +1,33 @@
-"""Hyperparameter files: loading, safe parsing of overrides, and validation before training.
+"""Hyperparameter entries: finding a task's entry, validating it, and handing it to SB3.
 
 The format is rl-baselines3-zoo's (one YAML per algorithm, one entry per task, a ``default``
-entry), with three fixes:
-
-- no ``eval()``: ``policy_kwargs`` is a YAML mapping (or rl-zoo's ``"dict(...)"`` string, read
-  by :func:`parse_value`, which accepts literals and a whitelist of names only);
-- every key is checked against the algorithm's constructor (with "did you mean"), and types and
-  ranges are checked, before any env is built or folder written;
-- YAML floats like ``3e-4`` parse as numbers (PyYAML's YAML 1.1 reads them as strings).
+entry), with these fixes: no ``eval()`` (``harness.values`` parses rl-zoo's ``"dict(...)"``
+strings as literals); every key is checked against the algorithm's constructor (with "did you
+mean"), and types and ranges by its rules (``harness.rules``) before any env is built or folder
+written; classes are named, never imported by path, and resolved through whitelists and the
+registry (``harness.registry``).
 """
 
 from __future__ import annotations
 
-import ast
-import importlib.resources
 import inspect
-import math
-import re
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.buffers import DictRolloutBuffer, ReplayBuffer, RolloutBuffer
 
 from drqv2 import DrQV2
-from drqv2.buffers import FrameStackReplayBuffer, check_buffer_kwargs
-from drqv2.config import HYPERPARAM_CHECKS
-from harness import normalization
+from drqv2.buffers import check_buffer_kwargs
+from harness import normalization, registry
 from harness.algos import get_algo
-from harness.errors import ConfigError, as_config_error, check_int, choice_error
+from harness.errors import ConfigError, as_config_error, choice_error
+from harness.rules import REPLAY_BUFFER_CLASSES, ROLLOUT_BUFFER_CLASSES, as_float, as_int
 from harness.run_record import read_yaml
+from harness.values import Loader, load_yaml, parse_value
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
 
-
-def _bundled_hyperparams_dir() -> Path:
-    # The files ship as package data of the code-free package ``hyperparams`` (top level in the
-    # repo, beside harness/ in a wheel install); a parent-of-harness path breaks in a wheel.
-    root = importlib.resources.files("hyperparams")
-    if not isinstance(root, Path):
-        raise ConfigError(f"the bundled hyperparams package must be on the file system, found {root!r}")
-    return root
-
-
-HYPERPARAMS_DIR = _bundled_hyperparams_dir()
 PROTOCOLS = ("default", "paper")
 
 #: Keys the harness consumes itself (the rest go to the algorithm's constructor).
@@ -79,325 +60,20 @@ _CLI_OWNED = frozenset({"env", "seed", "verbose", "device", "tensorboard_log", "
 
 ACTIVATIONS = ("Tanh", "ReLU", "ELU", "GELU", "LeakyReLU", "SiLU")
 OPTIMIZERS = ("Adam", "AdamW", "RMSprop", "SGD")
-FEATURES_EXTRACTORS = ("NatureCNN", "FlattenExtractor", "CombinedExtractor")
-NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
-#: Replay buffers a file may name in ``replay_buffer_class``.
-REPLAY_BUFFER_CLASSES: dict[str, type[ReplayBuffer]] = {
-    "ReplayBuffer": ReplayBuffer,
-    "FrameStackReplayBuffer": FrameStackReplayBuffer,
-}
-REPLAY_BUFFERS = tuple(REPLAY_BUFFER_CLASSES)
-#: Rollout buffers a file may name in ``rollout_buffer_class``.
-ROLLOUT_BUFFER_CLASSES: dict[str, type[RolloutBuffer]] = {
-    "RolloutBuffer": RolloutBuffer,
-    "DictRolloutBuffer": DictRolloutBuffer,
-}
-ROLLOUT_BUFFERS = tuple(ROLLOUT_BUFFER_CLASSES)
-
-
-# --------------------------------------------------------------------------- parsing
-
-
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads ``1e-3`` and ``4e5`` as floats (YAML 1.2 behaviour)."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-        |\.[0-9_]+(?:[eE][-+][0-9]+)?
-        |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""",
-        re.X,
-    ),
-    list("-+0123456789."),
-)
-
-
-def load_yaml(path: Path) -> Any:
-    """Read a hyperparameter or sweep file: :func:`harness.run_record.read_yaml` with the float-friendly loader.
-
-    :raises ConfigError: naming the file when it is missing or not valid YAML.
-    """
-    return read_yaml(path, _Loader)
-
-
-_SAFE_NAMES = {"True": True, "False": False, "None": None}
-
-
-def _literal(node: ast.AST, text: str) -> Any:
-    if isinstance(node, ast.Constant):
-        return node.value
-    if isinstance(node, ast.List | ast.Tuple):
-        return [_literal(e, text) for e in node.elts]
-    if isinstance(node, ast.Dict):
-        return {_literal(k, text): _literal(v, text) for k, v in zip(node.keys, node.values, strict=True) if k}
-    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
-        value = _literal(node.operand, text)
-        if isinstance(value, int | float) and not isinstance(value, bool):
-            return -value if isinstance(node.op, ast.USub) else value
-    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
-        return {kw.arg: _literal(kw.value, text) for kw in node.keywords if kw.arg is not None}
-    if isinstance(node, ast.Attribute):
-        # rl-zoo writes activation_fn=nn.ReLU; keep the class *name*, resolved by a whitelist later.
-        return node.attr
-    if isinstance(node, ast.Name) and node.id in _SAFE_NAMES:
-        return _SAFE_NAMES[node.id]
-    raise ConfigError(
-        f"unsupported expression {ast.unparse(node)!r} in {text!r}: only literals, dict(...) and nn.<Name>"
-    )
-
-
-def parse_value(text: str) -> Any:
-    """Parse a value given on the command line, without ``eval``.
-
-    ``dict(net_arch=[64, 64], activation_fn=nn.ReLU)`` (rl-zoo style) is read as a literal with
-    class names kept as strings; anything else is read as YAML (``1e-3``, ``[1, step]``,
-    ``{net_arch: [64]}``, ``true``, ``lin_3e-4``).
-
-    :raises ConfigError: for a ``dict(...)`` string that holds anything but literals.
-    """
-    stripped = text.strip()
-    if stripped.startswith("dict("):
-        try:
-            tree = ast.parse(stripped, mode="eval")
-        except SyntaxError:
-            raise ConfigError(f"cannot parse {text!r}") from None
-        return _literal(tree.body, text)
-    try:
-        return yaml.load(stripped, Loader=_Loader)
-    except yaml.YAMLError:
-        return stripped
-
-
-def parse_key_values(pairs: list[str] | None, flag: str) -> dict[str, Any]:
-    """Parse ``key:value`` arguments (``-params``, ``--env-kwargs``) into a dict.
-
-    :raises ConfigError: for an item without ``:``.
-    """
-    out: dict[str, Any] = {}
-    for pair in pairs or []:
-        key, sep, value = pair.partition(":")
-        if not sep or not key:
-            raise ConfigError(f"{flag} takes key:value pairs, got {pair!r}")
-        out[key] = parse_value(value)
-    return out
-
-
-# --------------------------------------------------------------------------- validation
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _as_int(key: str, value: Any, minimum: int | None = None) -> int:
-    # A file's 4e5 is a float; an integral one is the integer it spells.
-    if isinstance(value, float) and value.is_integer():
-        value = int(value)
-    return check_int(f"hyperparameter {key}", value, minimum)
-
-
-def _as_float(
-    key: str, value: Any, low: float | None = None, high: float | None = None, open_low: bool = False
-) -> float:
-    if not _is_number(value):
-        raise ConfigError(f"hyperparameter {key} must be a number, got {value!r} ({type(value).__name__})")
-    number = float(value)
-    too_low = low is not None and (number <= low if open_low else number < low)
-    if too_low or (high is not None and number > high):
-        left = "(" if open_low else "["
-        interval = f"{left}{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
-        raise ConfigError(f"hyperparameter {key} must be in {interval}, got {number}")
-    return number
-
-
-def _schedule(key: str, value: Any, open_low: bool = True) -> Any:
-    # rl-zoo's schedule strings: lin_<initial value>, decaying linearly to 0.
-    if isinstance(value, str):
-        match = re.fullmatch(r"lin_([0-9.eE+-]+)", value)
-        if match is None:
-            raise ConfigError(f"hyperparameter {key} must be a number or 'lin_<number>', got {value!r}")
-        _as_float(key, float(match.group(1)), 0.0, None, open_low=open_low)
-        return value
-    return _as_float(key, value, 0.0, None, open_low=open_low)
-
-
-def _auto_or_number(key: str, value: Any) -> Any:
-    # SAC's ent_coef: "auto" or "auto_<initial value>" (learned, SB3 needs the value > 0), or a fixed number.
-    if isinstance(value, str):
-        match = re.fullmatch(r"auto(?:_([0-9.eE+-]+))?", value)
-        if match is None:
-            raise ConfigError(f"hyperparameter {key} must be a number, 'auto' or 'auto_<number>', got {value!r}")
-        if match.group(1) is not None:
-            try:
-                initial = float(match.group(1))
-            except ValueError:
-                raise ConfigError(f"hyperparameter {key} must be 'auto_<number>', got {value!r}") from None
-            _as_float(key, initial, 0.0, open_low=True)
-        return value
-    return _as_float(key, value, 0.0)
-
-
-def _target_entropy(key: str, value: Any) -> Any:
-    # SAC's target_entropy: "auto" (minus the action dimension) or a number.
-    return value if value == "auto" else _as_float(key, value)
-
-
-def _train_freq(key: str, value: Any) -> Any:
-    if isinstance(value, list | tuple):
-        if len(value) != 2 or value[1] not in ("step", "episode"):
-            raise ConfigError(f"hyperparameter {key} must be an int or [n, 'step'|'episode'], got {value!r}")
-        return [_as_int(key, value[0], 1), value[1]]
-    return _as_int(key, value, 1)
-
-
-def _choice(key: str, value: Any, choices: tuple[str, ...]) -> str:
-    if value not in choices:
-        raise choice_error(f"hyperparameter {key}", value, choices)
-    return str(value)
-
-
-def _mapping(key: str, value: Any) -> dict[str, Any]:
-    if not isinstance(value, dict):
-        raise ConfigError(f"hyperparameter {key} must be a mapping, got {value!r}")
-    return value
-
-
-#: A rule checks one hyperparameter: called with the key and the value, it returns the value
-#: normalised (``4e5`` to ``400000``) or raises ConfigError naming the key, the value and what is allowed.
-Rule = Callable[[str, Any], Any]
-
-
-def _int(minimum: int | None = None) -> Rule:
-    return lambda k, v: _as_int(k, v, minimum)
-
-
-def _float(low: float | None = None, high: float | None = None, open_low: bool = False) -> Rule:
-    return lambda k, v: _as_float(k, v, low, high, open_low=open_low)
-
-
-def _one_of(choices: tuple[str, ...]) -> Rule:
-    return lambda k, v: _choice(k, v, choices)
-
-
-def _optional(rule: Rule) -> Rule:
-    # For keys whose SB3 default is None and means "off" (clip_range_vf, target_kl).
-    return lambda k, v: None if v is None else rule(k, v)
-
-
-def _lower(check: Callable[[Any], Any]) -> Rule:
-    # A check of drqv2 (its own error type, message unchanged) as a rule.
-    def rule(key: str, value: Any) -> Any:
-        with as_config_error():
-            return check(value)
-
-    return rule
-
-
-#: Keys every algorithm has (or the harness reads for every algorithm).
-_COMMON: dict[str, Rule] = {
-    "n_timesteps": _int(1),
-    "n_envs": _int(1),
-    "noise_type": _one_of(NOISE_TYPES),
-    "noise_std": _float(0.0),
-    "env_kwargs": _optional(_mapping),  # its keys are checked by wrappers.factory.check_env_kwargs
-    "learning_rate": lambda k, v: _schedule(k, v, open_low=False),
-    "gamma": _float(0.0, 1.0, open_low=True),
-}
-
-#: SB3's OnPolicyAlgorithm's keys that VPG, PPO and TRPO all take.
-_ON_POLICY: dict[str, Rule] = {
-    **_COMMON,
-    "n_steps": _int(1),
-    "gae_lambda": _float(0.0, 1.0),
-    "rollout_buffer_class": _one_of(ROLLOUT_BUFFERS),
-    "rollout_buffer_kwargs": _mapping,
-}
-
-#: SB3's OffPolicyAlgorithm's keys (DDPG, TD3, SAC, DrQ-v2).
-_OFF_POLICY: dict[str, Rule] = {
-    **_COMMON,
-    "batch_size": _int(2),
-    "buffer_size": _int(1),
-    "learning_starts": _int(0),
-    "tau": _float(0.0, 1.0),
-    "train_freq": _train_freq,
-    "gradient_steps": _int(-1),
-    "replay_buffer_class": _one_of(REPLAY_BUFFERS),
-    "replay_buffer_kwargs": _mapping,  # and by FrameStackReplayBuffer's own check, see _check_replay_buffer
-}
-
-#: Each algorithm's rules, by ``--algo`` name. A constructor argument without a rule is checked
-#: against the type of its default (a bool, int, float or string); one whose default is None
-#: must have a rule here, as None says nothing about the type (tests/test_config.py checks both).
-ALGO_RULES: dict[str, dict[str, Rule]] = {
-    "vpg": {
-        **_ON_POLICY,
-        "ent_coef": _float(0.0),
-        "vf_learning_rate": _float(0.0, open_low=True),
-        "n_vf_steps": _int(1),
-        "vf_batch_size": _optional(_int(2)),
-        "vf_lambda": _float(0.0, 1.0),
-        "max_grad_norm": _optional(_float(0.0, open_low=True)),
-    },
-    "ppo": {
-        **_ON_POLICY,
-        "batch_size": _int(2),
-        "n_epochs": _int(1),
-        "clip_range": _schedule,
-        "clip_range_vf": _optional(_schedule),
-        "ent_coef": _float(0.0),  # a float: "auto" is SAC's learned coefficient
-        "vf_coef": _float(0.0),
-        "max_grad_norm": _float(0.0, open_low=True),
-        "target_kl": _optional(_float(0.0, open_low=True)),
-    },
-    "trpo": {
-        **_ON_POLICY,
-        "batch_size": _int(2),
-        "n_critic_updates": _int(1),
-        "cg_max_steps": _int(1),
-        "cg_damping": _float(0.0),
-        "line_search_shrinking_factor": _float(0.0, 1.0, open_low=True),
-        "line_search_max_iter": _int(1),
-        "target_kl": _float(0.0, open_low=True),  # TRPO's trust region: required, unlike PPO's early stop
-    },
-    "ddpg": dict(_OFF_POLICY),
-    "td3": {
-        **_OFF_POLICY,
-        "policy_delay": _int(1),
-        "target_policy_noise": _float(0.0),
-        "target_noise_clip": _float(0.0),
-    },
-    "sac": {
-        **_OFF_POLICY,
-        "ent_coef": _auto_or_number,
-        "target_update_interval": _int(1),
-        "target_entropy": _target_entropy,
-    },
-    "drqv2": {
-        **_OFF_POLICY,
-        "n_steps": _int(1),
-        # DrQ-v2's own keys: its checks, run here so a bad value stops before a run folder exists.
-        **{key: _lower(check) for key, check in HYPERPARAM_CHECKS.items()},
-    },
-}
 
 
 def _generic(key: str, value: Any, default: Any) -> Any:
     # Keys without a rule are checked against the type of the constructor's default.
     if default is None:
-        # None gives no type to check against; every such key needs a rule in ALGO_RULES.
+        # None gives no type to check against; every such key needs a rule (harness.rules).
         raise ConfigError(f"hyperparameter {key} cannot be set from a hyperparameter file (no check for it)")
     if isinstance(default, bool):
         if not isinstance(value, bool):
             raise ConfigError(f"hyperparameter {key} must be true or false, got {value!r}")
     elif isinstance(default, int):
-        return _as_int(key, value)
+        return as_int(key, value)
     elif isinstance(default, float):
-        return _as_float(key, value)
+        return as_float(key, value)
     elif isinstance(default, str) and not isinstance(value, str):
         raise ConfigError(f"hyperparameter {key} must be a string, got {value!r}")
     return value
@@ -435,14 +111,37 @@ def policy_arguments(policy_cls: type) -> set[str]:
     return allowed
 
 
-def _check_policy_kwargs(algo: str, algo_cls: type[BaseAlgorithm], policy: str, kwargs: Any) -> dict[str, Any]:
+def policy_class(algo: str, algo_cls: type[BaseAlgorithm], policy: Any) -> type:
+    """The policy class an entry's ``policy`` names: one of the algorithm's aliases, or a plug-in's.
+
+    A plug-in policy (entry point group ``rmbench.policies``) serves an algorithm whose own
+    policies it subclasses (a ``SACPolicy`` subclass serves SAC and its subclasses).
+
+    :raises ConfigError: for an unknown name, or a plug-in policy of another algorithm.
+    """
+    if policy in algo_cls.policy_aliases:
+        return algo_cls.policy_aliases[policy]
+    plugins = registry.policies()
+    if isinstance(policy, str) and policy in plugins:
+        cls = registry.load_ref(plugins[policy], f"policy {policy!r}")
+        bases = tuple(algo_cls.policy_aliases.values())
+        if not (isinstance(cls, type) and issubclass(cls, bases)):
+            names = sorted({b.__name__ for b in bases})
+            raise ConfigError(
+                f"policy {policy!r} ({plugins[policy]}) is not a policy of {algo}: it subclasses none of {names}"
+            )
+        return cls
+    raise choice_error(f"hyperparameter policy for {algo}", policy, [*sorted(algo_cls.policy_aliases), *plugins])
+
+
+def _check_policy_kwargs(algo: str, policy: str, policy_cls: type, kwargs: Any) -> dict[str, Any]:
     if not isinstance(kwargs, dict):
         raise ConfigError(f"hyperparameter policy_kwargs must be a mapping, got {kwargs!r}")
-    allowed = policy_arguments(algo_cls.policy_aliases[policy])
+    allowed = policy_arguments(policy_cls)
     choices = {
         "activation_fn": ACTIVATIONS,
         "optimizer_class": OPTIMIZERS,
-        "features_extractor_class": FEATURES_EXTRACTORS,
+        "features_extractor_class": tuple(registry.features_extractors()),
     }
     for key, value in kwargs.items():
         if key not in allowed:
@@ -489,7 +188,7 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
     :raises ConfigError: for the first bad key, naming it, with a "did you mean" for typos.
     """
     algo_cls = get_algo(algo)
-    rules = ALGO_RULES[algo]
+    rules = registry.get(algo).load_rules()
     defaults = constructor_defaults(algo_cls)
     allowed = set(defaults) | HARNESS_KEYS
     out: dict[str, Any] = {}
@@ -510,10 +209,9 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
     if "n_timesteps" not in out:
         raise ConfigError(f"hyperparameters for {algo} on {task.name} lack n_timesteps")
     policy = out.get("policy")
-    if policy not in algo_cls.policy_aliases:
-        raise choice_error(f"hyperparameter policy for {algo}", policy, sorted(algo_cls.policy_aliases))
+    policy_cls = policy_class(algo, algo_cls, policy)
     if "policy_kwargs" in out:
-        out["policy_kwargs"] = _check_policy_kwargs(algo, algo_cls, policy, out["policy_kwargs"])
+        out["policy_kwargs"] = _check_policy_kwargs(algo, str(policy), policy_cls, out["policy_kwargs"])
     _check_replay_buffer(algo_cls, out)
     with as_config_error():
         settings = check_env_kwargs(task.name, out.get("env_kwargs") or {})
@@ -545,13 +243,19 @@ def _check_replay_buffer(algo_cls: type[BaseAlgorithm], out: dict[str, Any]) -> 
 
 
 def hyperparams_file(algo: str, protocol: str) -> Path:
-    """The bundled file for ``algo`` under ``protocol``.
+    """The hyperparameter file of ``algo`` under ``protocol``, from its registry entry's package.
 
-    :raises ConfigError: for an unknown protocol.
+    :raises ConfigError: for an unknown protocol, or one the algorithm has no file for.
     """
     if protocol not in PROTOCOLS:
         raise choice_error("--protocol", protocol, PROTOCOLS)
-    return HYPERPARAMS_DIR / protocol / f"{algo}.yml"
+    spec = registry.get(algo)
+    path = spec.hyperparams_dir() / protocol / f"{algo}.yml"
+    if not path.is_file():
+        have = [p for p in PROTOCOLS if (spec.hyperparams_dir() / p / f"{algo}.yml").is_file()]
+        why = " (not one of the paper's algorithms)" if protocol == "paper" and not spec.in_paper else ""
+        raise ConfigError(f"{algo} has no {protocol!r} hyperparameters{why}; its protocols: {have}")
+    return path
 
 
 def _entry_key(entries: dict[str, Any], task: TaskSpec, source: Path) -> str:
@@ -570,6 +274,19 @@ def _entry_key(entries: dict[str, Any], task: TaskSpec, source: Path) -> str:
     raise ConfigError(f"{str(source)!r} has no entry for {task.name!r} (looked for {fallbacks}){hint}")
 
 
+def check_observations(algo: str, task: TaskSpec) -> None:
+    """Refuse a task whose observations the algorithm does not take (its registry entry says).
+
+    :raises ConfigError: naming the algorithm, what it takes and the task variant to use.
+    """
+    spec = registry.get(algo)
+    if spec.takes(task.modality.value):
+        return
+    other = f"{task.name}_features" if task.modality is Modality.VISION else task.name.removesuffix("_features")
+    kinds = " and ".join("state vectors (_features tasks)" if o == "features" else "pixels" for o in spec.observations)
+    raise ConfigError(f"{algo} learns from {kinds} only, and {task.name!r} is not one: try {other!r}")
+
+
 def resolve_hyperparams(
     algo: str,
     task: TaskSpec,
@@ -586,7 +303,7 @@ def resolve_hyperparams(
     :param conf_file: a custom YAML file (``-conf``); otherwise the protocol's bundled file.
     :raises ConfigError: for anything invalid, before any env or folder is created.
     """
-    get_algo(algo)
+    check_observations(algo, task)
     source = Path(conf_file) if conf_file else hyperparams_file(algo, protocol)
     if source.suffix not in (".yml", ".yaml"):
         raise ConfigError(f"-conf takes a .yml/.yaml file, got {str(source)!r}")
@@ -623,7 +340,7 @@ def resolve_recorded(
     :raises ConfigError: when ``overrides`` change the network (:data:`FIXED_WHEN_CONTINUING`),
         or for anything invalid.
     """
-    recorded = read_yaml(config_path, _Loader)
+    recorded = read_yaml(config_path, Loader)
     if isinstance(recorded, list):  # rl-zoo writes config.yml as a list of [key, value] pairs
         recorded = {str(k): v for k, v in recorded}
     if not isinstance(recorded, dict):
@@ -644,22 +361,23 @@ def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
     """Turn the validated names in an entry into the classes SB3 expects (a new dict).
 
     ``policy_kwargs.activation_fn: ReLU`` becomes ``torch.nn.ReLU`` and so on; nothing is
-    imported by a user-given path, only looked up in the whitelists above.
+    imported by a user-given path, only looked up in the whitelists above and the registry
+    (plug-in policies and features extractors).
     """
     import torch
-    from stable_baselines3.common import torch_layers
 
     out = dict(hyperparams)
+    plugin_policies = registry.policies()
+    if isinstance(out.get("policy"), str) and out["policy"] in plugin_policies:
+        out["policy"] = registry.load_ref(plugin_policies[out["policy"]], f"policy {out['policy']!r}")
     if "policy_kwargs" in out:
         kwargs = dict(out["policy_kwargs"])
-        lookups = {
-            "activation_fn": torch.nn,
-            "optimizer_class": torch.optim,
-            "features_extractor_class": torch_layers,
-        }
-        for key, module in lookups.items():
+        for key, module in (("activation_fn", torch.nn), ("optimizer_class", torch.optim)):
             if key in kwargs and isinstance(kwargs[key], str):
                 kwargs[key] = getattr(module, kwargs[key].rsplit(".", 1)[-1])
+        if isinstance(kwargs.get("features_extractor_class"), str):
+            name = kwargs["features_extractor_class"].rsplit(".", 1)[-1]
+            kwargs["features_extractor_class"] = registry.load_features_extractor(name)
         out["policy_kwargs"] = kwargs
     if isinstance(out.get("replay_buffer_class"), str):
         out["replay_buffer_class"] = REPLAY_BUFFER_CLASSES[out["replay_buffer_class"]]

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from harness import threads
+from harness import registry, threads
 from harness.agents import (
     AgentSource,
     baseline_source,
@@ -39,7 +39,6 @@ from harness.agents import (
     load_stats,
     make_env,
 )
-from harness.algos import ALGOS
 from harness.baselines import BASELINES, baseline_policy
 from harness.cli_args import parse_args
 from harness.config import check_device
@@ -150,7 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
         description=__doc__.splitlines()[0],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("--algo", help=f"one of: {', '.join([*ALGOS, *BASELINES])}")
+    p.add_argument("--algo", help=f"one of: {', '.join([*registry.names(), *BASELINES])}")
     p.add_argument("--env", help="task name (required with -f or --algo random/zero)")
     p.add_argument("-f", "--folder", default=None, help="log folder of runs (rl-zoo layout)")
     p.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
@@ -225,8 +224,8 @@ def source_from_args(args: Args) -> AgentSource:
         return baseline_source(args.algo, args.env)
     if len(paths) != 1:
         raise ConfigError(f"give exactly one of -f (with --algo/--env), --model or --repo-id; got {paths or 'none'}")
-    if args.algo is not None and args.algo not in ALGOS:
-        raise choice_error("--algo", args.algo, [*ALGOS, *BASELINES])
+    if args.algo is not None and args.algo not in registry.names():
+        raise choice_error("--algo", args.algo, [*registry.names(), *BASELINES])
     if args.folder:
         if not args.algo or not args.env:
             raise ConfigError("-f needs --algo and --env to find the run")
@@ -309,7 +308,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input."""
 
     def body() -> None:
-        from harness.config import parse_key_values
+        from harness.values import parse_key_values
 
         args = parse_args(Args, build_parser(), argv)
         source = source_from_args(args)

@@ -51,7 +51,7 @@ _POSITIVE_KEYS = ("clip_obs", "clip_reward", "epsilon")
 
 def _as_mapping(key: str, value: Any) -> dict[str, Any]:
     if isinstance(value, str):
-        from harness.config import parse_value  # the one parser of rl-zoo's dict(...) strings
+        from harness.values import parse_value  # the one parser of rl-zoo's dict(...) strings
 
         value = parse_value(value)
     if not isinstance(value, dict):

@@ -108,13 +108,16 @@ def project_path(path: str | Path) -> str:
     """How a record names ``path``: never as an absolute local path (records get published).
 
     A bundled hyperparameter file is ``hyperparams/<protocol>/<algo>.yml`` whether the project
-    runs from its checkout or from a wheel; another file in the project is relative to it; any
-    other file (a user's ``-conf``) is relative to the working directory.
+    runs from its checkout or from a wheel, and a plug-in's is ``<its package>/<protocol>/...``
+    wherever it is installed; another file in the project is relative to it; any other file (a
+    user's ``-conf``) is relative to the working directory.
     """
-    from harness.config import HYPERPARAMS_DIR
+    from harness import registry
 
     resolved = Path(path).resolve()
-    for root, prefix in ((HYPERPARAMS_DIR.resolve(), Path("hyperparams")), (REPO_ROOT, Path())):
+    packages = {spec.hyperparams for spec in registry.algorithms().values()}
+    roots = [(registry.package_dir(p).resolve(), Path(*p.split("."))) for p in sorted(packages)]
+    for root, prefix in (*roots, (REPO_ROOT, Path())):
         if resolved.is_relative_to(root):
             return (prefix / resolved.relative_to(root)).as_posix()
     try:

@@ -1,4 +1,4 @@
-"""Search spaces for ``-optimize``: one sampler per algorithm, all seven of them.
+"""Search spaces for ``-optimize``: one sampler per built-in algorithm, named by its registry entry.
 
 A sampler writes hyperparameters in this project's YAML format (``gamma: 0.98``,
 ``policy_kwargs: {net_arch: [64, 64]}``, ``noise_type: normal``), never raw Optuna values like
@@ -20,13 +20,12 @@ and its reward-to-go value targets; DrQ-v2 keeps its augmentation and n-step ret
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import optuna
 
-from harness.errors import choice_error
 from wrappers.registry import Modality
 
 CategoricalChoice = bool | int | float | str | None
@@ -113,6 +112,11 @@ class Space:
 
 
 OFF_POLICY_NETS = {"small": [64, 64], "medium": [256, 256], "big": [400, 300]}
+#: CrossQ's critic is wide by design; its actor stays at 256 x 256.
+CROSSQ_NETS = {
+    "medium": {"pi": [256, 256], "qf": [256, 256]},
+    "wide": {"pi": [256, 256], "qf": [1024, 1024]},
+}
 ON_POLICY_NETS = {
     "small": {"pi": [64, 64], "vf": [64, 64]},
     "medium": {"pi": [256, 256], "vf": [256, 256]},
@@ -151,6 +155,25 @@ def _off_policy_common(s: Space) -> None:
 def sample_sac(s: Space) -> None:
     """SAC: rl-zoo's space (gamma, lr, batch, tau, train_freq, net) plus learning_starts and entropy."""
     _off_policy_common(s)
+    s.categorical("ent_coef", ["auto", "auto_0.1", "auto_0.01"])
+
+
+def sample_tqc(s: Space) -> None:
+    """TQC: SAC's space plus the quantiles dropped per critic (rl-zoo's TQC space)."""
+    sample_sac(s)
+    s.categorical("top_quantiles_to_drop_per_net", [0, 1, 2, 3, 5])
+
+
+def sample_crossq(s: Space) -> None:
+    """CrossQ: no target networks (no tau); learning rate, batch, discount, actor delay, critic width."""
+    s.one_minus("gamma", 0.001, 0.1)
+    s.real("learning_rate", 1e-4, 3e-3, log=True)
+    s.categorical("batch_size", [128, 256, 512])
+    train_freq = s.categorical("train_freq", [1, 2, 4])
+    s.derived("gradient_steps", train_freq)
+    _learning_starts(s)
+    s.categorical("policy_delay", [1, 3])
+    s.named("policy_kwargs.net_arch", CROSSQ_NETS)
     s.categorical("ent_coef", ["auto", "auto_0.1", "auto_0.01"])
 
 
@@ -256,25 +279,12 @@ def sample_drqv2(s: Space) -> None:
     s.categorical("policy_kwargs.feature_dim", [50, 100])
 
 
-SAMPLERS: dict[str, Callable[[Space], None]] = {
-    "vpg": sample_vpg,
-    "trpo": sample_trpo,
-    "ppo": sample_ppo,
-    "ddpg": sample_ddpg,
-    "td3": sample_td3,
-    "sac": sample_sac,
-    "drqv2": sample_drqv2,
-}
-
-
 def sample(algo: str, space: Space) -> dict[str, Any]:
     """Sample one trial's hyperparameters for ``algo``: the searched values only (YAML format).
 
-    :raises ConfigError: for an algorithm without a sampler.
+    :raises ConfigError: for an algorithm without a sampler (its registry entry has none).
     """
-    try:
-        sampler = SAMPLERS[algo]
-    except KeyError:
-        raise choice_error("the algorithm to tune", algo, SAMPLERS) from None
-    sampler(space)
+    from harness import registry
+
+    registry.get(algo).load_sampler()(space)
     return space.values

@@ -31,10 +31,10 @@ from pathlib import Path
 from typing import Any
 
 from harness.cli_args import from_namespace
-from harness.config import load_yaml
 from harness.errors import check_int, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select
 from harness.sweeps.state import RunState, check_fingerprints, new_sweep_root, require_folder_free, run_state
+from harness.values import load_yaml
 
 SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
 

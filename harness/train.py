@@ -18,10 +18,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
-from harness import threads, tuning
-from harness.algos import ALGOS, get_algo, register_with_rl_zoo
-from harness.config import PROTOCOLS, check_device, parse_key_values, resolve_hyperparams, resolve_recorded
+from harness import registry, threads, tuning
+from harness.algos import get_algo, register_with_rl_zoo
+from harness.config import PROTOCOLS, check_device, resolve_hyperparams, resolve_recorded
 from harness.errors import ConfigError, check_int, run_cli
+from harness.values import parse_key_values
 from wrappers.factory import check_env_kwargs
 
 if TYPE_CHECKING:
@@ -35,7 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
         description=__doc__.splitlines()[0],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
+    p.add_argument("--algo", required=True, help=f"one of: {', '.join(registry.names())}")
     p.add_argument("--env", required=True, help="task name (reach_site, reach_site_features, ...) or gym id")
     p.add_argument("--protocol", default="default", help=f"bundled hyperparameter set: {', '.join(PROTOCOLS)}")
     p.add_argument("-tb", "--tensorboard-log", default="", help="TensorBoard log dir")

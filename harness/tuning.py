@@ -58,10 +58,11 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
 from harness import run_record, threads
-from harness.config import ResolvedHyperparams, parse_key_values, resolve_hyperparams
+from harness.config import ResolvedHyperparams, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
+from harness.values import parse_key_values
 
 SAMPLERS = ("tpe", "random")
 PRUNERS = ("median", "halving", "none")

@@ -14,12 +14,11 @@ from gymnasium import spaces
 
 from drqv2.config import HYPERPARAM_CHECKS
 from drqv2.errors import DrQV2ConfigError
-from harness.algos import ALGOS
+from harness import registry
+from harness.algos import get_algo
 from harness.config import (
     _CHECKED_AFTER,
-    ALGO_RULES,
     HARNESS_KEYS,
-    HYPERPARAMS_DIR,
     PROTOCOLS,
     REJECTED_KEYS,
     constructor_defaults,
@@ -98,9 +97,14 @@ def _spaces_for(task: str, env_kwargs: dict[str, Any]) -> spaces.Space[Any]:
     return spaces.Box(0, 255, (84, 84, 3 * settings.frame_stack), np.uint8)
 
 
-CASES = [(p, a) for p in PROTOCOLS for a in sorted(ALGOS)]
-#: Algorithms without _features entries.
-PIXEL_ONLY = {"drqv2"}
+#: The registered algorithms (built-ins, and plug-ins when installed); the paper's protocol
+#: holds the paper's seven only.
+ALGOS = registry.names()
+CASES = [(p, a) for p in PROTOCOLS for a in ALGOS if p == "default" or registry.get(a).in_paper]
+#: Algorithms without _features entries, and without pixel entries.
+PIXEL_ONLY = {a for a in ALGOS if not registry.get(a).takes("features")}
+FEATURES_ONLY = {a for a in ALGOS if not registry.get(a).takes("vision")}
+HYPERPARAMS_DIR = registry.get("sac").hyperparams_dir()
 
 
 @pytest.mark.slow
@@ -113,7 +117,11 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
     for base in PAPER_TASKS:
         for task in (base, f"{base}_features"):
             if algo in PIXEL_ONLY and task.endswith("_features"):
-                with pytest.raises(ConfigError, match="pixel tasks only"):
+                with pytest.raises(ConfigError, match="learns from pixels only"):
+                    resolve_hyperparams(algo, resolve_task(task), protocol)
+                continue
+            if algo in FEATURES_ONLY and not task.endswith("_features"):
+                with pytest.raises(ConfigError, match=r"learns from state vectors \(_features tasks\) only"):
                     resolve_hyperparams(algo, resolve_task(task), protocol)
                 continue
             resolved = resolve_hyperparams(algo, resolve_task(task), protocol)
@@ -131,7 +139,7 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
             if "buffer_size" in kwargs:
                 kwargs["buffer_size"] = 1000  # the real sizes are GBs; allocation is not the point here
             env = SpacesEnv(_spaces_for(task, resolved.env_kwargs), spaces.Box(-1, 1, (9,), np.float32))
-            model = ALGOS[algo](env=env, device="cpu", **kwargs)
+            model = get_algo(algo)(env=env, device="cpu", **kwargs)
             assert model.policy is not None
             if protocol == "paper" and not task.endswith("_features") and algo not in PIXEL_ONLY:
                 widths = [
@@ -181,7 +189,7 @@ def test_paper_protocol_settings() -> None:
 
 
 def test_default_protocol_pixel_settings() -> None:
-    for algo in ALGOS:
+    for algo in set(ALGOS) - FEATURES_ONLY:
         hp = resolve_hyperparams(algo, resolve_task("reach_site"), "default").hyperparams
         assert hp["policy"] == "CnnPolicy"
         assert hp["env_kwargs"] == {"frame_stack": 3, "action_repeat": 2}
@@ -202,10 +210,9 @@ def test_overrides_merge_env_kwargs_key_by_key() -> None:
 
 
 def test_every_algorithm_has_a_rule_table_that_matches_its_constructor() -> None:
-    assert set(ALGO_RULES) == set(ALGOS)
-    for algo, algo_cls in ALGOS.items():
-        defaults = constructor_defaults(algo_cls)
-        rules = ALGO_RULES[algo]
+    for algo in ALGOS:
+        defaults = constructor_defaults(get_algo(algo))
+        rules = registry.get(algo).load_rules()
         assert set(rules) <= set(defaults) | HARNESS_KEYS, f"{algo}: rules for keys it does not take"
         # A None default gives no type to check a value against, so such keys need a rule.
         untyped = {k for k, v in defaults.items() if v is None} - set(rules) - _CHECKED_AFTER - set(REJECTED_KEYS)
@@ -223,7 +230,7 @@ def _shipped_entries() -> list[tuple[str, str, str]]:
 
 def test_shipped_files_are_all_found() -> None:
     entries = _shipped_entries()
-    assert {(p, a) for p, a, _ in entries} == {(p, a) for p in PROTOCOLS for a in ALGOS}
+    assert {(p, a) for p, a, _ in entries} == set(CASES)
     assert ("paper", "drqv2", "reach_site") in entries
 
 
@@ -390,7 +397,7 @@ def test_rl_zoos_own_hyperparameter_file_loads_through_conf(tmp_path: Path) -> N
     # task's entry, parsed without eval.
     import rl_zoo3
 
-    from harness.config import load_yaml
+    from harness.values import load_yaml
 
     zoo = load_yaml(Path(rl_zoo3.__file__).parent / "hyperparams" / "ppo.yml")
     entry = dict(zoo["HalfCheetah-v4"])

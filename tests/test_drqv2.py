@@ -32,8 +32,7 @@ from drqv2.errors import DrQV2ConfigError
 from drqv2.policies import DrQV2Encoder, DrQV2Policy, sample_action
 from drqv2.prefetch import BatchPrefetcher
 from drqv2.schedules import ConstantSchedule, LinearSchedule, parse_schedule
-from harness import evaluate, push_to_hub
-from harness.algos import ALGOS
+from harness import evaluate, push_to_hub, registry
 from harness.config import resolve_hyperparams
 from harness.train import main
 from tests.hub_cache import fill_hub_cache
@@ -665,7 +664,7 @@ def test_bad_drqv2_input_fails_before_training(argv: list[str], message: str, tm
 
 
 def test_protocol_files() -> None:
-    assert "drqv2" in ALGOS
+    assert registry.get("drqv2").observations == ("vision",)
     for task in PAPER_TASKS:
         hp = resolve_hyperparams("drqv2", resolve_task(task), "paper").hyperparams
         assert hp["n_timesteps"] * hp["env_kwargs"]["action_repeat"] == 400_000, "frames matched to the others"

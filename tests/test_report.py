@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 import yaml
 
-from harness import report
+from harness import registry, report
 from harness.errors import ConfigError
 from harness.report.build import build_report
 from harness.report.curves import block_returns, moving_average, panel_order, paper_band, seed_band
 from harness.report.plots import algo_bars_figure, plot_algo_bars
 from harness.report.reference import load_paper
-from harness.report.runs import ALGO_ORDER, algos_for, group, load_runs, paper_task
+from harness.report.runs import PAPER_ALGOS, algos_for, group, load_runs, paper_task
 from harness.report.stats import (
     Cell,
     aggregates,
@@ -267,7 +267,7 @@ def test_paper_rows_appear_once_per_paper_task(tmp_path: Path) -> None:
     build_report(logs, tmp_path / "out", baseline_episodes=0)
     rows = list(csv.DictReader((tmp_path / "out" / "mer.csv").open()))
     paper = [r for r in rows if r["source"] == "paper"]
-    assert sorted(r["algo"] for r in paper) == sorted(ALGO_ORDER)  # reach_site's 7, not 14
+    assert sorted(r["algo"] for r in paper) == sorted(PAPER_ALGOS)  # reach_site's 7, not 14
 
 
 def _set_record(folder: Path, task: str, **changes: Any) -> None:
@@ -407,7 +407,7 @@ def test_report_writes_algo_bars_and_the_paper_style_curves(tmp_path: Path) -> N
 def test_algo_bars_families_and_hatching_read_back_from_the_figure() -> None:
     from matplotlib.colors import to_rgba
 
-    mer = {"a": {a: Cell(float(i), 0.0, 2) for i, a in enumerate(ALGO_ORDER)}, "b": {"td3": Cell(1.0, 0.0, 2)}}
+    mer = {"a": {a: Cell(float(i), 0.0, 2) for i, a in enumerate(PAPER_ALGOS)}, "b": {"td3": Cell(1.0, 0.0, 2)}}
     baselines = {"a": {"random": Cell(3.0, 0.0, 10, unit="episodes"), "zero": Cell(1.0, 0.0, 10, unit="episodes")}}
     fig = algo_bars_figure(mer, baselines)
     ax = fig.axes[0]
@@ -432,7 +432,7 @@ def test_algos_expected_on_a_task_are_those_with_a_bundled_entry(task: str) -> N
     from wrappers import resolve_task
 
     with_entry = []
-    for algo in ALGO_ORDER:
+    for algo in registry.names():
         try:
             resolve_hyperparams(algo, resolve_task(task), "default")
         except ConfigError:

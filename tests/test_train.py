@@ -12,7 +12,8 @@ import pytest
 import torch
 import yaml
 
-from harness.algos import ALGOS
+from harness import registry
+from harness.algos import get_algo
 from harness.train import main
 
 # Tiny settings per algorithm so a CLI run takes seconds on CPU.
@@ -24,18 +25,22 @@ TINY: dict[str, list[str]] = {
     "td3": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
     "sac": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
     "drqv2": ["learning_starts:50", "buffer_size:1000", "batch_size:8", "compute_dtype:float32"],
+    "tqc": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
+    "crossq": ["learning_starts:50", "buffer_size:1000", "batch_size:16"],
 }
+#: The built-ins (a plug-in installed in the venv has its own tests).
+ALGOS = [spec.name for spec in registry.BUILTINS]
 #: Tiny networks: an MLP on pixels for SB3's algorithms; DrQ-v2 has only its CNN policy.
 TINY_POLICY: dict[str, list[str]] = {
     "drqv2": ["policy_kwargs:{feature_dim: 8, net_arch: [16], features_extractor_kwargs: {n_filters: 4, n_layers: 2}}"],
 }
 DEFAULT_TINY_POLICY = ["policy:MlpPolicy", "policy_kwargs:{net_arch: [8]}"]
-PIXEL_ONLY = {"drqv2"}
+PIXEL_ONLY = {a for a in ALGOS if not registry.get(a).takes("features")}
 CASES = [
     (algo, task)
     for algo in sorted(ALGOS)
     for task in ("reach_site", "reach_site_features")
-    if not (algo in PIXEL_ONLY and task.endswith("_features"))
+    if registry.get(algo).takes("features" if task.endswith("_features") else "vision")
 ]
 
 
@@ -88,7 +93,7 @@ def test_saved_model_round_trip(algo: str, tmp_path: Path) -> None:
 
     task = "reach_site_features"
     assert main(tiny_args(algo, task, tmp_path)) == 0
-    cls = ALGOS[algo]
+    cls = get_algo(algo)
     first = cls.load(run_folder(tmp_path, algo, task) / f"{task}.zip", device="cpu")
     first.save(tmp_path / "again.zip")
     second = cls.load(tmp_path / "again.zip", device="cpu")
@@ -102,8 +107,8 @@ def test_saved_model_round_trip(algo: str, tmp_path: Path) -> None:
 def test_same_seed_same_result(tmp_path: Path) -> None:
     for _ in range(2):
         assert main(tiny_args("sac", "reach_site_features", tmp_path, steps=300, seed=7)) == 0
-    a = ALGOS["sac"].load(run_folder(tmp_path, "sac", "reach_site_features", 1) / "reach_site_features.zip")
-    b = ALGOS["sac"].load(run_folder(tmp_path, "sac", "reach_site_features", 2) / "reach_site_features.zip")
+    a = get_algo("sac").load(run_folder(tmp_path, "sac", "reach_site_features", 1) / "reach_site_features.zip")
+    b = get_algo("sac").load(run_folder(tmp_path, "sac", "reach_site_features", 2) / "reach_site_features.zip")
     for (name, x), (_, y) in zip(a.policy.state_dict().items(), b.policy.state_dict().items(), strict=True):
         assert torch.equal(x, y), name
 
@@ -126,7 +131,7 @@ def test_continue_training_keeps_counting_and_the_replay_buffer(tmp_path: Path) 
     args = tiny_args("sac", task, tmp_path, extra=["--save-replay-buffer", "-i", str(first / f"{task}.zip")])
     assert main(args) == 0
     second = run_folder(tmp_path, "sac", task, 2)
-    model = ALGOS["sac"].load(second / f"{task}.zip")
+    model = get_algo("sac").load(second / f"{task}.zip")
     assert model.num_timesteps == 400
     model.load_replay_buffer(second / "replay_buffer.pkl")
     assert model.replay_buffer is not None and model.replay_buffer.size() == 400
@@ -164,7 +169,7 @@ def test_continuing_uses_the_runs_own_hyperparameters(tmp_path: Path, capsys: An
     config = yaml.safe_load((tmp_path / "logs" / "sac" / f"{task}_2" / task / "config.yml").read_text())
     assert config["policy_kwargs"] == {"net_arch": [12, 10]}, "config.yml records the network the model has"
     assert (config["gradient_steps"], config["learning_starts"], config["learning_rate"]) == (2, 50, 1e-3)
-    model = ALGOS["sac"].load(tmp_path / "logs" / "sac" / f"{task}_2" / f"{task}.zip")
+    model = get_algo("sac").load(tmp_path / "logs" / "sac" / f"{task}_2" / f"{task}.zip")
     assert model.gradient_steps == 2 and [
         m.out_features for m in model.actor.latent_pi if hasattr(m, "out_features")
     ] == [12, 10]
@@ -279,7 +284,7 @@ def test_continue_without_a_replay_buffer_starts_a_fresh_seed_phase(tmp_path: Pa
     capsys.readouterr()
     assert main(tiny_args("drqv2", task, tmp_path, steps=60, extra=["-i", str(first / f"{task}.zip")])) == 0
     assert "a fresh seed phase of 50 random-action steps (until step 110)" in capsys.readouterr().err
-    model = ALGOS["drqv2"].load(run_folder(tmp_path, "drqv2", task, 2) / f"{task}.zip")
+    model = get_algo("drqv2").load(run_folder(tmp_path, "drqv2", task, 2) / f"{task}.zip")
     assert model.num_timesteps >= 120 and model._n_updates > 0
 
 

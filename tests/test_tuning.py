@@ -28,10 +28,10 @@ import yaml
 from optuna.trial import TrialState
 
 import wrappers
-from harness import optuna_storage, samplers, tuning
-from harness.algos import ALGOS
-from harness.config import load_yaml, resolve_hyperparams
+from harness import optuna_storage, registry, samplers, tuning
+from harness.config import resolve_hyperparams
 from harness.train import main
+from harness.values import load_yaml
 
 TASK = "reach_site_features"
 STUDY = f"sac-{TASK}"
@@ -157,11 +157,11 @@ def test_two_trial_study_for_each_sampler_and_pruner(sampler: str, pruner: str, 
     assert (tmp_path / "sac" / f"{STUDY}_best.yml").is_file() or not study.get_trials(states=(TrialState.COMPLETE,))
 
 
-@pytest.mark.parametrize("algo", ["vpg", "trpo", "ppo", "ddpg", "td3"])
+@pytest.mark.parametrize("algo", ["vpg", "trpo", "ppo", "ddpg", "td3", "tqc", "crossq"])
 def test_one_trial_of_every_features_algorithm(algo: str, tmp_path: Path) -> None:
     # sac: above; drqv2 is pixel-only: its sampler is checked without training below.
     pin = ["-params", "policy_kwargs:{net_arch: [16]}"]
-    if algo in ("ddpg", "td3"):
+    if registry.get(algo).off_policy:
         pin.append("buffer_size:1000")
     else:
         pin += ["n_steps:64", "n_epochs:1"] if algo == "ppo" else ["n_steps:64"]
@@ -172,11 +172,11 @@ def test_one_trial_of_every_features_algorithm(algo: str, tmp_path: Path) -> Non
 
 
 def _entry(algo: str) -> tuple[Any, dict[str, Any]]:
-    task = wrappers.resolve_task("reach_site" if algo == "drqv2" else TASK)
+    task = wrappers.resolve_task(TASK if registry.get(algo).takes("features") else "reach_site")
     return task, resolve_hyperparams(algo, task).hyperparams
 
 
-@pytest.mark.parametrize("algo", sorted(ALGOS))
+@pytest.mark.parametrize("algo", [spec.name for spec in registry.BUILTINS])
 def test_every_sampler_writes_valid_hyperparameters(algo: str) -> None:
     task, base = _entry(algo)
     study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
@@ -525,7 +525,7 @@ def test_a_trial_that_raises_records_its_error(tmp_path: Path) -> None:
     def broken(_trial: optuna.Trial) -> float:
         raise tuning.ConfigError("bad entry")
 
-    tuner._trial = broken  # type: ignore[method-assign]
+    tuner._trial = broken  # type: ignore[method-assign,assignment]
     study.optimize(tuner.objective, n_trials=1, catch=(tuning.ConfigError,))
     assert study.trials[0].user_attrs[tuning.ERROR] == "ConfigError: bad entry"
     assert not tuning._was_stopped(study.trials[0]), "an error is not retried"

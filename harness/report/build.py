@@ -9,7 +9,7 @@ from harness import run_record
 from harness.errors import ConfigError
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
 from harness.report.reference import baseline_cells, load_paper
-from harness.report.runs import ALGO_ORDER, Run, algos_for, group, load_runs, row_task, unique_runs
+from harness.report.runs import Run, algo_key, algos_for, group, load_runs, row_task, unique_runs
 from harness.report.stats import aggregates, final_scores, mer_cells
 from harness.report.tables import final_markdown, mer_markdown, mer_rows, provenance, summary_lines, write_csv
 
@@ -96,7 +96,9 @@ def build_report(
     missing = [
         f"{task}: no runs of {', '.join(absent)}"
         for task, by_algo in grouped.items()
-        if (absent := [a for a in ALGO_ORDER if a in expected and a in algos_for(row_task(task)) and a not in by_algo])
+        if (
+            absent := [a for a in sorted(expected, key=algo_key) if a in algos_for(row_task(task)) and a not in by_algo]
+        )
     ]
     split = [row for row in grouped if row != row_task(row)]
     groups_line = (

@@ -8,9 +8,10 @@ from typing import Any
 
 import numpy as np
 
+from harness import registry
 from harness.report.curves import MOVING_AVERAGE, PAPER_BLOCK, panel_order, paper_band, seed_band
 from harness.report.reference import BASELINE_ROWS
-from harness.report.runs import ALGO_ORDER, Run
+from harness.report.runs import Run, algo_key, display_name
 from harness.report.stats import Cell, algo_means
 
 
@@ -38,11 +39,14 @@ def step_label(value: float, _position: Any = None) -> str:
     return f"{value:g}"
 
 
-def _colors() -> dict[str, Any]:
+def _colors(algos: list[str]) -> dict[str, Any]:
+    # One colour per algorithm, fixed by registry order so a figure's colours do not depend on
+    # which algorithms it shows: tab10 first, then tab20's light shades.
     import matplotlib
 
-    cmap = matplotlib.colormaps["tab10"]
-    return {algo: cmap(i) for i, algo in enumerate(ALGO_ORDER)}
+    dark, light = matplotlib.colormaps["tab10"], matplotlib.colormaps["tab20"]
+    order = sorted({*registry.names(), *algos}, key=algo_key)
+    return {algo: dark(i) if i < 10 else light((2 * (i - 10) + 1) % 20) for i, algo in enumerate(order)}
 
 
 def plot_curves(
@@ -60,7 +64,7 @@ def plot_curves(
     import matplotlib.pyplot as plt
 
     fig, axes = _panels(len(grouped))
-    colors = _colors()
+    colors = _colors([a for seeds_by_algo in grouped.values() for a in seeds_by_algo])
     for ax, (row, title) in zip(axes, panel_order(list(grouped), style), strict=True):
         for algo, seeds in grouped[row].items():
             grid, mean, std, _ = paper_band(seeds) if style == "paper" else seed_band(seeds)
@@ -87,9 +91,14 @@ def plot_curves(
     return path
 
 
-#: Fig. 3's encoding: colour by family, hatching for stochastic policies.
-POLICY_OPTIMIZATION = ("vpg", "trpo", "ppo")
-STOCHASTIC = ("vpg", "trpo", "ppo", "sac")
+def _family_style(algo: str) -> tuple[str, str | None]:
+    # Fig. 3's encoding: colour by family, hatching for stochastic policies (registry entries);
+    # grey, unhatched, for runs of an algorithm not installed here.
+    spec = registry.known(algo)
+    if spec is None:
+        return "tab:gray", None
+    color = "tab:green" if spec.family == registry.POLICY_OPTIMIZATION else "tab:blue"
+    return color, "///" if spec.stochastic else None
 
 
 def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
@@ -105,9 +114,9 @@ def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[st
 def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]]) -> Any:
     """The paper's Fig. 3: each algorithm's MER averaged over the tasks present, one bar each.
 
-    Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2);
-    hatched: stochastic policy. Error bars: std of the per-task means; each label states the
-    tasks and runs behind the bar. Random and zero-action lines average the baselines over all
+    Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2
+    and the others so registered); hatched: stochastic policy; grey: not installed here.
+    Error bars: std of the per-task means; each label states the tasks and runs behind the bar. Random and zero-action lines average the baselines over all
     rows; when algorithms cover different tasks the figure says so.
     """
     import matplotlib
@@ -125,13 +134,13 @@ def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[
             mean,
             yerr=std,
             capsize=4,
-            color="tab:green" if algo in POLICY_OPTIMIZATION else "tab:blue",
-            hatch="///" if algo in STOCHASTIC else None,
+            color=_family_style(algo)[0],
+            hatch=_family_style(algo)[1],
             edgecolor="black",
         )
         label = f"{n_tasks} task{'s' if n_tasks != 1 else ''}\n{n_runs} run{'s' if n_runs != 1 else ''}"
         ax.text(i, 0, label, ha="center", va="bottom", fontsize=7, color="white")
-    ax.set_xticks(range(len(algos)), [a.upper() if a != "drqv2" else "DrQ-v2" for a in algos])
+    ax.set_xticks(range(len(algos)), [display_name(a) for a in algos])
     for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
         values = [b[policy].mean for b in baselines.values() if policy in b]
         if values:
@@ -162,7 +171,7 @@ def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Ce
     import matplotlib.pyplot as plt
 
     fig, axes = _panels(len(mer))
-    colors = _colors()
+    colors = _colors([a for cells in mer.values() for a in cells])
     for ax, (task, cells) in zip(axes, mer.items(), strict=True):
         algos = list(cells)
         ax.bar(

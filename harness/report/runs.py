@@ -11,20 +11,27 @@ from typing import Any
 
 import numpy as np
 
-from harness import run_record
+from harness import registry, run_record
 from harness.errors import ConfigError
 
-#: The order of the paper's columns.
-ALGO_ORDER = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2")
-#: Learn from pixels only: their YAMLs have no ``_features`` entries (tests/test_report.py checks
-#: this against ``harness.config``; kept here so the report does not import torch).
-PIXEL_ONLY = frozenset({"drqv2"})
+#: The paper's seven algorithms in its column order (the columns of its table).
+PAPER_ALGOS = tuple(spec.name for spec in registry.BUILTINS if spec.in_paper)
 
 
 def algos_for(task: str) -> list[str]:
-    """The algorithms a full benchmark runs on ``task`` (a canonical task name), in table order."""
-    features = task.endswith("_features")
-    return [algo for algo in ALGO_ORDER if not (features and algo in PIXEL_ONLY)]
+    """The registered algorithms that run on ``task`` (a canonical task name), in table order."""
+    modality = "features" if task.endswith("_features") else "vision"
+    return [name for name, spec in registry.algorithms().items() if spec.takes(modality)]
+
+
+def display_name(algo: str) -> str:
+    """How tables and figures name ``algo``.
+
+    Its registry entry's display name, or the name upper-cased for runs of an algorithm that is
+    not installed here.
+    """
+    spec = registry.known(algo)
+    return spec.display if spec is not None else algo.upper()
 
 
 @dataclass
@@ -132,7 +139,8 @@ def load_runs(root: Path) -> tuple[list[Run], list[str]]:
 
 def algo_key(algo: str) -> tuple[int, str]:
     """Sort algorithms in the paper's order, others after them."""
-    return (ALGO_ORDER.index(algo) if algo in ALGO_ORDER else len(ALGO_ORDER), algo)
+    order = registry.names()
+    return (order.index(algo) if algo in order else len(order), algo)
 
 
 #: What must be equal for runs to be seeds of one cell (besides task and algorithm).

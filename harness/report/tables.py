@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from harness.report.reference import BASELINE_ROWS
-from harness.report.runs import ALGO_ORDER, Run, algo_key, paper_task
+from harness.report.runs import PAPER_ALGOS, Run, algo_key, paper_task
 from harness.report.stats import BOOTSTRAP_REPS, Aggregate, Cell, beats, cell, cell_interval, mean_interval, ranks
 
 RANK_MARKS = {1: " (1)", 2: " (2)", 3: " (3)"}
@@ -54,12 +54,12 @@ def mer_markdown(
             "",
             f"For reference, {what} (84x84 pixels, 5 seeds, 400k env steps; DrQ-v2 62.5k):",
             "",
-            "| task | " + " | ".join(ALGO_ORDER) + " |",
-            "|---" * (1 + len(ALGO_ORDER)) + "|",
+            "| task | " + " | ".join(PAPER_ALGOS) + " |",
+            "|---" * (1 + len(PAPER_ALGOS)) + "|",
         ]
         for task in shown:
             rank = ranks(paper[task])
-            row = [_fmt_ranked(paper[task].get(a), rank.get(a)) for a in ALGO_ORDER]
+            row = [_fmt_ranked(paper[task].get(a), rank.get(a)) for a in PAPER_ALGOS]
             lines.append(f"| {task} | " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 

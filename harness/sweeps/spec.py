@@ -30,9 +30,10 @@ from pathlib import Path
 from typing import Any
 
 import wrappers
-from harness.algos import ALGOS
-from harness.config import PROTOCOLS, load_yaml, resolve_hyperparams
+from harness import registry
+from harness.config import PROTOCOLS, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
+from harness.values import load_yaml
 from wrappers.factory import check_env_kwargs
 
 #: Keys of a sweep file and what they hold.
@@ -223,7 +224,7 @@ def _check_names(path: Path, what: str, values: list[Any], known: list[str]) -> 
 
 def _grid(path: Path, data: dict[str, Any]) -> tuple[list[str], list[str], list[int]]:
     algos = _check_list(path, "algos", data["algos"])
-    _check_names(path, "each of algos", algos, sorted(ALGOS))
+    _check_names(path, "each of algos", algos, registry.names())
     _no_duplicates(path, "algos", algos)
     tasks = []
     for task in _check_list(path, "tasks", data["tasks"]):
@@ -260,7 +261,7 @@ def load_sweep(path: str | Path) -> Sweep:
     algos, tasks, seeds = _grid(path, data)
     budget = data.get("n_timesteps", "protocol")
     if isinstance(budget, dict):
-        _check_names(path, "each key of n_timesteps", list(budget), sorted(ALGOS))
+        _check_names(path, "each key of n_timesteps", list(budget), registry.names())
     env_kwargs = _check_mapping(path, "env_kwargs", data.get("env_kwargs"))
     params = _check_mapping(path, "params", data.get("params"))
     algo_params = _check_mapping(path, "algo_params", data.get("algo_params"))
