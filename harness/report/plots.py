@@ -116,8 +116,9 @@ def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[
 
     Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2
     and the others so registered); hatched: stochastic policy; grey: not installed here.
-    Error bars: std of the per-task means; each label states the tasks and runs behind the bar. Random and zero-action lines average the baselines over all
-    rows; when algorithms cover different tasks the figure says so.
+    Error bars: std of the per-task means; each label states the tasks and runs behind the bar.
+    Random and zero-action lines average the baselines over all rows; when algorithms cover
+    different tasks the figure says so.
     """
     import matplotlib
 
