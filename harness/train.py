@@ -270,8 +270,8 @@ def _print_summary(run: Path, steps: int, seconds: float) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, validate, train; exit code 2 with one line on bad input."""
-    args = build_parser().parse_args(argv)
-    return run_cli(lambda: train(args))
+    # The parser lists the registered algorithms, so a broken plug-in fails in here: one line too.
+    return run_cli(lambda: train(build_parser().parse_args(argv)))
 
 
 if __name__ == "__main__":

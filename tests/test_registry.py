@@ -1,136 +1,202 @@
-"""The task registry, gym ids, env kwarg validation and GL backend selection."""
+"""The algorithm registry: built-in entries, plug-ins through entry points, and their errors.
+
+Plug-ins are real distributions here: a ``*.dist-info`` folder with ``entry_points.txt`` on
+``sys.path`` is what ``pip install`` leaves, and ``importlib.metadata`` finds it the same way.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+import subprocess
+import sys
+import textwrap
+from collections.abc import Iterator
+from pathlib import Path
 
-import gymnasium as gym
 import pytest
 
-import wrappers
-from wrappers import rendering
-from wrappers.errors import EnvConfigError, RenderingUnavailableError, UnknownTaskError
-from wrappers.registry import PAPER_TASKS, TASKS, Modality, resolve_task, tasks
+from harness import registry
+from harness.config import resolve_hyperparams
+from harness.errors import ConfigError
+from wrappers import resolve_task
+
+SPEC_MODULE = """
+from harness.registry import ACTOR_CRITIC, AlgoSpec
+
+SPEC = AlgoSpec(
+    name="{name}", algorithm="stable_baselines3:SAC", display="My SAC", family=ACTOR_CRITIC,
+    stochastic=True, off_policy=True, observations=("features",), rules="harness.rules:SAC",
+    hyperparams="{package}.hp", sampler=None,
+)
+NOT_A_SPEC = 42
+"""
 
 
-def test_registry_matches_dm_control_tags() -> None:
-    from dm_control import manipulation
+def make_plugin(root: Path, dist: str, package: str, algorithms: dict[str, str], extractors: dict[str, str]) -> None:
+    """Write an installed-looking distribution: its package, its hyperparameters and its dist-info."""
+    (root / package / "hp" / "default").mkdir(parents=True)
+    (root / package / "__init__.py").write_text("")
+    (root / package / "hp" / "__init__.py").write_text("")
+    for name in algorithms:
+        (root / package / f"spec_{name}.py").write_text(SPEC_MODULE.format(name=name, package=package))
+        (root / package / "hp" / "default" / f"{name}.yml").write_text(
+            "default_features:\n  n_timesteps: 300\n  policy: MlpPolicy\n  learning_starts: 10\n"
+            "  buffer_size: 1000\n  batch_size: 16\n  policy_kwargs: {net_arch: [8]}\n"
+        )
+    info = root / f"{dist.replace('-', '_')}-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: 1.0\n")
+    lines = ["[rmbench.algorithms]", *(f"{k} = {v}" for k, v in algorithms.items())]
+    lines += ["[rmbench.features_extractors]", *(f"{k} = {v}" for k, v in extractors.items())]
+    (info / "entry_points.txt").write_text("\n".join(lines) + "\n")
 
-    vision = {spec.dm_control_name for spec in tasks(Modality.VISION)}
-    features = {spec.dm_control_name for spec in tasks(Modality.FEATURES)}
-    assert vision == set(manipulation.get_environments_by_tag("vision"))
-    assert features == set(manipulation.get_environments_by_tag("features"))
-    assert (len(vision), len(features)) == (12, 13)
+
+@pytest.fixture
+def site(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
+    """A folder on sys.path for fake installed distributions; the registry is reloaded around it."""
+    monkeypatch.syspath_prepend(str(tmp_path))
+    registry.clear_cache()
+    yield tmp_path
+    monkeypatch.undo()
+    registry.clear_cache()
+    for name in [m for m in sys.modules if m.startswith("plug")]:
+        del sys.modules[name]
 
 
-def test_paper_tasks() -> None:
-    assert len(PAPER_TASKS) == 9
-    assert [s.base for s in tasks(Modality.VISION, paper_only=True)] == list(PAPER_TASKS)
+def test_builtins_in_table_order_with_their_facts() -> None:
+    assert registry.names()[:9] == ["vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2", "tqc", "crossq"]
+    paper = [s.name for s in registry.BUILTINS if s.in_paper]
+    assert paper == ["vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2"]
+    assert {s.name for s in registry.BUILTINS if s.family == registry.POLICY_OPTIMIZATION} == {"vpg", "trpo", "ppo"}
+    assert {s.name for s in registry.BUILTINS if s.stochastic} == {"vpg", "trpo", "ppo", "sac", "tqc", "crossq"}
+    assert {s.name for s in registry.BUILTINS if s.off_policy} == {"ddpg", "td3", "sac", "drqv2", "tqc", "crossq"}
+    for spec in registry.BUILTINS:
+        cls = spec.load_class()
+        from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+
+        assert issubclass(cls, OffPolicyAlgorithm) == spec.off_policy, spec.name
+        assert spec.load_sampler() is not None and spec.load_rules()
+        assert (spec.hyperparams_dir() / "default" / f"{spec.name}.yml").is_file()
+        assert (spec.hyperparams_dir() / "paper" / f"{spec.name}.yml").is_file() == spec.in_paper
+
+
+def test_reading_the_registry_imports_no_torch() -> None:
+    # harness.report reads display names and families; it must not pay for torch.
+    code = "import sys, harness.registry as r; r.algorithms(); r.names(); print('torch' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
+
+
+def test_a_plugin_algorithm_and_extractor_are_registered_with_their_distribution(site: Path) -> None:
+    make_plugin(site, "my-plugin", "plugone", {"mysac": "plugone.spec_mysac:SPEC"}, {"TinyNet": "plugone.nets:TinyNet"})
+    spec = registry.get("mysac")
+    assert spec.source == "my-plugin 1.0" and spec.display == "My SAC"
+    assert registry.names()[-1] == "mysac", "plug-ins after the built-ins"
+    assert registry.features_extractors()["TinyNet"] == "plugone.nets:TinyNet"
+    resolved = resolve_hyperparams("mysac", resolve_task("reach_site_features"))
+    assert resolved.hyperparams["n_timesteps"] == 300 and resolved.source.endswith("plugone/hp/default/mysac.yml")
+    with pytest.raises(ConfigError, match=r"mysac \(my-plugin 1.0\) has no Optuna sampler: it cannot be tuned"):
+        spec.load_sampler()
+
+
+def test_a_name_clash_with_a_builtin_names_both(site: Path) -> None:
+    make_plugin(site, "clashing-plugin", "plugtwo", {"sac": "plugtwo.spec_sac:SPEC"}, {})
+    with pytest.raises(registry.RegistryError) as err:
+        registry.algorithms()
+    assert str(err.value) == "algorithm 'sac' is registered twice: by rmbench-sb3 (built-in) and by clashing-plugin 1.0"
+
+
+def test_a_name_clash_between_two_plugins_names_both(site: Path) -> None:
+    make_plugin(site, "first-plugin", "plugthree", {"same": "plugthree.spec_same:SPEC"}, {"Net": "plugthree:Net"})
+    make_plugin(site, "second-plugin", "plugfour", {"same": "plugfour.spec_same:SPEC"}, {"Net": "plugfour:Net"})
+    with pytest.raises(
+        registry.RegistryError, match=r"registered twice: by first-plugin 1\.0 and by second-plugin 1\.0"
+    ):
+        registry.algorithms()
+    with pytest.raises(registry.RegistryError, match="features extractor 'Net' is registered twice"):
+        registry.features_extractors()
 
 
 @pytest.mark.parametrize(
-    ("name", "expected"),
+    ("value", "message"),
     [
-        ("reach_site", "reach_site"),
-        ("reach_site_vision", "reach_site"),
-        ("rmbench/reach_site-v0", "reach_site"),
-        ("reach_site_features", "reach_site_features"),
-        ("rmbench/reach_site_features-v0", "reach_site_features"),
-        ("stack_3_bricks_random_order_features", "stack_3_bricks_random_order_features"),
+        ("plugfive.spec_bad:NOT_A_SPEC", "plugfive.spec_bad:NOT_A_SPEC is not a harness.registry.AlgoSpec"),
+        ("plugfive.missing:SPEC", "cannot load 'plugfive.missing:SPEC' (ModuleNotFoundError"),
+        ("plugfive.spec_bad:SPEC", "registers an AlgoSpec named 'bad'"),
     ],
 )
-def test_aliases_resolve(name: str, expected: str) -> None:
-    assert resolve_task(name).name == expected
+def test_a_broken_entry_point_is_a_one_line_cli_error(site: Path, value: str, message: str) -> None:
+    make_plugin(site, "broken-plugin", "plugfive", {"bad": "plugfive.spec_bad:SPEC"}, {})
+    info = next(site.glob("broken_plugin-*.dist-info"))
+    name = "other" if value.endswith(":SPEC") and "spec_bad" in value else "bad"
+    (info / "entry_points.txt").write_text(f"[rmbench.algorithms]\n{name} = {value}\n")
+    code = (
+        "import sys; from harness.train import main; sys.exit(main(['--algo', 'sac', '--env', 'reach_site_features']))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env={**_env(), "PYTHONPATH": str(site)}
+    )
+    assert proc.returncode == 2, proc.stderr[-2000:]
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], proc.stderr
 
 
-def test_unknown_task_suggests_close_names() -> None:
-    with pytest.raises(UnknownTaskError) as info:
-        resolve_task("reach_sight")
-    assert isinstance(info.value, LookupError) and isinstance(info.value, ValueError)
-    message = str(info.value)
-    assert "\n" not in message
-    assert message.startswith("unknown task 'reach_sight'. Did you mean: 'reach_site'")
-    assert "reach_site_features" in message  # the known list follows
+def _env() -> dict[str, str]:
+    import os
+
+    return {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
 
 
-def test_features_only_task_has_no_vision_variant() -> None:
-    with pytest.raises(UnknownTaskError):
-        resolve_task("stack_3_bricks_random_order")
+def test_an_unknown_name_is_a_one_line_error_with_a_suggestion(capsys: pytest.CaptureFixture[str]) -> None:
+    from harness.train import main
 
-
-def test_every_task_is_a_gym_id() -> None:
-    for spec in TASKS.values():
-        assert spec.gym_id in gym.registry
-        assert gym.registry[spec.gym_id].kwargs == {"task": spec.name}
+    assert main(["--algo", "tcq", "--env", "reach_site_features"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--algo must be one of [" in err[0] and "Did you mean: 'tqc'?" in err[0]
 
 
 @pytest.mark.parametrize(
-    ("kwargs", "message"),
+    ("entry", "message"),
     [
-        ({"frame_stack": 0}, "frame_stack must be an integer >= 1, got 0"),
-        ({"action_repeat": -2}, "action_repeat must be an integer >= 1, got -2"),
-        (
-            {"observation": "pixel"},
-            "observation='pixel' is not available for task 'reach_site'; allowed: "
-            "['pixels', 'pixels_proprio']. Did you mean: 'pixels'",
-        ),
-        ({"observation": "features"}, "allowed: ['pixels', 'pixels_proprio']"),
-        (
-            {"render_quality": "fats"},
-            "render_quality must be one of ['default', 'fast'], got 'fats'. Did you mean: 'fast'",
-        ),
-        ({"render_size": (84, 1000)}, "render_size must be (height, width) with integers in [16, 480]"),
-        ({"render_mode": "human"}, "render_mode must be None or 'rgb_array', got 'human'"),
+        ({"policy": "stable_baselines3.sac.policies.SACPolicy"}, "hyperparameter policy for sac must be one of"),
+        ({"policy_kwargs": {"features_extractor_class": "os.system"}}, "features_extractor_class must be one of"),
+        ({"policy_kwargs": {"activation_fn": "builtins.eval"}}, "activation_fn must be one of"),
+        ({"replay_buffer_class": "my.module.Buffer"}, "replay_buffer_class must be one of"),
     ],
 )
-def test_bad_env_kwargs_fail_before_building(kwargs: dict[str, Any], message: str) -> None:
-    with pytest.raises(EnvConfigError) as info:
-        wrappers.make_env("reach_site", **kwargs)
-    assert isinstance(info.value, ValueError)
-    assert message in str(info.value)
+def test_a_class_path_in_a_hyperparameter_file_is_refused(
+    entry: dict[str, object], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import yaml
+
+    from harness.train import main
+
+    base = {"n_timesteps": 100, "policy": "MlpPolicy", "buffer_size": 100}
+    conf = tmp_path / "evil.yml"
+    conf.write_text(yaml.safe_dump({"reach_site_features": {**base, **entry}}))
+    assert main(["--algo", "sac", "--env", "reach_site_features", "-conf", str(conf), "-f", str(tmp_path / "l")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0], err
+    assert not (tmp_path / "l").exists()
 
 
-def test_features_task_rejects_pixel_modes() -> None:
-    with pytest.raises(EnvConfigError, match="allowed: \\['features'\\]"):
-        wrappers.make_env("reach_site_features", observation="pixels")
+def test_malformed_specs_fail_when_made() -> None:
+    good = dict(
+        name="x", algorithm="a.b:C", display="X", family=registry.ACTOR_CRITIC, stochastic=True, off_policy=True,
+        observations=("features",), rules="a:B", hyperparams="p",
+    )  # fmt: skip
+    registry.AlgoSpec(**good)  # type: ignore[arg-type]
+    for key, value, message in [
+        ("name", "Bad-Name", "the name must match"),
+        ("family", "value-based", "family must be one of"),
+        ("observations", ("depth",), "observations must be a non-empty subset"),
+        ("algorithm", "no_colon", "is not a 'package.module:attribute' reference"),
+    ]:
+        with pytest.raises(registry.RegistryError, match=message):
+            registry.AlgoSpec(**{**good, key: value})  # type: ignore[arg-type]
 
 
-def test_gym_make_passes_kwargs_through() -> None:
-    with pytest.raises(EnvConfigError, match="frame_stack"):
-        gym.make("rmbench/reach_site-v0", frame_stack=0)
-
-
-class TestBackendSelection:
-    @pytest.fixture(autouse=True)
-    def _fresh(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(rendering, "_choice", None)
-        monkeypatch.delenv("MUJOCO_GL", raising=False)
-
-    def test_user_setting_wins(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setenv("MUJOCO_GL", "osmesa")
-        monkeypatch.setattr(rendering, "_PROBES", {"egl": pytest.fail})
-        assert rendering.select_gl_backend() == rendering.BackendChoice("osmesa", "user")
-
-    def test_egl_first_then_osmesa(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(rendering, "_PROBES", {"egl": lambda: "no device", "osmesa": lambda: None})
-        choice = rendering.select_gl_backend()
-        assert choice.backend == "osmesa" and choice.failures == (("egl", "no device"),)
-        import os
-
-        assert os.environ["MUJOCO_GL"] == "osmesa"
-
-    def test_nothing_works_gives_one_clear_error(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(rendering, "_PROBES", {"egl": lambda: "no libEGL", "osmesa": lambda: "no libOSMesa"})
-        with pytest.raises(RenderingUnavailableError) as info:
-            rendering.require_rendering()
-        message = str(info.value)
-        assert "\n" not in message
-        assert "egl: no libEGL" in message and "osmesa: no libOSMesa" in message
-        assert "apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0" in message
-        assert "apt-get install -y libosmesa6" in message
-        with pytest.raises(RenderingUnavailableError):
-            wrappers.make_env("reach_site")
-
-    def test_real_probe_finds_a_backend_here(self) -> None:
-        # This machine kind and CI install EGL and OSMesa (Makefile: system-packages).
-        assert rendering._probe_egl() is None or rendering._probe_osmesa() is None
+def test_readme_names_the_entry_point_groups() -> None:
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    for group in (registry.ALGORITHMS_GROUP, registry.FEATURES_EXTRACTORS_GROUP, registry.POLICIES_GROUP):
+        assert group in readme, group
+    assert textwrap.dedent("Benchmark your own algorithm") in readme
