@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from harness.cli_args import from_namespace
-from harness.errors import check_int, run_cli
+from harness.errors import check_int, choice_error, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select
 from harness.sweeps.state import RunState, check_fingerprints, new_sweep_root, require_folder_free, run_state
 from harness.values import load_yaml
@@ -84,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
         "plan", help="what a sweep costs before launching it", formatter_class=argparse.ArgumentDefaultsHelpFormatter
     )
     plan.add_argument("sweep")
-    plan.add_argument("--device", default="cpu", help="speed rows to use: cpu or cuda")
+    plan.add_argument("--device", default="cpu", help=f"speed rows to use: {' or '.join(PLAN_DEVICES)}")
     plan.add_argument("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
 
     collect = sub.add_parser(
@@ -105,6 +105,10 @@ def build_parser() -> argparse.ArgumentParser:
     worker.add_argument("--sweep-root", required=True)
     worker.add_argument("--threads", type=int, default=1)
     return p
+
+
+#: The devices ``plan`` has speed rows for (``harness/data/speeds.yml``).
+PLAN_DEVICES = ("cpu", "cuda")
 
 
 @dataclass(frozen=True)
@@ -162,6 +166,11 @@ class PlanArgs:
     device: str
     speeds: str
 
+    def __post_init__(self) -> None:
+        """Check ``--device`` before the sweep file or the speeds table is read."""
+        if self.device not in PLAN_DEVICES:
+            raise choice_error("--device", self.device, PLAN_DEVICES, SweepError)
+
 
 @dataclass(frozen=True)
 class CollectArgs:
@@ -171,6 +180,11 @@ class CollectArgs:
     log_folder: str
     to: str
     keep_models: bool
+
+    def __post_init__(self) -> None:
+        """Refuse a log folder that does not exist: a typo would copy nothing and say so quietly."""
+        if not Path(self.log_folder).is_dir():
+            raise SweepError(f"-f {self.log_folder!r} does not exist")
 
 
 @dataclass(frozen=True)

@@ -29,12 +29,20 @@ def add_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> N
     parser.add_argument("--num-threads", type=int, default=AUTO, help=HELP)
 
 
+def check(value: object) -> int:
+    """Refuse a ``--num-threads`` below -1 (a CLI calls this with its other flags, before anything runs).
+
+    :raises ConfigError: naming the value.
+    """
+    return check_int("--num-threads", value, TORCH_DEFAULT)
+
+
 def threads_for(value: int, task: str | None) -> int | None:
     """The torch thread count ``--num-threads value`` means for ``task`` (``None``: torch's default).
 
     :raises ConfigError: for a value below -1.
     """
-    check_int("--num-threads", value, TORCH_DEFAULT)
+    check(value)
     if value > 0:
         return value
     if value == TORCH_DEFAULT or task is None:

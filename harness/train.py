@@ -70,6 +70,11 @@ def _validate_counts(args: argparse.Namespace) -> None:
     check_device("--device", args.device)
     check_int("--eval-episodes", args.eval_episodes)
     check_int("--n-eval-envs", args.n_eval_envs)
+    threads.check(args.num_threads)
+    if args.verbose not in (0, 1, 2):
+        raise ConfigError(f"--verbose must be 0, 1 or 2, got {args.verbose}")
+    if args.log_interval not in (-1, -2):  # -1: the algorithm's default, -2: no logging
+        check_int("--log-interval (or -1: default, -2: none)", args.log_interval)
     if args.n_timesteps != -1:  # -1: the hyperparameter file's budget
         check_int("--n-timesteps", args.n_timesteps)
     if args.trained_agent:

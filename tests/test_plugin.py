@@ -114,12 +114,12 @@ def test_the_example_plugin_works_everywhere_a_builtin_does(plugin_env: dict[str
     cli(env, "harness.evaluate", "--model", str(hub / "drq_sac-reach_site.zip"), "-n", "1", "--num-threads", "1")
 
     # the report: its rows beside the committed baselines', its display name and family
-    out = tmp_path / "report"
-    cli(env, "harness.report", "-f", str(tmp_path / "sweeps" / "plug"), "-f", str(COMMITTED), "-o", str(out),
+    report = tmp_path / "report"
+    cli(env, "harness.report", "-f", str(tmp_path / "sweeps" / "plug"), "-f", str(COMMITTED), "-o", str(report),
         "--baseline-episodes", "0")  # fmt: skip
-    mer = (out / "mer.md").read_text()
+    mer = (report / "mer.md").read_text()
     assert "drq_sac" in mer and "td3" in mer and "reach_site_features" in mer
-    assert (out / "algo_bars.png").is_file()
+    assert (report / "algo_bars.png").is_file()
 
 
 @pytest.mark.slow

@@ -184,7 +184,7 @@ def test_malformed_specs_fail_when_made() -> None:
         name="x", algorithm="a.b:C", display="X", family=registry.ACTOR_CRITIC, stochastic=True, off_policy=True,
         observations=("features",), rules="a:B", hyperparams="p",
     )  # fmt: skip
-    registry.AlgoSpec(**good)  # type: ignore[arg-type]
+    registry.AlgoSpec(**good)
     for key, value, message in [
         ("name", "Bad-Name", "the name must match"),
         ("family", "value-based", "family must be one of"),
@@ -192,7 +192,7 @@ def test_malformed_specs_fail_when_made() -> None:
         ("algorithm", "no_colon", "is not a 'package.module:attribute' reference"),
     ]:
         with pytest.raises(registry.RegistryError, match=message):
-            registry.AlgoSpec(**{**good, key: value})  # type: ignore[arg-type]
+            registry.AlgoSpec(**{**good, key: value})
 
 
 def test_readme_names_the_entry_point_groups() -> None:

@@ -79,7 +79,7 @@ def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path,
 
 BAD_SWEEPS: list[tuple[dict[str, Any], str | tuple[str, ...]]] = [
     ({"algoz": ["ppo"]}, ("a key of tiny.yml must be one of ['name', ", "], got 'algoz'. Did you mean: 'algos'?")),
-    ({"algos": ["ppoo"]}, ("tiny.yml: each of algos must be one of ['ddpg', ", "], got 'ppoo'. Did you mean: 'ppo'?")),
+    ({"algos": ["ppoo"]}, ("tiny.yml: each of algos must be one of ['vpg', ", "], got 'ppoo'. Did you mean: 'ppo'?")),
     ({"tasks": ["reach_sight_features"]}, "unknown task 'reach_sight_features'. Did you mean: 'reach_site_features'"),
     ({"seeds": [0, 0]}, "tiny.yml: seeds lists 0 twice"),
     ({"seeds": [0, 1.5]}, "tiny.yml: seeds must be an integer >= 0, got 1.5"),

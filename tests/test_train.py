@@ -180,7 +180,7 @@ def test_continuing_uses_the_runs_own_hyperparameters(tmp_path: Path, capsys: An
 
 
 BAD_INPUT = [
-    (["--algo", "sacc"], ("--algo must be one of ['ddpg', ", "], got 'sacc'. Did you mean: 'sac'?")),
+    (["--algo", "sacc"], ("--algo must be one of ['vpg', ", "], got 'sacc'. Did you mean: 'sac'?")),
     (["--env", "reach_sight"], "unknown task 'reach_sight'. Did you mean: 'reach_site'"),
     (
         ["-params", "learning_rat:1e-3"],

@@ -29,10 +29,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from harness.cli_args import parse_args
-from harness.errors import ConfigError, run_cli
+from harness.errors import ConfigError, check_int, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
 from harness.report.runs import DUPLICATE_POLICIES
+from wrappers.registry import resolve_task
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -92,7 +93,15 @@ class Args:
     duplicates: str
 
     def __post_init__(self) -> None:
-        """Refuse a log folder that does not exist, before anything is read or written."""
+        """Check every flag before any run folder is read or anything written."""
+        check_int("--baseline-episodes", self.baseline_episodes, 0)
+        check_int("--baseline-seed", self.baseline_seed, 0)
+        for task in self.iqm_tasks or []:
+            canonical = resolve_task(task).name  # an unknown task: one line with a "did you mean"
+            if canonical != task:
+                raise ConfigError(f"--iqm-tasks names tasks as the report's rows do: {canonical!r}, not {task!r}")
+        if self.paper_csv is not None and not Path(self.paper_csv).is_file():
+            raise ConfigError(f"--paper-csv {self.paper_csv!r} does not exist")
         for folder in self.log_folder:
             if not Path(folder).is_dir():
                 raise ConfigError(f"log folder {folder!r} does not exist")
