@@ -130,6 +130,11 @@ class Experiment(ExperimentManager):
         self.params_path = f"{self.save_path}/{self.env_name}"
         if self.tensorboard_log is not None:
             self.tensorboard_log = str(Path(kwargs["tensorboard_log"]) / self.env_name)
+        elif getattr(args, "track", False):
+            # W&B takes a tracked run's metrics from its TensorBoard events (rl-zoo's way).
+            self.tensorboard_log = str(Path(self.save_path) / "tensorboard" / self.env_name)
+        #: The W&B run of a tracked run (``harness.tracking``), set by ``harness.train``.
+        self.tracked: Any = None
         self.started = time.time()
         # Captured once, at the start: the code that runs is the code checked out now, even if
         # the checkout changes before the run ends.
@@ -250,7 +255,12 @@ class Experiment(ExperimentManager):
             print(f"Log path: {self.save_path} (resumed)")
             return
         run_record.write_yaml(params / "config.yml", saved_hyperparams)
-        run_record.write_yaml(params / "args.yml", {k: v for k, v in sorted(vars(self.args).items())})
+        args = dict(vars(self.args))
+        # rl-zoo's tools (enjoy, record_video) build their env from args.yml's env_kwargs: the
+        # mapping this run's envs were built with, as rl-zoo records it, not the CLI's strings.
+        args["env_kwargs"] = dict(self.env_kwargs)
+        args["eval_env_kwargs"] = dict(self.eval_env_kwargs)
+        run_record.write_yaml(params / "args.yml", dict(sorted(args.items())))
         # The interpreter as "python": a published record shows no local paths.
         argv = list(getattr(sys, "orig_argv", ["python", *sys.argv]))
         (params / "command.txt").write_text(" ".join(["python", *argv[1:]]) + "\n")
@@ -286,5 +296,8 @@ class Experiment(ExperimentManager):
         return record
 
     def write_run_record(self, status: str, model: BaseAlgorithm | None = None) -> None:
-        """Write (or update) ``run.yml`` in the run folder."""
-        run_record.write_yaml(Path(self.params_path) / "run.yml", self.run_record(status, model))
+        """Write (or update) ``run.yml`` in the run folder (and the tracked W&B run's config)."""
+        record = self.run_record(status, model)
+        run_record.write_yaml(Path(self.params_path) / "run.yml", record)
+        if self.tracked is not None:
+            self.tracked.config.update({"run": record}, allow_val_change=True)

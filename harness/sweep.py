@@ -56,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--backend", default="local", choices=["local", "slurm"], help="where runs execute")
     run.add_argument("--workers", type=int, default=1, help="local: runs at a time")
     run.add_argument("--threads-per-run", type=int, default=1, help="torch/OpenMP threads of each run")
+    run.add_argument("--track", action="store_true", help="track every run with W&B (as the file's track: true)")
     run.add_argument("--only", action="append", help="run a subset: algo=td3,task=reach_site,seed=0")
     run.add_argument("--retry-failed", action="store_true", help="train failed runs again (from their checkpoint)")
     run.add_argument("--dry-run", action="store_true", help="print what would run, start nothing")
@@ -104,6 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
     worker.add_argument("--run", required=True, help="algo/task/seed")
     worker.add_argument("--sweep-root", required=True)
     worker.add_argument("--threads", type=int, default=1)
+    worker.add_argument("--track", action="store_true")
     return p
 
 
@@ -123,6 +125,7 @@ class RunArgs:
     backend: str
     workers: int
     threads_per_run: int
+    track: bool
     only: list[str] | None
     retry_failed: bool
     dry_run: bool
@@ -195,6 +198,7 @@ class WorkerArgs:
     run: str
     sweep_root: str
     threads: int
+    track: bool
 
 
 def _format_duration(seconds: float | None) -> str:
@@ -218,6 +222,10 @@ def command_run(args: RunArgs) -> int:
 
     sweep = load_sweep(args.sweep)
     runs = select(sweep.runs, parse_only(args.only))
+    if args.track or any(run.track is not None for run in runs):
+        from harness import tracking
+
+        tracking.require_wandb()  # one line now, not one failed run per worker
     root = _root(args.log_folder, sweep)
     try:
         check_fingerprints(runs, root)
@@ -263,11 +271,11 @@ def command_run(args: RunArgs) -> int:
         return 0
     sweep_file = Path(args.sweep)
     if args.backend == "local":
-        codes, stop_signal = backends.run_local(sweep_file, root, todo, args.workers, args.threads_per_run)
+        codes, stop_signal = backends.run_local(sweep_file, root, todo, args.workers, args.threads_per_run, args.track)
         return _summary(codes, stop_signal)
     if options is None:
         raise SweepError("internal: the Slurm options were not built")
-    jobs = backends.submit_slurm(sweep_file, root, todo, args.threads_per_run, options)
+    jobs = backends.submit_slurm(sweep_file, root, todo, args.threads_per_run, options, args.track)
     print(
         f"submitted {len(jobs)} Slurm array tasks ({', '.join(sorted({str(j.job_id).split('_')[0] for j in jobs}))}); "
         f"job logs in {root / 'slurm'}; follow with: python -m harness.sweep status {args.sweep} -f {args.log_folder}"
@@ -397,7 +405,9 @@ def command_plan(args: PlanArgs) -> int:
 
 
 #: What ``collect`` leaves behind: models, replay buffers, checkpoints, locks, heartbeats, logs.
-LARGE_OR_LIVE = ("*.zip", "*.pkl", "resume", "lock", "progress.yml", "console.log")
+#: Not copied: models and buffers (large), live files, and W&B's local files (logs naming local
+#: paths; `wandb sync` uploads them from the run folder).
+LARGE_OR_LIVE = ("*.zip", "*.pkl", "resume", "lock", "progress.yml", "console.log", "wandb")
 
 
 def command_collect(args: CollectArgs) -> int:
@@ -457,7 +467,7 @@ def main(argv: list[str] | None = None) -> int:
         from harness.sweeps.worker import worker_main
 
         worker = from_namespace(WorkerArgs, namespace, exclude=["command"])
-        return worker_main(worker.sweep, worker.run, worker.sweep_root, worker.threads)
+        return worker_main(worker.sweep, worker.run, worker.sweep_root, worker.threads, worker.track)
     result: dict[str, int] = {}
 
     def body() -> None:

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
-from harness import registry, threads, tuning
+from harness import registry, run_record, threads, tracking, tuning
 from harness.algos import get_algo, register_with_rl_zoo
 from harness.config import PROTOCOLS, check_device, resolve_hyperparams, resolve_recorded
 from harness.errors import ConfigError, check_int, run_cli
@@ -63,6 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-uuid", "--uuid", action="store_true", help="append a uuid to the run folder name")
     p.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
     tuning.add_arguments(p)
+    tracking.add_arguments(p)
     return p
 
 
@@ -118,8 +119,6 @@ def recorded_config(model: Path, task: str) -> tuple[Path, str] | None:
     and ``rl_model_<k>_steps.zip``; a hub folder keeps it beside the model. ``None`` for a bare
     zip (and for the sweep's resume checkpoints, which rebuild the sweep's own settings).
     """
-    from harness import run_record
-
     for folder in (model.parent / task, model.parent):
         config = folder / "config.yml"
         if config.is_file():
@@ -150,8 +149,9 @@ def prepare(args: argparse.Namespace) -> dict[str, Any]:
     import numpy as np
 
     get_algo(args.algo)
-    if args.tensorboard_log:
+    if args.tensorboard_log or args.track:
         check_tensorboard()
+    tracking.check(args)
     task = wrappers.resolve_task(args.env)
     _validate_counts(args)
     tuning.check_arguments(args)
@@ -218,6 +218,25 @@ def build_experiment(args: argparse.Namespace, **experiment_kwargs: Any) -> tupl
     threads.apply(args.num_threads, args.env)
     set_random_seed(args.seed)
     experiment = Experiment(args, **kwargs, **experiment_kwargs)
+    if args.track:
+        # Before the model exists: W&B's TensorBoard sync patches the writer SB3 creates.
+        resolved = kwargs["resolved"]
+        experiment.tracked = tracking.start(
+            args,
+            Path(experiment.save_path),
+            Path(experiment.params_path),
+            tracking.run_name(args.algo, resolved.task.name, args.seed),
+            {
+                "algo": args.algo,
+                "task": resolved.task.name,
+                "seed": args.seed,
+                "protocol": resolved.protocol,
+                "n_timesteps": args.n_timesteps,
+                "hyperparams": resolved.hyperparams,
+                "env_kwargs": resolved.env_kwargs,
+                "hyperparams_file": run_record.project_path(resolved.source),
+            },
+        )
     setup = experiment.setup_experiment()
     if setup is None:  # only when optimising, which never comes here
         raise ConfigError("internal: no model was built")
@@ -232,11 +251,16 @@ def train(args: argparse.Namespace) -> str:
     if args.optimize_hyperparameters:
         return tuning.optimize(args, prepare)
     model, experiment = build_experiment(args)
-    if experiment.continue_training:
-        _fresh_seed_phase_without_replay(model)
-    experiment.learn(model)
-    experiment.save_trained_model(model)
-    experiment.write_run_record(status="finished", model=model)
+    exit_code = 1
+    try:
+        if experiment.continue_training:
+            _fresh_seed_phase_without_replay(model)
+        experiment.learn(model)
+        experiment.save_trained_model(model)
+        experiment.write_run_record(status="finished", model=model)
+        exit_code = 0
+    finally:
+        tracking.finish(experiment.tracked, exit_code)
     _print_summary(Path(experiment.save_path), model.num_timesteps, time.time() - experiment.started)
     return str(experiment.save_path)
 

@@ -57,7 +57,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
-from harness import run_record, threads
+from harness import run_record, threads, tracking
 from harness.config import ResolvedHyperparams, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
@@ -128,6 +128,8 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError("--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize")
     if args.optimize_hyperparameters and args.trained_agent:
         raise ConfigError("-i/--trained-agent cannot be combined with -optimize: every trial trains from scratch")
+    if args.optimize_hyperparameters and getattr(args, "track", False) and (args.n_jobs or 1) > 1:
+        raise ConfigError("--track tracks one trial at a time per worker: use --n-jobs 1 (start more workers instead)")
     if args.export_best not in (None, "-") and Path(args.export_best).suffix not in (".yml", ".yaml"):
         raise ConfigError(f"--export-best takes a .yml/.yaml path, got {args.export_best!r}")
 
@@ -324,6 +326,8 @@ class Tuner:
         self.storage_url = storage_url(args, self.task.name)
         self.export_path = Path(args.export_best or Path(args.log_folder) / args.algo / f"{self.study_name}_best.yml")
         self.trial_verbose = args.verbose if args.verbose >= 2 else 0
+        #: The W&B run of the trial in progress (``--track``).
+        self._tracked: Any = None
 
     # ------------------------------------------------------------------ setup
 
@@ -384,7 +388,7 @@ class Tuner:
 
     # ------------------------------------------------------------------ one trial
 
-    def _build(self, resolved: ResolvedHyperparams, seed: int) -> _Run:
+    def _build(self, resolved: ResolvedHyperparams, seed: int, trial_number: int) -> _Run:
         from harness.algos import get_algo
         from harness.experiment import Experiment, sb3_logger
 
@@ -414,7 +418,14 @@ class Tuner:
         except BaseException:
             env.close()
             raise
-        model.set_logger(sb3_logger(None, self.trial_verbose))
+        if self.args.tensorboard_log:
+            # -tb: each seed of each trial is one TensorBoard run, its evaluations included.
+            from stable_baselines3.common.logger import configure
+
+            folder = Path(self.args.tensorboard_log) / self.study_name / f"trial_{trial_number}_seed_{seed}"
+            model.set_logger(configure(str(folder), ["tensorboard", *(["stdout"] if self.trial_verbose else [])]))
+        else:
+            model.set_logger(sb3_logger(None, self.trial_verbose))
         _schedules_over_budget(model, self.budget)
         return _Run(seed, model, eval_env, NonFiniteGuard())
 
@@ -437,6 +448,8 @@ class Tuner:
                 run.model, run.eval_env, n_eval_episodes=self.args.eval_episodes, deterministic=True, warn=False
             )
             mean = float(cast(float, result[0]))
+            run.model.logger.record("eval/mean_reward", mean)
+            run.model.logger.dump(step=target)
         except NonFiniteTrainingError as exc:
             raise NonFiniteTrainingError(f"seed {run.seed}: {exc}") from None
         except Exception as exc:
@@ -458,16 +471,26 @@ class Tuner:
         Records why a trial ends without a value: ``stopped`` (SIGTERM, Ctrl-C: queued again by
         the next worker) or ``error`` (an exception: not retried).
         """
+        outcome = "error"
         try:
-            return self._trial(trial)
+            value = self._trial(trial)
+            outcome = "complete"
+            return value
         except (optuna.TrialPruned, _OverBudgetError):
+            outcome = "pruned"
             raise
         except KeyboardInterrupt as exc:
+            outcome = "stopped"
             trial.set_user_attr(STOPPED, str(exc) or "interrupted")
             raise
         except Exception as exc:
             trial.set_user_attr(ERROR, f"{type(exc).__name__}: {exc}")
             raise
+        finally:
+            if self._tracked is not None:
+                self._tracked.summary["trial_state"] = outcome
+                tracking.finish(self._tracked, 0 if outcome in ("complete", "pruned") else 1)
+                self._tracked = None
 
     def _trial(self, trial: optuna.Trial) -> float:
         if self._over_budget(trial):
@@ -489,15 +512,19 @@ class Tuner:
         trial.set_user_attr("hyperparams", _jsonable(resolved.hyperparams))
         trial.set_user_attr("seeds", seeds)
         trial.set_user_attr("worker", f"{socket.gethostname()}:{os.getpid()}")
+        if self.args.track:
+            self._tracked = self._track(trial, sampled, resolved, seeds)
         runs: list[_Run] = []
         evaluations: list[dict[str, Any]] = []
         try:
             for seed in seeds:
-                runs.append(self._build(resolved, seed))
+                runs.append(self._build(resolved, seed, trial.number))
             for index, target in enumerate(self.checkpoints, start=1):
                 returns = [self._advance(run, target, first=index == 1) for run in runs]
                 mean, std = float(np.mean(returns)), float(np.std(returns))
                 evaluations.append({"step": target, "mean": mean, "std": std, "returns": returns})
+                if self._tracked is not None:
+                    self._tracked.log({"eval/mean_reward": mean, "eval/std_over_seeds": std}, step=target)
                 trial.set_user_attr("evaluations", evaluations)
                 trial.report(mean, index)
                 if index < len(self.checkpoints) and trial.should_prune():
@@ -519,6 +546,31 @@ class Tuner:
         trial.set_user_attr("wall_time_s", round(time.time() - started, 1))
         self._print(trial, f"mean {mean:.2f} +/- {std:.2f} over seeds {seeds}", started)
         return mean
+
+    def _track(
+        self, trial: optuna.Trial, sampled: dict[str, Any], resolved: ResolvedHyperparams, seeds: list[int]
+    ) -> Any:
+        # One W&B run per trial, grouped by study: the searched values and the full entry as config.
+        wandb = tracking.require_wandb()
+        folder = Path(self.args.log_folder) / self.args.algo
+        folder.mkdir(parents=True, exist_ok=True)
+        return wandb.init(
+            project=self.args.wandb_project_name,
+            entity=self.args.wandb_entity,
+            group=self.study_name,
+            name=f"{self.study_name}-trial-{trial.number}",
+            tags=list(self.args.wandb_tags or []),
+            config={
+                "trial": trial.number,
+                "seeds": seeds,
+                "params": _jsonable(trial.params),
+                "sampled": _jsonable(sampled),
+                "hyperparams": _jsonable(resolved.hyperparams),
+            },
+            dir=str(folder),
+            save_code=False,
+            reinit="finish_previous",
+        )
 
     def _print(self, trial: optuna.Trial, text: str, started: float) -> None:
         if self.args.verbose > 0:

@@ -221,24 +221,27 @@ def test_every_algorithm_has_a_rule_table_that_matches_its_constructor() -> None
 
 
 def _shipped_entries() -> list[tuple[str, str, str]]:
-    return [
-        (path.parent.name, path.stem, key)
-        for path in sorted(HYPERPARAMS_DIR.glob("*/*.yml"))
-        for key in load_yaml(path)
-    ]
+    # Each registered algorithm's files, from its own package (a plug-in ships its own).
+    out = []
+    for algo in ALGOS:
+        for path in sorted(registry.get(algo).hyperparams_dir().glob(f"*/{algo}.yml")):
+            out += [(path.parent.name, algo, key) for key in load_yaml(path)]
+    return out
 
 
 def test_shipped_files_are_all_found() -> None:
     entries = _shipped_entries()
     assert {(p, a) for p, a, _ in entries} == set(CASES)
     assert ("paper", "drqv2", "reach_site") in entries
+    strays = [p for p in HYPERPARAMS_DIR.glob("*/*.yml") if p.stem not in ALGOS or p.parent.name not in PROTOCOLS]
+    assert not strays, "every bundled file belongs to a registered algorithm and protocol"
 
 
 @pytest.mark.parametrize(("protocol", "algo", "key"), _shipped_entries())
 def test_every_entry_of_every_shipped_file_validates(protocol: str, algo: str, key: str) -> None:
     # Each entry on its own, including those no paper task resolves to (the default of a file
     # whose tasks all have entries).
-    entry = load_yaml(HYPERPARAMS_DIR / protocol / f"{algo}.yml")[key]
+    entry = load_yaml(registry.get(algo).hyperparams_dir() / protocol / f"{algo}.yml")[key]
     task = resolve_task({"default": "reach_site", "default_features": "reach_site_features"}.get(key, key))
     out = validate_hyperparams(algo, task, entry)
     assert set(out) == set(entry)

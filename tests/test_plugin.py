@@ -123,6 +123,16 @@ def test_the_example_plugin_works_everywhere_a_builtin_does(plugin_env: dict[str
 
 
 @pytest.mark.slow
+def test_the_example_plugins_own_tests_pass_where_it_is_installed(plugin_env: dict[str, str]) -> None:
+    # Its unit tests (tiny fake envs) import it as an installed package, as its users do.
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(PLUGIN / "tests")],
+        env=plugin_env, cwd=ROOT, capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stdout[-4000:]
+
+
+@pytest.mark.slow
 def test_tqc_and_crossq_sweep_evaluate_and_report(tmp_path: Path) -> None:
     from harness import evaluate, report
     from tests.sweep_helpers import run_sweep, write_sweep

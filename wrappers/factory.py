@@ -227,14 +227,20 @@ def make_env(
 
 
 def register_envs() -> None:
-    """Register every task with gymnasium as ``rmbench/<name>-v0`` (idempotent)."""
+    """Register every task with gymnasium as ``rmbench/<name>-v0`` and as its short name (idempotent).
+
+    The short name (``reach_site_features``) is also an id so that rl-zoo's tools, which name
+    run folders after the id, find this project's folders (``logs/td3/reach_site_features_1``):
+    ``python -m rl_zoo3.enjoy --algo td3 --env reach_site_features -f logs --gym-packages wrappers``.
+    """
     from wrappers.registry import TASKS
 
     for spec in TASKS.values():
-        if spec.gym_id not in gym.registry:
-            gym.register(
-                id=spec.gym_id,
-                entry_point="wrappers.factory:make_env",
-                kwargs={"task": spec.name},
-                nondeterministic=spec.nondeterministic,
-            )
+        for env_id in (spec.gym_id, spec.name):
+            if env_id not in gym.registry:
+                gym.register(
+                    id=env_id,
+                    entry_point="wrappers.factory:make_env",
+                    kwargs={"task": spec.name},
+                    nondeterministic=spec.nondeterministic,
+                )

@@ -42,8 +42,8 @@ def thread_env(threads: int, extra: dict[str, str] | None = None) -> dict[str, s
     return env
 
 
-def worker_command(sweep_file: Path, run: RunSpec, sweep_root: Path, threads: int) -> list[str]:
-    """The command line of one run's worker process."""
+def worker_command(sweep_file: Path, run: RunSpec, sweep_root: Path, threads: int, track: bool = False) -> list[str]:
+    """The command line of one run's worker process (``track``: ``sweep run --track``)."""
     return [
         sys.executable,
         "-m",
@@ -56,6 +56,7 @@ def worker_command(sweep_file: Path, run: RunSpec, sweep_root: Path, threads: in
         str(sweep_root),
         "--threads",
         str(threads),
+        *(["--track"] if track else []),
     ]
 
 
@@ -77,12 +78,14 @@ class Launcher:
     :param sweep_root: the sweep folder.
     :param threads: threads per run.
     :param extra_env: variables added to every worker's environment.
+    :param track: track every run with W&B (``sweep run --track``).
     """
 
     sweep_file: Path
     sweep_root: Path
     threads: int
     extra_env: dict[str, str] = field(default_factory=dict)
+    track: bool = False
     stopping: bool = False
     _procs: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
     _lock: threading.Lock = field(default_factory=threading.Lock)
@@ -96,7 +99,7 @@ class Launcher:
                 return -1
             with (folder / CONSOLE).open("ab") as console:
                 proc = subprocess.Popen(
-                    worker_command(self.sweep_file, run, self.sweep_root, self.threads),
+                    worker_command(self.sweep_file, run, self.sweep_root, self.threads, self.track),
                     stdout=console,
                     stderr=subprocess.STDOUT,
                     stdin=subprocess.DEVNULL,
@@ -132,7 +135,7 @@ class Launcher:
 
 
 def run_local(
-    sweep_file: Path, sweep_root: Path, runs: Sequence[RunSpec], workers: int, threads: int
+    sweep_file: Path, sweep_root: Path, runs: Sequence[RunSpec], workers: int, threads: int, track: bool = False
 ) -> tuple[dict[str, int], int | None]:
     """Train ``runs`` with ``workers`` processes at a time.
 
@@ -141,7 +144,7 @@ def run_local(
 
     :return: each run's exit code, and the signal that stopped the sweep (``None``: none did).
     """
-    launcher = Launcher(sweep_file, sweep_root, threads)
+    launcher = Launcher(sweep_file, sweep_root, threads, track=track)
     signals: dict[str, int] = {"count": 0}
 
     def on_signal(signum: int, frame: FrameType | None) -> None:
@@ -265,13 +268,15 @@ class SweepJob:
     :param sweep_root: the sweep folder.
     :param threads: threads per run.
     :param gpu: whether the job has a GPU (then runs render with EGL on it).
+    :param track: track every run with W&B (``sweep run --track``).
     """
 
-    def __init__(self, sweep_file: str, sweep_root: str, threads: int, gpu: bool) -> None:
+    def __init__(self, sweep_file: str, sweep_root: str, threads: int, gpu: bool, track: bool = False) -> None:
         self.sweep_file = sweep_file
         self.sweep_root = sweep_root
         self.threads = threads
         self.gpu = gpu
+        self.track = track
         self._launcher: Launcher | None = None
 
     def __getstate__(self) -> dict[str, Any]:
@@ -290,7 +295,7 @@ class SweepJob:
         sweep = load_sweep(self.sweep_file)
         runs = [find_run(sweep.runs, run_id) for run_id in run_ids]
         extra = egl_environment() if self.gpu else {}
-        self._launcher = Launcher(Path(self.sweep_file), Path(self.sweep_root), self.threads, extra)
+        self._launcher = Launcher(Path(self.sweep_file), Path(self.sweep_root), self.threads, extra, self.track)
         with concurrent.futures.ThreadPoolExecutor(max_workers=len(runs)) as pool:
             codes = list(pool.map(self._launcher.run, runs))
         return dict(zip(run_ids, codes, strict=True))
@@ -303,12 +308,17 @@ class SweepJob:
             self._launcher.stop()
             self._launcher.wait_stopped(timeout=60.0)
         return submitit.helpers.DelayedSubmission(
-            SweepJob(self.sweep_file, self.sweep_root, self.threads, self.gpu), run_ids
+            SweepJob(self.sweep_file, self.sweep_root, self.threads, self.gpu, self.track), run_ids
         )
 
 
 def submit_slurm(
-    sweep_file: Path, sweep_root: Path, runs: Sequence[RunSpec], threads: int, options: SlurmOptions
+    sweep_file: Path,
+    sweep_root: Path,
+    runs: Sequence[RunSpec],
+    threads: int,
+    options: SlurmOptions,
+    track: bool = False,
 ) -> list[Any]:
     """Submit ``runs`` as job arrays (``runs_per_job`` runs per task, arrays cut to MaxArraySize).
 
@@ -344,7 +354,7 @@ def submit_slurm(
         if value:
             parameters[key] = value
     executor.update_parameters(**parameters)
-    job = SweepJob(str(sweep_file), str(sweep_root), threads, gpu=options.gpus_per_node > 0)
+    job = SweepJob(str(sweep_file), str(sweep_root), threads, gpu=options.gpus_per_node > 0, track=track)
     limit = max(max_array_size() - 1, 1)
     jobs: list[Any] = []
     for start in range(0, len(chunks), limit):

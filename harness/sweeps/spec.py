@@ -16,6 +16,8 @@ validated (``harness.config``) before anything starts. Format::
     eval: {freq: 10000, episodes: 10, n_envs: 1}
     checkpoint_freq: 10000        # agent steps between resumable checkpoints
     device: auto
+    tensorboard: false            # TensorBoard events in each run folder (<run>/tensorboard/)
+    track: false                  # W&B: true, or {project: P, entity: E, tags: [t]}; group = name
 
 Run ``(algo, task, seed)`` lives in ``<log folder>/<name>/<algo>/<task>_<seed + 1>/``: rl-zoo's
 layout, so ``--exp-id`` of seed ``s`` is ``s + 1``.
@@ -51,7 +53,10 @@ KEYS = {
     "eval": "mapping with freq, episodes, n_envs",
     "checkpoint_freq": "agent steps between checkpoints",
     "device": "torch device (auto, cpu, cuda)",
+    "tensorboard": "true: TensorBoard events in each run folder",
+    "track": "W&B tracking: true or a mapping with project, entity, tags",
 }
+TRACK_KEYS = ("project", "entity", "tags")
 EVAL_KEYS = ("freq", "episodes", "n_envs")
 REQUIRED = ("name", "algos", "tasks", "seeds")
 DEFAULT_EVAL = {"freq": 25000, "episodes": 5, "n_envs": 1}
@@ -111,6 +116,9 @@ class RunSpec:
     :param eval: evaluation settings.
     :param checkpoint_freq: agent steps between checkpoints.
     :param device: torch device.
+    :param tensorboard: whether the run writes TensorBoard events (``<run>/tensorboard/``).
+    :param track: W&B settings (``project``, ``entity``, ``tags``), or None: not tracked.
+        Neither changes what a run computes, so neither is in its fingerprint.
     """
 
     sweep: str
@@ -127,6 +135,8 @@ class RunSpec:
     eval: dict[str, int] = field(hash=False, compare=False)
     checkpoint_freq: int = DEFAULT_CHECKPOINT_FREQ
     device: str = "auto"
+    tensorboard: bool = False
+    track: dict[str, Any] | None = field(default=None, hash=False, compare=False)
 
     @property
     def run_id(self) -> str:
@@ -162,6 +172,27 @@ class RunSpec:
             args += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
         return args
 
+    def tracking_args(self, folder: Path, track: dict[str, Any] | None = None) -> list[str]:
+        """``harness.train``'s TensorBoard and W&B flags for this run in ``folder``.
+
+        :param track: W&B settings that replace the sweep file's (``sweep run --track``).
+        """
+        track = track if track is not None else self.track
+        args = ["-tb", str(folder / "tensorboard")] if self.tensorboard or track is not None else []
+        if track is not None:
+            args += [
+                "--track",
+                "--wandb-group",
+                self.sweep,
+                "--wandb-project-name",
+                str(track.get("project", "rmbench")),
+            ]
+            if track.get("entity"):
+                args += ["--wandb-entity", str(track["entity"])]
+            if track.get("tags"):
+                args += ["-tags", *map(str, track["tags"])]
+        return args
+
 
 def _plain(value: Any) -> Any:
     # YAML round trip of the resolved entry: tuples become lists, so fingerprints compare equal.
@@ -183,6 +214,35 @@ class Sweep:
     name: str
     runs: list[RunSpec]
     description: str = ""
+
+
+def _run_settings(path: Path, data: dict[str, Any]) -> tuple[str, bool, dict[str, Any] | None]:
+    # The keys that say where and how runs run, not what they compute: device, TensorBoard, W&B.
+    device = data.get("device", "auto")
+    if not isinstance(device, str) or not re.match(r"^(auto|cpu|cuda(:\d+)?)$", device):
+        raise SweepError(f"{_where(path, 'device')} must be auto, cpu, cuda or cuda:N, got {device!r}")
+    tensorboard = data.get("tensorboard", False)
+    if not isinstance(tensorboard, bool):
+        raise SweepError(f"{_where(path, 'tensorboard')} must be true or false, got {tensorboard!r}")
+    return device, tensorboard, _check_track(path, data.get("track"))
+
+
+def _check_track(path: Path, value: Any) -> dict[str, Any] | None:
+    if value is None or value is False:
+        return None
+    if value is True:
+        return {}
+    given = _check_mapping(path, "track", value)
+    for key in given:
+        if key not in TRACK_KEYS:
+            raise choice_error(f"a key of {_where(path, 'track')}", key, TRACK_KEYS, SweepError)
+    for key in ("project", "entity"):
+        if key in given and (not isinstance(given[key], str) or not given[key]):
+            raise SweepError(f"{_where(path, f'track.{key}')} must be a non-empty string, got {given[key]!r}")
+    tags = given.get("tags", [])
+    if not isinstance(tags, list) or not all(isinstance(t, str) and t for t in tags):
+        raise SweepError(f"{_where(path, 'track.tags')} must be a list of strings, got {tags!r}")
+    return given
 
 
 def _budget(path: Path, value: Any, algo: str) -> int | None:
@@ -268,9 +328,7 @@ def load_sweep(path: str | Path) -> Sweep:
     _check_names(path, "each key of algo_params (one of algos)", list(algo_params), algos)
     evaluation = _check_eval(path, data.get("eval"))
     checkpoint_freq = _check_int(path, "checkpoint_freq", data.get("checkpoint_freq", DEFAULT_CHECKPOINT_FREQ), 1)
-    device = data.get("device", "auto")
-    if not isinstance(device, str) or not re.match(r"^(auto|cpu|cuda(:\d+)?)$", device):
-        raise SweepError(f"{_where(path, 'device')} must be auto, cpu, cuda or cuda:N, got {device!r}")
+    device, tensorboard, track = _run_settings(path, data)
 
     runs = []
     for seed in seeds:
@@ -302,6 +360,8 @@ def load_sweep(path: str | Path) -> Sweep:
                         eval=evaluation,
                         checkpoint_freq=checkpoint_freq,
                         device=device,
+                        tensorboard=tensorboard,
+                        track=track,
                     )
                 )
     return Sweep(path=path, name=name, runs=runs, description=str(data.get("description", "")))

@@ -21,7 +21,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from harness import run_record
+from harness import run_record, tracking
 from harness.resume import (
     LATEST,
     RESUME_DIR,
@@ -93,7 +93,7 @@ def _append_segment(folder: Path, from_step: int) -> int:
     return len(segments)
 
 
-def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int) -> int:
+def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int, track: bool = False) -> int:
     """Train (or resume) one run in its folder; return the exit code (see the module docstring)."""
     folder = spec.folder(sweep_root)
     folder.mkdir(parents=True, exist_ok=True)
@@ -107,7 +107,7 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int) -
         check_fingerprints([spec], sweep_root)
         _write_fingerprint(folder, spec, sweep_root.parent)
         try:
-            return _train(spec, sweep_file, folder, sweep_root, threads)
+            return _train(spec, sweep_file, folder, sweep_root, threads, track)
         except Exception:
             text = traceback.format_exc()
             print(text, file=sys.stderr)
@@ -117,7 +117,7 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int) -
         lock.release()
 
 
-def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int) -> int:
+def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int, track: bool) -> int:
     import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
     from harness.train import build_experiment, build_parser
 
@@ -128,6 +128,8 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
     checkpoint: Path | None = None
     state: dict[str, Any] | None = None
     argv = [*spec.train_args(), "-f", str(sweep_root), "--num-threads", str(threads), "--verbose", "1"]
+    # A resumed run continues its W&B run: the id is kept in the run folder (harness.tracking).
+    argv += spec.tracking_args(folder, {} if track and spec.track is None else None)
     if found is None:
         _fresh_start(folder)
         from_step = 0
@@ -152,6 +154,27 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
     model, experiment = build_experiment(
         build_parser().parse_args(argv), run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra
     )
+    code = EXIT_FAILED
+    try:
+        code = _run_segment(spec, folder, segment, model, experiment, resume_callback, state)
+    finally:
+        if experiment.tracked is not None:
+            if code == EXIT_STOPPED:
+                experiment.tracked.mark_preempting()  # W&B: resumable, not crashed
+            tracking.finish(experiment.tracked, 0 if code in (EXIT_DONE, EXIT_STOPPED) else 1)
+    return code
+
+
+def _run_segment(
+    spec: RunSpec,
+    folder: Path,
+    segment: int,
+    model: Any,
+    experiment: Any,
+    resume_callback: ResumeCallback,
+    state: dict[str, Any] | None,
+) -> int:
+    """Train the built model to its budget or a stop; write the records; return the exit code."""
     resume_callback.tracked = list(experiment.callbacks)
     if state is not None:
         restore(model, experiment.callbacks, resume_callback, state)
@@ -224,12 +247,15 @@ def watch_parent(callback: ResumeCallback, poll_s: float = PARENT_POLL_S) -> thr
     return thread
 
 
-def worker_main(sweep_file: str, run_id: str, sweep_root: str, threads: int) -> int:
-    """``python -m harness.sweep worker``: train one run; return its exit code."""
+def worker_main(sweep_file: str, run_id: str, sweep_root: str, threads: int, track: bool = False) -> int:
+    """``python -m harness.sweep worker``: train one run; return its exit code.
+
+    :param track: track the run with W&B whatever the sweep file says (``sweep run --track``).
+    """
     sweep = load_sweep(sweep_file)
     spec = find_run(sweep.runs, run_id)
     root = Path(sweep_root)
     started = time.time()
-    code = train_run(spec, Path(sweep_file), root, threads)
+    code = train_run(spec, Path(sweep_file), root, threads, track)
     print(f"{run_id}: exit {code} after {time.time() - started:.0f} s", flush=True)
     return code

@@ -1,0 +1,123 @@
+"""Experiment tracking with Weights & Biases, as rl-baselines3-zoo's ``--track`` does it.
+
+``--track`` starts one W&B run per training run: its config holds the hyperparameters, the env
+settings and the run record; its metrics come from the run's TensorBoard events through W&B's
+TensorBoard sync (rl-zoo's way: ``sync_tensorboard=True``), so a tracked run always writes
+TensorBoard events, into ``-tb`` or else ``<run folder>/tensorboard``. Flags are rl-zoo's
+(``--wandb-project-name``, ``--wandb-entity``, ``-tags``) plus ``--wandb-group``.
+
+Differences from rl-zoo, each on purpose:
+
+- the W&B files live in the run folder (``<run>/wandb/``), not in the working directory;
+- the W&B run id is kept in ``<run>/<task>/wandb_run_id.txt``, so a run that a sweep resumes
+  after a kill continues the same W&B run (``resume="allow"``): one curve, not two;
+- a missing ``wandb`` is a one-line error before anything is built (rl-zoo raises an
+  ImportError traceback mid-way).
+
+Offline use (no account, no network): ``WANDB_MODE=offline``; ``wandb sync <run>/wandb/offline-run-*``
+uploads later. ``wandb`` is an optional extra: ``pip install '.[track]'``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import secrets
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from harness.errors import ConfigError
+
+#: The default W&B project of this benchmark's runs (rl-zoo's is "sb3").
+DEFAULT_PROJECT = "rmbench"
+#: Where a run keeps its W&B run id, inside ``<run>/<task>/``.
+RUN_ID_FILE = "wandb_run_id.txt"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add rl-zoo's tracking flags (and ``--wandb-group``) to ``parser``."""
+    g = parser.add_argument_group("tracking (Weights & Biases, rl-zoo's flags)")
+    g.add_argument("--track", action="store_true", help="track the run with Weights & Biases")
+    g.add_argument("--wandb-project-name", default=DEFAULT_PROJECT, help="W&B project")
+    g.add_argument("--wandb-entity", default=None, help="W&B team or user (default: your default entity)")
+    g.add_argument("-tags", "--wandb-tags", nargs="*", default=[], help="W&B tags")
+    g.add_argument("--wandb-group", default=None, help="W&B group (a sweep's name; default: none)")
+
+
+def require_wandb() -> ModuleType:
+    """Import ``wandb``.
+
+    :raises ConfigError: naming the extra to install when it is missing.
+    """
+    try:
+        return importlib.import_module("wandb")
+    except ImportError as exc:
+        raise ConfigError(f"--track needs the wandb package ({exc}): pip install '.[track]'") from None
+
+
+def check(args: argparse.Namespace) -> None:
+    """Refuse ``--track`` without wandb, and malformed tracking flags, before anything is built.
+
+    :raises ConfigError: naming the flag.
+    """
+    if not getattr(args, "track", False):
+        return
+    require_wandb()
+    if not str(args.wandb_project_name or "").strip():
+        raise ConfigError("--wandb-project-name must not be empty")
+    for tag in args.wandb_tags or []:
+        if not tag or len(tag) > 64:
+            raise ConfigError(f"-tags: W&B tags are 1 to 64 characters, got {tag!r}")
+
+
+def run_name(algo: str, task: str, seed: int) -> str:
+    """The W&B name of a run: ``<algo>-<task>-<seed>``."""
+    return f"{algo}-{task}-{seed}"
+
+
+def start(
+    args: argparse.Namespace,
+    run_folder: Path,
+    params_folder: Path,
+    name: str,
+    config: dict[str, Any],
+) -> Any:
+    """Start (or, when the run folder holds an id, continue) the W&B run of one training run.
+
+    Call it before the model's TensorBoard writer exists: W&B's sync patches TensorBoard's
+    writer when it starts.
+
+    :param args: the train CLI's namespace (the tracking flags).
+    :param run_folder: the run folder (W&B's files go into ``<run_folder>/wandb``).
+    :param params_folder: ``<run>/<task>/``, where the run id is kept.
+    :param name: the W&B run name.
+    :param config: the run's config (hyperparameters, env settings, record).
+    :return: the W&B run.
+    """
+    wandb = require_wandb()
+    id_file = params_folder / RUN_ID_FILE
+    # W&B ids are 8 lower-case letters or digits; a random one (an identifier, not a result).
+    run_id = id_file.read_text().strip() if id_file.is_file() else secrets.token_hex(4)
+    params_folder.mkdir(parents=True, exist_ok=True)
+    id_file.write_text(run_id + "\n")
+    run_folder.mkdir(parents=True, exist_ok=True)
+    return wandb.init(
+        project=args.wandb_project_name,
+        entity=args.wandb_entity,
+        group=args.wandb_group,
+        name=name,
+        tags=list(args.wandb_tags or []),
+        config=config,
+        id=run_id,
+        resume="allow",
+        dir=str(run_folder),
+        sync_tensorboard=True,
+        save_code=False,
+    )
+
+
+def finish(run: Any, exit_code: int = 0) -> None:
+    """Finish a W&B run started by :func:`start` (no-op for ``None``)."""
+    if run is not None:
+        run.finish(exit_code=exit_code)
