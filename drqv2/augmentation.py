@@ -19,7 +19,7 @@ import torch as th
 from torch import nn
 from torch.nn import functional
 
-from drqv2.errors import DrQV2ConfigError, did_you_mean
+from drqv2.errors import DrQV2ConfigError, check_int, did_you_mean
 
 #: How the shift is applied: the reference's bilinear ``grid_sample``, or the exact integer crop.
 AUGMENTATION_MODES = ("grid_sample", "crop")
@@ -41,9 +41,7 @@ def check_pad(pad: object) -> int:
 
     :raises DrQV2ConfigError: naming the value.
     """
-    if isinstance(pad, bool) or not isinstance(pad, int) or pad < 0:
-        raise DrQV2ConfigError(f"augmentation_pad must be an integer >= 0, got {pad!r}")
-    return pad
+    return check_int("augmentation_pad", pad, 0)
 
 
 class RandomShiftsAug(nn.Module):

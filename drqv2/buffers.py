@@ -46,7 +46,7 @@ from stable_baselines3.common.preprocessing import is_image_space_channels_first
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from stable_baselines3.common.vec_env import VecNormalize
 
-from drqv2.errors import DrQV2ConfigError, did_you_mean
+from drqv2.errors import DrQV2ConfigError, check_int, did_you_mean
 
 #: Rejection rounds before :meth:`FrameStackReplayBuffer.sample` falls back to listing every
 #: valid index (only when valid transitions are rare, e.g. in a nearly empty buffer).
@@ -54,9 +54,7 @@ _REJECTION_ROUNDS = 8
 
 
 def _positive_int(name: str, value: object, minimum: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        raise DrQV2ConfigError(f"replay_buffer_kwargs {name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
+    return check_int(f"replay_buffer_kwargs {name}", value, minimum)
 
 
 def _true_or_false(name: str, value: object) -> bool:
@@ -99,8 +97,8 @@ def check_buffer_kwargs(kwargs: object) -> dict[str, object]:
             _positive_int(key, value, minimum=0)
         elif key in ("handle_timeout_termination", "pin_memory"):
             _true_or_false(key, value)
-        elif key == "stack_axis" and value is not None and (isinstance(value, bool) or not isinstance(value, int)):
-            raise DrQV2ConfigError(f"replay_buffer_kwargs stack_axis must be an integer, got {value!r}")
+        elif key == "stack_axis" and value is not None:
+            check_int("replay_buffer_kwargs stack_axis", value, None)
         elif key == "gamma" and value is not None and not _is_discount(value):
             raise DrQV2ConfigError(f"replay_buffer_kwargs gamma must be a number in (0, 1], got {value!r}")
     return kwargs

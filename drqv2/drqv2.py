@@ -45,7 +45,7 @@ from torch.nn import functional
 from drqv2.augmentation import RandomShiftsAug
 from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.config import HYPERPARAM_CHECKS
-from drqv2.errors import DrQV2ConfigError
+from drqv2.errors import DrQV2ConfigError, check_int
 from drqv2.policies import CnnPolicy, DrQV2Actor, DrQV2Critic, DrQV2Policy, sample_action
 from drqv2.prefetch import BatchPrefetcher
 from drqv2.schedules import ScheduleSpec, parse_schedule
@@ -176,8 +176,7 @@ class DrQV2(OffPolicyAlgorithm):
         for key, check in HYPERPARAM_CHECKS.items():
             setattr(self, key, check(getattr(self, key)))
         self.stddev_schedule = parse_schedule(self.stddev_schedule)
-        if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int) or self.n_steps < 1:
-            raise DrQV2ConfigError(f"n_steps must be an integer >= 1, got {self.n_steps!r}")
+        check_int("n_steps", self.n_steps)
 
     def _replay_buffer_setup(self) -> tuple[type[ReplayBuffer], dict[str, Any]]:
         buffer_class = self.replay_buffer_class or FrameStackReplayBuffer

@@ -28,6 +28,24 @@ def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
     return " Did you mean: " + ", ".join(repr(c) for c in close) + "?" if close else ""
 
 
+def check_int(what: str, value: object, minimum: int | None = 1) -> int:
+    """Return ``value`` as an int when it is an integer (numpy's too, never a bool) >= ``minimum``.
+
+    The package's one integer check (``harness.errors.check_int`` is the harness's; ``drqv2``
+    may not import it).
+
+    :param what: names the setting in the message.
+    :param minimum: the smallest allowed value; ``None`` for any integer.
+    :raises DrQV2ConfigError: ``"{what} must be an integer >= {minimum}, got {value!r}"``.
+    """
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or (minimum is not None and value < minimum):
+        bound = "" if minimum is None else f" >= {minimum}"
+        raise DrQV2ConfigError(f"{what} must be an integer{bound}, got {value!r}")
+    return int(value)
+
+
 class DrQV2Error(Exception):
     """Base class of every error the DrQ-v2 package raises on purpose (bad input the user can fix)."""
 

@@ -27,7 +27,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
-from drqv2.errors import DrQV2ConfigError, did_you_mean
+from drqv2.errors import DrQV2ConfigError, check_int, did_you_mean
 
 #: Precisions for the convolutions (``compute_dtype``): ``bfloat16`` runs them under autocast.
 COMPUTE_DTYPES = ("float32", "bfloat16")
@@ -107,8 +107,7 @@ class DrQV2Encoder(BaseFeaturesExtractor):
                 f"DrQV2Encoder needs channel-first images (C, H, W), got shape {observation_space.shape}"
             )
         for name, value in (("n_filters", n_filters), ("n_layers", n_layers)):
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise DrQV2ConfigError(f"features_extractor_kwargs {name} must be an integer >= 1, got {value!r}")
+            check_int(f"features_extractor_kwargs {name}", value)
         if min(_conv_output_size(height, n_layers), _conv_output_size(width, n_layers)) < 1:
             raise DrQV2ConfigError(f"images of {height}x{width} are too small for {n_layers} conv layers")
         layers: list[nn.Module] = [nn.Conv2d(channels, n_filters, 3, stride=2), nn.ReLU()]
@@ -226,8 +225,7 @@ class DrQV2Policy(BasePolicy):
             raise DrQV2ConfigError(f"DrQ-v2 needs a continuous Box action space, got {action_space}")
         net_arch = [1024, 1024] if net_arch is None else list(net_arch)
         for width in [feature_dim, *net_arch]:
-            if isinstance(width, bool) or not isinstance(width, int) or width < 1:
-                raise DrQV2ConfigError(f"policy_kwargs feature_dim and net_arch need integers >= 1, got {width!r}")
+            check_int("policy_kwargs feature_dim and each net_arch width", width)
         super().__init__(
             observation_space,
             action_space,

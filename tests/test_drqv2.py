@@ -643,8 +643,10 @@ def test_frame_buffer_serves_sb3_off_policy_algorithms(algo: type[SAC | TD3]) ->
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--env", "reach_site_features"], "has no entry for 'reach_site_features'"),
-        (["--env", "reach_site_features"], "its entries are for pixel tasks only (e.g. 'reach_site')"),
+        (
+            ["--env", "reach_site_features"],
+            "drqv2 learns from pixels only, and 'reach_site_features' is not one: try 'reach_site'",
+        ),
         (
             ["-params", "stddev_schedule:linear(1.0,0.1)"],
             "stddev_schedule must be a number or 'linear(init,final,duration)'",
