@@ -42,3 +42,20 @@ def test_relative_markdown_links_resolve() -> None:
 def test_the_check_can_fail() -> None:
     assert OUTSIDE.search("see PROTOCOL.md") and OUTSIDE.search("[paper](../shared/reference/x.tex)")
     assert LINK.findall("a [b](docs/x.md#y) and [c](https://e.org)") == ["docs/x.md", "https://e.org"]
+
+
+def test_the_readme_layout_table_matches_the_tree() -> None:
+    # Every top-level folder of the checkout has a row, and every row names a folder (or a
+    # subfolder of one) that exists; harness's row names each of its modules.
+    readme = (ROOT / "README.md").read_text()
+    layout = readme.split("## Layout", 1)[1].split("\n## ", 1)[0]
+    rows = re.findall(r"^\| `([^`]+)/` \|(.*)$", layout, flags=re.M)
+    named = {folder for folder, _ in rows}
+    tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    folders = {line.split("/", 1)[0] for line in tracked.splitlines() if "/" in line and not line.startswith(".")}
+    assert folders <= named, f"folders without a Layout row: {sorted(folders - named)}"
+    assert all((ROOT / folder).is_dir() for folder in named), "a Layout row names a folder that is gone"
+    harness_row = dict(rows)["harness"]
+    modules = {p.name for p in (ROOT / "harness").glob("*.py") if p.name not in ("__init__.py", "__main__.py")}
+    missing = sorted(m for m in modules if m.removesuffix(".py") not in harness_row)
+    assert not missing, f"harness modules the Layout row does not name: {missing}"
