@@ -310,6 +310,9 @@ class Tuner:
     :param experiment_kwargs: :func:`harness.train.prepare`'s result for the base entry.
     """
 
+    #: The W&B run of the trial in progress (``--track``); one at a time (``--n-jobs 1``).
+    _tracked: Any = None
+
     def __init__(self, args: argparse.Namespace, experiment_kwargs: dict[str, Any]) -> None:
         self.args = args
         self.kwargs = experiment_kwargs
@@ -326,8 +329,6 @@ class Tuner:
         self.storage_url = storage_url(args, self.task.name)
         self.export_path = Path(args.export_best or Path(args.log_folder) / args.algo / f"{self.study_name}_best.yml")
         self.trial_verbose = args.verbose if args.verbose >= 2 else 0
-        #: The W&B run of the trial in progress (``--track``).
-        self._tracked: Any = None
 
     # ------------------------------------------------------------------ setup
 
