@@ -41,7 +41,7 @@ from harness.agents import (
 )
 from harness.baselines import BASELINES, baseline_policy
 from harness.cli_args import parse_args
-from harness.config import check_device
+from harness.devices import check_device
 from harness.errors import ConfigError, check_int, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
 

@@ -28,7 +28,7 @@ import yaml
 from harness import run_record, threads
 from harness.agents import AgentSource, check_repo_id, from_run_folder, load_stats
 from harness.cli_args import parse_args
-from harness.config import check_device
+from harness.devices import check_device
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
 from harness.normalization import HUB_STATS_FILE

@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING, Any
 import wrappers  # first: MUJOCO_GL and the torch/dm_control import order
 from harness import registry, run_record, threads, tracking, tuning
 from harness.algos import get_algo, register_with_rl_zoo
-from harness.config import PROTOCOLS, check_device, resolve_hyperparams, resolve_recorded
+from harness.config import PROTOCOLS, resolve_hyperparams, resolve_recorded
+from harness.devices import check_device
 from harness.errors import ConfigError, check_int, run_cli
 from harness.values import parse_key_values
 from wrappers.factory import check_env_kwargs

@@ -363,7 +363,7 @@ def test_as_config_error_keeps_the_message_and_only_converts_bad_values() -> Non
 def test_device_cuda_without_cuda_is_refused_not_silently_cpu(monkeypatch: pytest.MonkeyPatch) -> None:
     import torch
 
-    from harness.config import check_device
+    from harness.devices import check_device
 
     monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
     with pytest.raises(ConfigError, match=r"^--device cuda: CUDA is not available here \(.*\); use --device cpu"):
@@ -375,7 +375,7 @@ def test_device_cuda_without_cuda_is_refused_not_silently_cpu(monkeypatch: pytes
 def test_device_index_beyond_the_cards_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     import torch
 
-    from harness.config import check_device
+    from harness.devices import check_device
 
     monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
     monkeypatch.setattr(torch.cuda, "device_count", lambda: 2)
