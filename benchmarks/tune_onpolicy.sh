@@ -7,8 +7,9 @@
 #   the seed mean of the final evaluation. Trial k uses seeds 2k and 2k+1.
 # The study lives in $OUT/<algo>/<algo>-reach_site_features.db (SQLite): run the same command
 # again to add trials until --max-total-trials; a worker stopped with SIGTERM marks its trial FAIL.
-#   bash benchmarks/tune_onpolicy.sh ppo      # one core; ~25 min per trial that is not pruned
-#   python benchmarks/summarize_onpolicy_tuning.py ppo   # -> results/onpolicy_tuning/ppo/
+#   bash benchmarks/tune_onpolicy.sh ppo      # one core; about an hour per trial that is not pruned (2 studies side by side)
+#   python benchmarks/summarize_tuning.py --algo ppo --recipe "bash benchmarks/tune_onpolicy.sh ppo" \
+#       --study-dir logs/tune_onpolicy --results results/onpolicy_tuning/ppo --copy-study
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ALGO=${1:?usage: tune_onpolicy.sh vpg|trpo|ppo}
