@@ -28,10 +28,10 @@ from typing import Any
 
 import yaml
 
+from harness import registry
+
 ROOT = Path(__file__).resolve().parent.parent
 SPEEDS = ROOT / "harness" / "data" / "speeds.yml"
-ALGOS = ("vpg", "trpo", "ppo", "ddpg", "td3", "sac", "drqv2")
-ON_POLICY = ("vpg", "trpo", "ppo")
 TASK = {"features": "reach_site_features", "pixels": "reach_site"}
 
 
@@ -42,8 +42,11 @@ def rows(only: list[str] | None) -> list[tuple[str, str, str]]:
         for kind in ("features", "pixels"):
             if protocol == "paper" and kind == "features":
                 continue  # the paper protocol has pixel entries only
-            for algo in ALGOS:
-                if algo == "drqv2" and kind == "features":
+            for spec in registry.algorithms().values():
+                algo = spec.name
+                if not spec.takes("features" if kind == "features" else "vision"):
+                    continue
+                if protocol == "paper" and not spec.in_paper:
                     continue
                 key = f"{protocol}/{kind}/{algo}"
                 if not only or key in only:
@@ -58,7 +61,7 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
     import wrappers
     from harness.train import build_experiment, build_parser
 
-    params = ["learning_starts:200"] if algo not in ON_POLICY else []
+    params = ["learning_starts:200"] if registry.get(algo).off_policy else []
     argv = ["--algo", algo, "--env", TASK[kind], "--protocol", protocol, "-n", "1000000", "--seed", "0"]
     argv += [
         "--eval-freq",
@@ -70,7 +73,7 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
         "-f",
         str(Path("/tmp") / f"speeds-{os.getpid()}"),
     ]
-    if algo in ON_POLICY:
+    if not registry.get(algo).off_policy:
         from harness.config import resolve_hyperparams
 
         entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK[kind]), protocol).hyperparams
@@ -91,7 +94,7 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
             self.end: tuple[float, int] | None = None
 
         def _on_rollout_start(self) -> None:
-            warm = (algo in ON_POLICY and self.model._n_updates > 0) or self.num_timesteps >= 300
+            warm = (not registry.get(algo).off_policy and self.model._n_updates > 0) or self.num_timesteps >= 300
             if not warm:
                 return
             now = (time.perf_counter(), self.num_timesteps)
