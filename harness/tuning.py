@@ -21,8 +21,9 @@ rl-zoo's flags and flow (``ExperimentManager.hyperparameters_optimization``), wi
 - SIGTERM (``kill``, Slurm's time limit) stops a worker like Ctrl-C: the running trial is
   marked FAIL and the summary printed (rl-zoo's worker dies and leaves the trial RUNNING for
   good; a background job started by a non-interactive shell ignores Ctrl-C's SIGINT);
-- a trial stopped that way has no result, so it does not count towards ``--max-total-trials``
-  and the next worker to open the study queues its parameters again, once (the retry is a new
+- a trial stopped that way, or left RUNNING by a worker that was killed outright (found stale
+  by the storage's heartbeats after 3 minutes), has no result, so it does not count towards
+  ``--max-total-trials`` and the next worker to open the study queues its parameters again, once (the retry is a new
   trial with its own seeds; ``retry_of`` names the stopped one). A trial that failed by an
   error records it (``error``) and is not retried.
 
@@ -39,6 +40,7 @@ import socket
 import sys
 import threading
 import time
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -370,6 +372,11 @@ class Tuner:
         mine = self.setup()
         theirs = study.user_attrs.get(SETUP_ATTR)
         self._check_setup(study, mine, theirs)
+        # A worker killed outright (SIGKILL, a session's end) leaves its trial RUNNING: heartbeats
+        # mark it FAIL once stale, here, so that it is queued again below and not only next time.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            optuna.storages.fail_stale_trials(study)
         queued = requeue_stopped(study)
         if queued and self.args.verbose > 0:
             print(f"Queued again with the same parameters: stopped trial(s) {queued}", flush=True)

@@ -559,3 +559,26 @@ def test_two_workers_share_a_postgresql_study(postgres_url: str, tmp_path: Path)
     _check_total(study, 4)
     assert study.user_attrs["setup"]["algo"] == "sac"
     assert not (tmp_path / "sac" / "shared.db").exists(), "nothing went to the default SQLite file"
+
+
+def test_a_trial_left_running_by_a_killed_worker_is_failed_and_queued_again(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # SIGKILL (or a session that ends) leaves the trial RUNNING; its heartbeat goes stale, and the
+    # next worker to open the study fails it and queues its parameters again at once.
+    storage = optuna.storages.RDBStorage(f"sqlite:///{tmp_path / 'study.db'}", heartbeat_interval=1, grace_period=1)
+    study = optuna.create_study(study_name="s", storage=storage, direction="maximize")
+    trial = study.ask({"lr": optuna.distributions.FloatDistribution(1e-5, 1e-2, log=True)})
+    storage.record_heartbeat(trial._trial_id)
+    time.sleep(2.5)
+    monkeypatch.setattr(tuning, "open_storage", lambda url: storage)
+    tuner = tuning.Tuner.__new__(tuning.Tuner)
+    tuner.args = argparse.Namespace(verbose=0, sampler="random", seed=0, n_startup_trials=1, pruner="none")
+    tuner.storage_url, tuner.study_name, tuner.n_evaluations = "sqlite:///x.db", "s", 1
+    monkeypatch.setattr(tuner, "setup", lambda: {"algo": "sac"})
+    opened = tuner.open_study()
+    killed, retry = opened.get_trials()
+    assert killed.state is TrialState.FAIL and tuning._was_stopped(killed)
+    assert retry.state is TrialState.WAITING and retry.user_attrs[tuning.RETRY_OF] == 0
+    assert retry.system_attrs["fixed_params"] == {"lr": killed.params["lr"]}
+    assert tuning._counted(opened.get_trials()) == [retry], "the killed trial leaves the budget"
