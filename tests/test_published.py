@@ -35,7 +35,7 @@ import numpy as np
 import pytest
 import yaml
 
-from harness import algos, evaluate, run_record
+from harness import evaluate, registry, run_record
 from harness.baselines import run_baseline
 from harness.report.stats import beats_interval, mean_interval
 from tests.hub_cache import fill_hub_cache
@@ -48,7 +48,8 @@ TASKS = tuple(INDEX["baselines"])
 REPLAYED = 20
 #: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
 AGREEMENT_LEVEL = 0.9999
-ALGOS = tuple(a for a in algos.ALGOS if a != "drqv2")  # DrQ-v2 has no _features entry
+#: The CPU table's algorithms: the paper's that take state vectors (DrQ-v2 learns from pixels only).
+ALGOS = tuple(s.name for s in registry.BUILTINS if s.in_paper and s.takes("features"))
 #: The claim of the README's headline: these beat random and zero on both reach tasks.
 MUST_BEAT = ("ddpg", "td3", "sac")
 
