@@ -3,7 +3,8 @@
 machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36, 1 runs side
   by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   2 runs side by side x 1 thread (18 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
-  1 runs side by side x 1 thread (1 rows)'
+  1 runs side by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36,
+  2 runs side by side x 1 thread (2 rows)'
 slots: 2
 speeds:
   cpu:
@@ -15,6 +16,8 @@ speeds:
         ddpg: 99.68
         td3: 63.2
         sac: 61.1
+        tqc: 30.2
+        crossq: 29.57
       pixels:
         vpg: 11.69
         trpo: 6.6
@@ -85,3 +88,13 @@ sources:
   wall_time_s: 52
   rows:
   - default/features/vpg
+- command: python benchmarks/sweep_speeds.py --jobs 2 --window 40.0
+  commit: 8f95b966c412ee57e4ae1bd0dc66e99dd018b262
+  date: '2026-12-18T13:02:21+00:00'
+  device: cpu
+  machine: 'vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36, 2 runs side
+    by side x 1 thread'
+  wall_time_s: 52
+  rows:
+  - default/features/tqc
+  - default/features/crossq
