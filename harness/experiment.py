@@ -46,6 +46,8 @@ from harness.resume import RecordEpisodes
 from wrappers.factory import check_env_kwargs
 from wrappers.registry import TaskSpec
 
+#: Flags of ``harness.train`` that name files or folders (recorded without local paths).
+PATH_ARGS = ("log_folder", "tensorboard_log", "trained_agent", "conf_file", "export_best")
 #: Added to the training seed for evaluation envs, so they never replay training starts.
 EVAL_SEED_OFFSET = 1_000_000
 
@@ -260,6 +262,14 @@ class Experiment(ExperimentManager):
         # mapping this run's envs were built with, as rl-zoo records it, not the CLI's strings.
         args["env_kwargs"] = dict(self.env_kwargs)
         args["eval_env_kwargs"] = dict(self.eval_env_kwargs)
+        # args.yml is published with hub folders: no absolute local paths, no database password.
+        for key in PATH_ARGS:
+            if args.get(key):
+                args[key] = run_record.project_path(args[key])
+        if args.get("storage"):
+            from harness.optuna_storage import redacted_url
+
+            args["storage"] = redacted_url(args["storage"])
         run_record.write_yaml(params / "args.yml", dict(sorted(args.items())))
         # The interpreter as "python": a published record shows no local paths.
         argv = list(getattr(sys, "orig_argv", ["python", *sys.argv]))

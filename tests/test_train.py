@@ -82,6 +82,9 @@ def test_cli_trains_and_writes_the_run_folder(algo: str, task: str, tmp_path: Pa
     assert len(record["git"]["commit"] or "x" * 40) == 40
     config = yaml.safe_load((run / task / "config.yml").read_text())
     assert config["policy_kwargs"]["net_arch"] == ([16] if algo in PIXEL_ONLY else [8])
+    recorded_args = yaml.safe_load((run / task / "args.yml").read_text())
+    assert Path(tmp_path).is_absolute() and not Path(recorded_args["log_folder"]).is_absolute(), "published"
+    assert isinstance(recorded_args["env_kwargs"], dict), "as rl-zoo records it: the mapping the envs used"
     episodes = (run / "0.monitor.csv").read_text().splitlines()[2:]
     assert len(episodes) >= 1, "one row per finished training episode"
     assert np.load(run / "evaluations.npz")["results"].shape[1] == 1
