@@ -123,7 +123,7 @@ def policy_class(algo: str, algo_cls: type[BaseAlgorithm], policy: Any) -> type:
         return algo_cls.policy_aliases[policy]
     plugins = registry.policies()
     if isinstance(policy, str) and policy in plugins:
-        cls = registry.load_ref(plugins[policy], f"policy {policy!r}")
+        cls = registry.load_policy(policy)
         bases = tuple(algo_cls.policy_aliases.values())
         if not (isinstance(cls, type) and issubclass(cls, bases)):
             names = sorted({b.__name__ for b in bases})
@@ -367,9 +367,8 @@ def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:
     import torch
 
     out = dict(hyperparams)
-    plugin_policies = registry.policies()
-    if isinstance(out.get("policy"), str) and out["policy"] in plugin_policies:
-        out["policy"] = registry.load_ref(plugin_policies[out["policy"]], f"policy {out['policy']!r}")
+    if isinstance(out.get("policy"), str) and out["policy"] in registry.policies():
+        out["policy"] = registry.load_policy(out["policy"])
     if "policy_kwargs" in out:
         kwargs = dict(out["policy_kwargs"])
         for key, module in (("activation_fn", torch.nn), ("optimizer_class", torch.optim)):

@@ -23,6 +23,7 @@ hyperparameter file can only name what is registered here: it never imports a pa
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import importlib
 import importlib.metadata
@@ -162,7 +163,7 @@ class AlgoSpec:
 
         :raises RegistryError: when the package does not import or is not on the file system.
         """
-        return package_dir(self.hyperparams, f"of {self.name!r} ({self.source})")
+        return package_dir(self.hyperparams, f" of {self.name!r} ({self.source})")
 
     def takes(self, modality: str) -> bool:
         """Whether this algorithm runs on tasks observing ``modality`` (``features``, ``vision``)."""
@@ -172,12 +173,13 @@ class AlgoSpec:
 def package_dir(package: str, whose: str = "") -> Path:
     """The folder of an importable package that holds data files (a hyperparameter package).
 
+    :param whose: appended to the package's name in messages (``" of 'sac' (...)"``).
     :raises RegistryError: when the package does not import or is not on the file system (a zip).
     """
     try:
         root = importlib.resources.files(package)
     except ModuleNotFoundError:
-        raise RegistryError(f"hyperparameter package {package!r} {whose} does not import".replace("  ", " ")) from None
+        raise RegistryError(f"hyperparameter package {package!r}{whose} does not import") from None
     if not isinstance(root, Path):
         raise RegistryError(f"hyperparameter package {package!r} must be on the file system, found {root!r}")
     return root
@@ -244,13 +246,8 @@ def algorithms() -> dict[str, AlgoSpec]:
             raise RegistryError(f"entry point {ep.name!r} of {source}: {ep.value} is not a harness.registry.AlgoSpec")
         if spec.name != ep.name:
             raise RegistryError(f"entry point {ep.name!r} of {source} registers an AlgoSpec named {spec.name!r}")
-        found[spec.name] = _with_source(spec, source)
+        found[spec.name] = dataclasses.replace(spec, source=source)
     return found
-
-
-def _with_source(spec: AlgoSpec, source: str) -> AlgoSpec:
-    fields = {k: getattr(spec, k) for k in spec.__dataclass_fields__ if k != "source"}
-    return AlgoSpec(**fields, source=source)
 
 
 def names() -> list[str]:
@@ -325,6 +322,17 @@ def load_features_extractor(name: str) -> type:
     if name not in registry:
         raise choice_error("policy_kwargs features_extractor_class", name, list(registry))
     return load_ref(registry[name], f"features extractor {name!r}")  # type: ignore[no-any-return]
+
+
+def load_policy(name: str) -> type:
+    """The plug-in policy class registered as ``name``.
+
+    :raises ConfigError: naming the registered ones when ``name`` is not one.
+    """
+    registry = policies()
+    if name not in registry:
+        raise choice_error("policy", name, list(registry))
+    return load_ref(registry[name], f"policy {name!r}")  # type: ignore[no-any-return]
 
 
 def clear_cache() -> None:

@@ -78,42 +78,47 @@ def run_name(algo: str, task: str, seed: int) -> str:
 
 def start(
     args: argparse.Namespace,
-    run_folder: Path,
-    params_folder: Path,
+    folder: Path,
     name: str,
     config: dict[str, Any],
+    group: str | None = None,
+    params_folder: Path | None = None,
 ) -> Any:
-    """Start (or, when the run folder holds an id, continue) the W&B run of one training run.
+    """Start a W&B run: a training run's (continued when it holds an id) or a tuning trial's.
 
-    Call it before the model's TensorBoard writer exists: W&B's sync patches TensorBoard's
-    writer when it starts.
+    A training run (``params_folder`` given) keeps its id there and takes its metrics from its
+    TensorBoard events: call it before the model's TensorBoard writer exists, as W&B's sync
+    patches the writer when it starts. A trial (no ``params_folder``) logs its evaluations itself.
 
     :param args: the train CLI's namespace (the tracking flags).
-    :param run_folder: the run folder (W&B's files go into ``<run_folder>/wandb``).
-    :param params_folder: ``<run>/<task>/``, where the run id is kept.
+    :param folder: where W&B's files go (``<folder>/wandb``): the run folder, or the study's.
     :param name: the W&B run name.
     :param config: the run's config (hyperparameters, env settings, record).
+    :param group: the W&B group (default: ``--wandb-group``).
+    :param params_folder: ``<run>/<task>/`` of a training run, where its W&B run id is kept.
     :return: the W&B run.
     """
     wandb = require_wandb()
-    id_file = params_folder / RUN_ID_FILE
-    # W&B ids are 8 lower-case letters or digits; a random one (an identifier, not a result).
-    run_id = id_file.read_text().strip() if id_file.is_file() else secrets.token_hex(4)
-    params_folder.mkdir(parents=True, exist_ok=True)
-    id_file.write_text(run_id + "\n")
-    run_folder.mkdir(parents=True, exist_ok=True)
+    resume: dict[str, Any] = {}
+    if params_folder is not None:
+        id_file = params_folder / RUN_ID_FILE
+        # W&B ids are 8 lower-case letters or digits; a random one (an identifier, not a result).
+        run_id = id_file.read_text().strip() if id_file.is_file() else secrets.token_hex(4)
+        params_folder.mkdir(parents=True, exist_ok=True)
+        id_file.write_text(run_id + "\n")
+        resume = {"id": run_id, "resume": "allow", "sync_tensorboard": True}
+    folder.mkdir(parents=True, exist_ok=True)
     return wandb.init(
         project=args.wandb_project_name,
         entity=args.wandb_entity,
-        group=args.wandb_group,
+        group=group if group is not None else args.wandb_group,
         name=name,
         tags=list(args.wandb_tags or []),
         config=config,
-        id=run_id,
-        resume="allow",
-        dir=str(run_folder),
-        sync_tensorboard=True,
+        dir=str(folder),
         save_code=False,
+        reinit="finish_previous",
+        **resume,
     )
 
 

@@ -225,18 +225,19 @@ def build_experiment(args: argparse.Namespace, **experiment_kwargs: Any) -> tupl
         experiment.tracked = tracking.start(
             args,
             Path(experiment.save_path),
-            Path(experiment.params_path),
             tracking.run_name(args.algo, resolved.task.name, args.seed),
             {
                 "algo": args.algo,
                 "task": resolved.task.name,
                 "seed": args.seed,
                 "protocol": resolved.protocol,
-                "n_timesteps": args.n_timesteps,
+                # -n, or the entry's budget when it is -1 (as the Experiment takes it)
+                "n_timesteps": args.n_timesteps if args.n_timesteps > 0 else resolved.hyperparams["n_timesteps"],
                 "hyperparams": resolved.hyperparams,
                 "env_kwargs": resolved.env_kwargs,
                 "hyperparams_file": run_record.project_path(resolved.source),
             },
+            params_folder=Path(experiment.params_path),
         )
     setup = experiment.setup_experiment()
     if setup is None:  # only when optimising, which never comes here

@@ -23,9 +23,9 @@ rl-zoo's flags and flow (``ExperimentManager.hyperparameters_optimization``), wi
   good; a background job started by a non-interactive shell ignores Ctrl-C's SIGINT);
 - a trial stopped that way, or left RUNNING by a worker that was killed outright (found stale
   by the storage's heartbeats after 3 minutes), has no result, so it does not count towards
-  ``--max-total-trials`` and the next worker to open the study queues its parameters again, once (the retry is a new
-  trial with its own seeds; ``retry_of`` names the stopped one). A trial that failed by an
-  error records it (``error``) and is not retried.
+  ``--max-total-trials`` and the next worker to open the study queues its parameters again,
+  once (the retry is a new trial with its own seeds; ``retry_of`` names the stopped one). A
+  trial that failed by an error records it (``error``) and is not retried.
 
 Watch a study live with optuna-dashboard (not a dependency): ``optuna-dashboard sqlite:///PATH``.
 """
@@ -484,8 +484,10 @@ class Tuner:
             value = self._trial(trial)
             outcome = "complete"
             return value
-        except (optuna.TrialPruned, _OverBudgetError):
+        except optuna.TrialPruned:
             outcome = "pruned"
+            raise
+        except _OverBudgetError:  # nothing was sampled or tracked
             raise
         except KeyboardInterrupt as exc:
             outcome = "stopped"
@@ -559,25 +561,18 @@ class Tuner:
         self, trial: optuna.Trial, sampled: dict[str, Any], resolved: ResolvedHyperparams, seeds: list[int]
     ) -> Any:
         # One W&B run per trial, grouped by study: the searched values and the full entry as config.
-        wandb = tracking.require_wandb()
-        folder = Path(self.args.log_folder) / self.args.algo
-        folder.mkdir(parents=True, exist_ok=True)
-        return wandb.init(
-            project=self.args.wandb_project_name,
-            entity=self.args.wandb_entity,
-            group=self.study_name,
-            name=f"{self.study_name}-trial-{trial.number}",
-            tags=list(self.args.wandb_tags or []),
-            config={
+        return tracking.start(
+            self.args,
+            Path(self.args.log_folder) / self.args.algo,
+            f"{self.study_name}-trial-{trial.number}",
+            {
                 "trial": trial.number,
                 "seeds": seeds,
                 "params": _jsonable(trial.params),
                 "sampled": _jsonable(sampled),
                 "hyperparams": _jsonable(resolved.hyperparams),
             },
-            dir=str(folder),
-            save_code=False,
-            reinit="finish_previous",
+            group=self.study_name,
         )
 
     def _print(self, trial: optuna.Trial, text: str, started: float) -> None:

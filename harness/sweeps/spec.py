@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 import wrappers
-from harness import registry
+from harness import registry, tracking
 from harness.config import PROTOCOLS, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.values import load_yaml
@@ -172,12 +172,12 @@ class RunSpec:
             args += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
         return args
 
-    def tracking_args(self, folder: Path, track: dict[str, Any] | None = None) -> list[str]:
+    def tracking_args(self, folder: Path, track_all: bool = False) -> list[str]:
         """``harness.train``'s TensorBoard and W&B flags for this run in ``folder``.
 
-        :param track: W&B settings that replace the sweep file's (``sweep run --track``).
+        :param track_all: track it even when the sweep file does not (``sweep run --track``).
         """
-        track = track if track is not None else self.track
+        track = self.track if self.track is not None or not track_all else {}
         args = ["-tb", str(folder / "tensorboard")] if self.tensorboard or track is not None else []
         if track is not None:
             args += [
@@ -185,7 +185,7 @@ class RunSpec:
                 "--wandb-group",
                 self.sweep,
                 "--wandb-project-name",
-                str(track.get("project", "rmbench")),
+                str(track.get("project", tracking.DEFAULT_PROJECT)),
             ]
             if track.get("entity"):
                 args += ["--wandb-entity", str(track["entity"])]

@@ -129,7 +129,7 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
     state: dict[str, Any] | None = None
     argv = [*spec.train_args(), "-f", str(sweep_root), "--num-threads", str(threads), "--verbose", "1"]
     # A resumed run continues its W&B run: the id is kept in the run folder (harness.tracking).
-    argv += spec.tracking_args(folder, {} if track and spec.track is None else None)
+    argv += spec.tracking_args(folder, track_all=track)
     if found is None:
         _fresh_start(folder)
         from_step = 0
