@@ -137,12 +137,13 @@ def diff(after: dict[str, Any], before: dict[str, Any]) -> dict[str, Any]:
 
 def build(algo: str, task: str, seed_steps: int, device: str, folder: Path, params: list[str]) -> tuple[Any, Any]:
     """The default-protocol entry changed by ``params``: model and Experiment, as ``harness.train`` builds them."""
-    from harness.train import build_experiment, build_parser
+    from harness.resolved import resolve
+    from harness.train import build_experiment, parse_args
 
     argv = ["--algo", algo, "--env", task, "--protocol", "default", "-n", "1000000", "--seed", "0"]
     argv += ["--eval-freq", "-1", "--verbose", "0", "--device", device, "-f", str(folder)]
     argv += ["-params", f"learning_starts:{seed_steps}", *params]
-    return build_experiment(build_parser().parse_args(argv))
+    return build_experiment(resolve(parse_args(argv)))
 
 
 def instrument(model: Any, timers: Timers) -> None:

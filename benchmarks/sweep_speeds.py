@@ -59,7 +59,8 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
     from stable_baselines3.common.callbacks import BaseCallback
 
     import wrappers
-    from harness.train import build_experiment, build_parser
+    from harness.resolved import resolve
+    from harness.train import build_experiment, parse_args
 
     params = ["learning_starts:200"] if registry.get(algo).off_policy else []
     argv = ["--algo", algo, "--env", TASK[kind], "--protocol", protocol, "-n", "1000000", "--seed", "0"]
@@ -83,7 +84,7 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
         if "batch_size" in entry:
             params.append(f"batch_size:{min(int(entry['batch_size']), steps * n_envs)}")
     argv += ["-params", *params]
-    model, experiment = build_experiment(build_parser().parse_args(argv))  # --num-threads 1, seed 0
+    model, experiment = build_experiment(resolve(parse_args(argv)))  # --num-threads 1, seed 0
 
     class Timer(BaseCallback):
         """Time whole cycles after the warm-up; stop after ``window_s``."""

@@ -11,7 +11,7 @@ registry (``harness.registry``).
 from __future__ import annotations
 
 import inspect
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +25,7 @@ from harness.errors import ConfigError, as_config_error, choice_error
 from harness.rules import REPLAY_BUFFER_CLASSES, ROLLOUT_BUFFER_CLASSES, as_float, as_int
 from harness.run_record import read_yaml
 from harness.values import Loader, load_yaml, parse_value
-from wrappers.factory import check_env_kwargs
+from wrappers.factory import EnvSettings, check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
 
 PROTOCOLS = ("default", "paper")
@@ -154,7 +154,7 @@ def _check_policy_kwargs(algo: str, policy: str, policy_cls: type, kwargs: Any) 
     return kwargs
 
 
-@dataclass
+@dataclass(frozen=True)
 class ResolvedHyperparams:
     """A validated hyperparameter entry and where it came from.
 
@@ -164,6 +164,7 @@ class ResolvedHyperparams:
     :param source: the file the entry was read from.
     :param entry: the key of the entry used (the task, ``default_features`` or ``default``).
     :param hyperparams: the merged, validated entry, plain YAML types only.
+    :param env: the entry's ``env_kwargs``, resolved (what the training envs are built from).
     """
 
     algo: str
@@ -171,7 +172,8 @@ class ResolvedHyperparams:
     protocol: str
     source: str
     entry: str
-    hyperparams: dict[str, Any] = field(default_factory=dict)
+    hyperparams: dict[str, Any]
+    env: EnvSettings
 
     @property
     def env_kwargs(self) -> dict[str, Any]:
@@ -187,6 +189,11 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
 
     :raises ConfigError: for the first bad key, naming it, with a "did you mean" for typos.
     """
+    return _validate(algo, task, hyperparams)[0]
+
+
+def _validate(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> tuple[dict[str, Any], EnvSettings]:
+    # validate_hyperparams, with the env settings its env_kwargs resolve to.
     algo_cls = get_algo(algo)
     rules = registry.get(algo).load_rules()
     defaults = constructor_defaults(algo_cls)
@@ -216,7 +223,7 @@ def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any])
     with as_config_error():
         settings = check_env_kwargs(task.name, out.get("env_kwargs") or {})
     _check_normalize(out, settings.observation.value, defaults.get("gamma"))
-    return out
+    return out, settings
 
 
 def _check_normalize(out: dict[str, Any], observation: str, default_gamma: Any) -> None:
@@ -316,8 +323,8 @@ def resolve_hyperparams(
         raise ConfigError(f"entry {key!r} of {str(source)!r} must be a mapping")
     merged = {**entry, **(overrides or {})}
     merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
-    hyperparams = validate_hyperparams(algo, task, merged)
-    return ResolvedHyperparams(algo, task, "custom" if conf_file else protocol, str(source), key, hyperparams)
+    hyperparams, env = _validate(algo, task, merged)
+    return ResolvedHyperparams(algo, task, "custom" if conf_file else protocol, str(source), key, hyperparams, env)
 
 
 #: Keys a continued run cannot change: they define the network the model already has.
@@ -353,8 +360,8 @@ def resolve_recorded(
             )
     merged = {**recorded, **(overrides or {})}
     merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
-    hyperparams = validate_hyperparams(algo, task, merged)
-    return ResolvedHyperparams(algo, task, protocol, str(config_path), "config.yml", hyperparams)
+    hyperparams, env = _validate(algo, task, merged)
+    return ResolvedHyperparams(algo, task, protocol, str(config_path), "config.yml", hyperparams, env)
 
 
 def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:

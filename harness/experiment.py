@@ -2,8 +2,14 @@
 
 :class:`Experiment` subclasses ``rl_zoo3.exp_manager.ExperimentManager`` and overrides only:
 
+- ``__init__``: built from one :class:`~harness.resolved.ResolvedRun` (flags, registry entry,
+  hyperparameters, env settings, seed: resolved once, by :func:`harness.resolved.resolve`);
 - ``read_hyperparameters``: the entry was already loaded and validated by ``harness.config``
-  (no ``eval``, unknown keys rejected before anything is built);
+  (no ``eval``, unknown keys rejected before anything is built), and the envs are built from
+  the resolved settings;
+- ``setup_experiment`` (:meth:`Experiment.build_model`, the one factory of envs and models,
+  for runs and tuning trials alike) and ``_load_pretrained_agent``: the class is the run's,
+  not a name looked up in rl-zoo's table;
 - ``_preprocess_hyperparams``: whitelisted names become classes before rl-zoo sees them, and
   ``normalize``/``normalize_kwargs`` become the checked ``VecNormalize`` arguments
   (:mod:`harness.normalization`; rl-zoo ``eval``s a string);
@@ -22,7 +28,6 @@
 
 from __future__ import annotations
 
-import argparse
 import datetime as dt
 import sys
 import time
@@ -39,11 +44,10 @@ from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from harness import normalization, run_record
-from harness.algos import get_algo
-from harness.config import ResolvedHyperparams, constructor_defaults, materialize
+from harness.config import constructor_defaults, materialize
 from harness.errors import ConfigError
+from harness.resolved import ResolvedRun
 from harness.resume import RecordEpisodes
-from wrappers.factory import check_env_kwargs
 from wrappers.registry import TaskSpec
 
 #: Flags of ``harness.train`` that name files or folders (recorded without local paths).
@@ -95,44 +99,65 @@ class SaveBestStats(BaseCallback):
 
 
 class Experiment(ExperimentManager):
-    """One training run in rl-zoo's layout (``<log folder>/<algo>/<task>_<N>/``).
+    """One training run in rl-zoo's layout (``<log folder>/<algo>/<task>_<N>/``), or a tuning trial's model.
 
-    :param args: the parsed CLI namespace (saved to ``args.yml``).
-    :param resolved: the validated hyperparameters.
-    :param eval_env_kwargs: env kwargs for evaluation envs (default: the training ones).
-    :param kwargs: the rest of ``ExperimentManager``'s arguments.
+    :param run: the resolved run (:func:`harness.resolved.resolve`): everything is built from it.
+    :param run_folder: the run folder (the sweep's); default: rl-zoo's next ``<task>_<N>``.
+    :param resuming: continuing the same run folder from a checkpoint (the sweep runner).
+    :param extra_record: more keys for ``run.yml`` (the sweep's).
+    :param trial: a tuning trial's model: no folder, files, callbacks or console output.
     """
 
     def __init__(
         self,
-        args: argparse.Namespace,
-        resolved: ResolvedHyperparams,
-        eval_env_kwargs: dict[str, Any] | None,
+        run: ResolvedRun,
         run_folder: str | None = None,
         resuming: bool = False,
         extra_record: dict[str, Any] | None = None,
-        **kwargs: Any,
+        trial: bool = False,
     ) -> None:
-        super().__init__(args, resolved.algo, resolved.task.gym_id, **kwargs)
-        self.resolved = resolved
-        self._eval_env_kwargs_override = eval_env_kwargs
+        args = run.args
+        super().__init__(
+            # args.yml records the seed this run uses, drawn or given.
+            args.as_namespace(seed=run.seed),
+            run.algo.name,
+            run.task.gym_id,
+            log_folder=args.log_folder,
+            tensorboard_log="" if trial else args.tensorboard_log,
+            n_timesteps=run.n_timesteps,
+            eval_freq=-1 if trial else args.eval_freq,
+            n_eval_episodes=args.eval_episodes,
+            save_freq=-1 if trial else args.save_freq,
+            trained_agent=args.trained_agent,
+            seed=run.seed,
+            log_interval=args.log_interval,
+            save_replay_buffer=args.save_replay_buffer,
+            verbose=0 if trial else args.verbose,
+            vec_env_type=args.vec_env,
+            n_eval_envs=args.n_eval_envs,
+            device=args.device,
+            show_progress=False if trial else args.progress,
+            uuid_str=run.uuid_str,
+        )
+        self.run = run
+        self.resolved = run.resolved
+        self.trial = trial
         #: Continuing the same run folder from a checkpoint (the sweep runner): the monitor
         #: appends, and config.yml/args.yml/command.txt of the first start are kept.
         self.resuming = resuming
         self.extra_record = dict(extra_record or {})
         self.interrupted = False
         # rl-zoo derives folder names from the gym id ("rmbench-reach_site-v0"); use the task name.
-        self.env_name = TaskName(resolved.task)
-        uuid_str = kwargs.get("uuid_str", "")
+        self.env_name = TaskName(run.task)
         if run_folder is not None:
             self.save_path = str(run_folder)
         else:
             run_id = get_latest_run_id(self.log_path, self.env_name) + 1
-            self.save_path = str(Path(self.log_path) / f"{self.env_name}_{run_id}{uuid_str}")
+            self.save_path = str(Path(self.log_path) / f"{self.env_name}_{run_id}{run.uuid_str}")
         self.params_path = f"{self.save_path}/{self.env_name}"
         if self.tensorboard_log is not None:
-            self.tensorboard_log = str(Path(kwargs["tensorboard_log"]) / self.env_name)
-        elif getattr(args, "track", False):
+            self.tensorboard_log = str(Path(args.tensorboard_log) / self.env_name)
+        elif args.track and not trial:
             # W&B takes a tracked run's metrics from its TensorBoard events (rl-zoo's way).
             self.tensorboard_log = str(Path(self.save_path) / "tensorboard" / self.env_name)
         #: The W&B run of a tracked run (``harness.tracking``), set by ``harness.train``.
@@ -140,29 +165,98 @@ class Experiment(ExperimentManager):
         self.started = time.time()
         # Captured once, at the start: the code that runs is the code checked out now, even if
         # the checkout changes before the run ends.
-        self._provenance: dict[str, Any] = {
-            "git": run_record.git_state(),
-            "machine": run_record.machine(),
-            "versions": run_record.package_versions(),
-        }
+        self._provenance: dict[str, Any] = (
+            {}
+            if trial
+            else {
+                "git": run_record.git_state(),
+                "machine": run_record.machine(),
+                "versions": run_record.package_versions(),
+            }
+        )
 
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
-        """Return the already-validated entry (and the copy that ``config.yml`` records)."""
-        hyperparams = dict(self.resolved.hyperparams)
-        env_kwargs = hyperparams.get("env_kwargs") or {}
-        self.eval_env_kwargs = {**env_kwargs, **(self._eval_env_kwargs_override or {})}
-        saved = {key: hyperparams[key] for key in sorted(hyperparams)}
+        """Return the already-validated entry (and the copy that ``config.yml`` records).
+
+        The envs are built from the resolved settings (``make_env(settings=...)``), never from
+        the entry's ``env_kwargs`` again.
+        """
+        saved = {key: self.resolved.hyperparams[key] for key in sorted(self.resolved.hyperparams)}
+        hyperparams = {**self.resolved.hyperparams, "env_kwargs": {"settings": self.run.env}}
+        self.eval_env_kwargs = {"settings": self.run.eval_env}
         if self.verbose > 0:
             print(f"Hyperparameters: {self.resolved.source} [{self.resolved.entry}]")
             print(yaml.safe_dump(saved, sort_keys=True, default_flow_style=None), end="")
         return hyperparams, saved
 
+    def setup_experiment(self) -> tuple[BaseAlgorithm, dict[str, Any]]:
+        """rl-zoo's entry point: :meth:`build_model`, and the saved hyperparameters."""
+        model, saved = self.build_model()
+        return model, saved
+
+    def build_model(self) -> tuple[BaseAlgorithm, dict[str, Any]]:
+        """The one factory of this project's envs and models: a run's, a trial's, a benchmark's.
+
+        rl-zoo's ``setup_experiment`` with the run's resolved class (never looked up by name),
+        without its ``ars`` and ``-optimize`` branches; a trial (``trial=True``) writes nothing,
+        so a study's trials leave no run folders.
+
+        :return: the model (loaded from ``-i`` when continuing) and the entry ``config.yml`` records.
+        """
+        unprocessed, saved = self.read_hyperparameters()
+        hyperparams, self.env_wrapper, self.callbacks, self.vec_env_wrapper = self._preprocess_hyperparams(unprocessed)
+        if not self.trial:
+            self.create_log_folder()  # type: ignore[no-untyped-call]
+            self.create_callbacks()
+        env = self.create_envs(self.n_envs, no_log=self.trial)
+        try:
+            hyperparams = self._preprocess_action_noise(hyperparams, saved, env)
+            if self.continue_training:
+                model = self._load_pretrained_agent(hyperparams, env)
+            else:
+                model = self.run.algo_cls(
+                    env=env,
+                    tensorboard_log=self.tensorboard_log,
+                    seed=self.seed,
+                    verbose=self.verbose,
+                    device=self.device,
+                    **hyperparams,
+                )
+        except BaseException:
+            env.close()
+            raise
+        if not self.trial:
+            self._save_config(saved)
+        return model, saved
+
+    def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:
+        # rl-zoo's, with the run's class (rl-zoo looks the name up in its ALGOS table).
+        print("Loading pretrained agent")
+        kwargs = {k: v for k, v in hyperparams.items() if k not in ("policy", "policy_kwargs")}
+        model = self.run.algo_cls.load(
+            self.trained_agent,
+            env=env,
+            seed=self.seed,
+            tensorboard_log=self.tensorboard_log,
+            verbose=self.verbose,
+            device=self.device,
+            **kwargs,
+        )
+        replay_buffer = Path(self.trained_agent).parent / "replay_buffer.pkl"
+        if replay_buffer.is_file():
+            print("Loading replay buffer")
+            load = getattr(model, "load_replay_buffer", None)
+            if load is None:
+                raise ConfigError(f"{replay_buffer} lies beside -i, but {self.algo} has no replay buffer to load")
+            load(str(replay_buffer), truncate_last_traj=self.truncate_last_trajectory)
+        return model
+
     def _preprocess_hyperparams(self, hyperparams: dict[str, Any]) -> Any:
         hyperparams = materialize(hyperparams)
         extra = hyperparams.pop("normalize_kwargs", None)
         if "normalize" in hyperparams:
-            gamma = hyperparams.get("gamma", constructor_defaults(get_algo(self.resolved.algo)).get("gamma"))
-            observation = check_env_kwargs(self.resolved.task.name, self.env_kwargs).observation.value
+            gamma = hyperparams.get("gamma", constructor_defaults(self.run.algo_cls).get("gamma"))
+            observation = self.run.env.observation.value
             kwargs = normalization.normalize_kwargs(hyperparams.pop("normalize"), extra, gamma, observation)
             if kwargs is not None:
                 # rl-zoo's _preprocess_normalization takes a mapping as VecNormalize's arguments.
@@ -260,8 +354,8 @@ class Experiment(ExperimentManager):
         args = dict(vars(self.args))
         # rl-zoo's tools (enjoy, record_video) build their env from args.yml's env_kwargs: the
         # mapping this run's envs were built with, as rl-zoo records it, not the CLI's strings.
-        args["env_kwargs"] = dict(self.env_kwargs)
-        args["eval_env_kwargs"] = dict(self.eval_env_kwargs)
+        args["env_kwargs"] = dict(self.resolved.env_kwargs)
+        args["eval_env_kwargs"] = {**self.resolved.env_kwargs, **self.run.eval_env_kwargs}
         # args.yml is published with hub folders: no absolute local paths, no database password.
         for key in PATH_ARGS:
             if args.get(key):
@@ -279,7 +373,7 @@ class Experiment(ExperimentManager):
 
     def run_record(self, status: str, model: BaseAlgorithm | None = None) -> dict[str, Any]:
         """The contents of ``run.yml``: everything needed to tell runs apart and redo one."""
-        env_settings = check_env_kwargs(self.resolved.task.name, self.env_kwargs).as_dict()
+        env_settings = self.run.env.as_dict()
         record: dict[str, Any] = {
             "status": status,
             "algo": self.algo,

@@ -17,7 +17,7 @@ import argparse
 
 import wrappers
 from harness.errors import check_int
-from wrappers.registry import Modality
+from wrappers.registry import Modality, TaskSpec
 
 AUTO = 0
 TORCH_DEFAULT = -1
@@ -37,7 +37,7 @@ def check(value: object) -> int:
     return check_int("--num-threads", value, TORCH_DEFAULT)
 
 
-def threads_for(value: int, task: str | None) -> int | None:
+def threads_for(value: int, task: str | TaskSpec | None) -> int | None:
     """The torch thread count ``--num-threads value`` means for ``task`` (``None``: torch's default).
 
     :raises ConfigError: for a value below -1.
@@ -47,10 +47,11 @@ def threads_for(value: int, task: str | None) -> int | None:
         return value
     if value == TORCH_DEFAULT or task is None:
         return None
-    return 1 if wrappers.resolve_task(task).modality is Modality.FEATURES else None
+    spec = task if isinstance(task, TaskSpec) else wrappers.resolve_task(task)
+    return 1 if spec.modality is Modality.FEATURES else None
 
 
-def apply(value: int, task: str | None) -> int:
+def apply(value: int, task: str | TaskSpec | None) -> int:
     """Set torch's threads as ``--num-threads value`` says for ``task``; return the count in use."""
     import torch
 

@@ -25,9 +25,12 @@ import importlib
 import secrets
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from harness.errors import ConfigError
+
+if TYPE_CHECKING:
+    from harness.resolved import TrainArgs
 
 #: The default W&B project of this benchmark's runs (rl-zoo's is "sb3").
 DEFAULT_PROJECT = "rmbench"
@@ -56,12 +59,12 @@ def require_wandb() -> ModuleType:
         raise ConfigError(f"--track needs the wandb package ({exc}): pip install '.[track]'") from None
 
 
-def check(args: argparse.Namespace) -> None:
+def check(args: TrainArgs) -> None:
     """Refuse ``--track`` without wandb, and malformed tracking flags, before anything is built.
 
     :raises ConfigError: naming the flag.
     """
-    if not getattr(args, "track", False):
+    if not args.track:
         return
     require_wandb()
     if not str(args.wandb_project_name or "").strip():
@@ -77,7 +80,7 @@ def run_name(algo: str, task: str, seed: int) -> str:
 
 
 def start(
-    args: argparse.Namespace,
+    args: TrainArgs,
     folder: Path,
     name: str,
     config: dict[str, Any],
@@ -90,7 +93,7 @@ def start(
     TensorBoard events: call it before the model's TensorBoard writer exists, as W&B's sync
     patches the writer when it starts. A trial (no ``params_folder``) logs its evaluations itself.
 
-    :param args: the train CLI's namespace (the tracking flags).
+    :param args: the train CLI's flags (the tracking ones).
     :param folder: where W&B's files go (``<folder>/wandb``): the run folder, or the study's.
     :param name: the W&B run name.
     :param config: the run's config (hyperparameters, env settings, record).

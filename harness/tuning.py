@@ -41,12 +41,12 @@ import sys
 import threading
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import optuna
@@ -65,6 +65,9 @@ from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
 from harness.values import parse_key_values
+
+if TYPE_CHECKING:
+    from harness.resolved import ResolvedRun, TrainArgs
 
 SAMPLERS = ("tpe", "random")
 PRUNERS = ("median", "halving", "none")
@@ -108,7 +111,7 @@ def _check_choice(flag: str, value: str, choices: tuple[str, ...]) -> None:
         raise choice_error(flag, value, choices)
 
 
-def check_arguments(args: argparse.Namespace) -> None:
+def check_arguments(args: TrainArgs) -> None:
     """Validate the tuning flags (cheap checks only; nothing is opened or written).
 
     :raises ConfigError: naming the first bad flag.
@@ -130,18 +133,18 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError("--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize")
     if args.optimize_hyperparameters and args.trained_agent:
         raise ConfigError("-i/--trained-agent cannot be combined with -optimize: every trial trains from scratch")
-    if args.optimize_hyperparameters and getattr(args, "track", False) and (args.n_jobs or 1) > 1:
+    if args.optimize_hyperparameters and args.track and args.n_jobs > 1:
         raise ConfigError("--track tracks one trial at a time per worker: use --n-jobs 1 (start more workers instead)")
     if args.export_best not in (None, "-") and Path(args.export_best).suffix not in (".yml", ".yaml"):
         raise ConfigError(f"--export-best takes a .yml/.yaml path, got {args.export_best!r}")
 
 
-def study_name(args: argparse.Namespace, task: str) -> str:
+def study_name(args: TrainArgs, task: str) -> str:
     """``--study-name``, or ``<algo>-<task>``."""
     return str(args.study_name or f"{args.algo}-{task}")
 
 
-def storage_url(args: argparse.Namespace, task: str) -> str:
+def storage_url(args: TrainArgs, task: str) -> str:
     """``--storage``, or the SQLite file ``<log folder>/<algo>/<study>.db``."""
     if args.storage:
         return str(args.storage)
@@ -308,21 +311,24 @@ def requeue_stopped(study: optuna.Study) -> list[int]:
 class Tuner:
     """Runs the Optuna study for one algorithm and task.
 
-    :param args: the parsed CLI namespace.
-    :param experiment_kwargs: :func:`harness.train.prepare`'s result for the base entry.
+    :param run: the resolved run of the base entry (:func:`harness.resolved.resolve`); each
+        trial trains :meth:`~harness.resolved.ResolvedRun.for_trial` of it.
     """
 
     #: The W&B run of the trial in progress (``--track``); one at a time (``--n-jobs 1``).
     _tracked: Any = None
 
-    def __init__(self, args: argparse.Namespace, experiment_kwargs: dict[str, Any]) -> None:
+    def __init__(self, run: ResolvedRun) -> None:
+        args = run.args
+        self.base_run = run
+        #: Seeds the sampler (``--seed``, drawn when negative); trials have their own seeds.
+        self.sampler_seed = run.seed
         self.args = args
-        self.kwargs = experiment_kwargs
-        self.base: ResolvedHyperparams = experiment_kwargs["resolved"]
+        self.base: ResolvedHyperparams = run.resolved
         self.task = self.base.task
         self.pinned = parse_key_values(args.hyperparams, "-params")
         self.cli_env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
-        self.budget = args.n_timesteps if args.n_timesteps > 0 else int(self.base.hyperparams["n_timesteps"])
+        self.budget = run.n_timesteps
         self.n_evaluations = args.n_evaluations or max(1, self.budget // 100_000)
         if self.n_evaluations > self.budget:
             raise ConfigError(f"--n-evaluations {self.n_evaluations} exceeds the budget of {self.budget} steps")
@@ -356,7 +362,7 @@ class Tuner:
         study = optuna.create_study(
             storage=storage,
             study_name=self.study_name,
-            sampler=create_sampler(self.args.sampler, self.args.seed, self.args.n_startup_trials),
+            sampler=create_sampler(self.args.sampler, self.sampler_seed, self.args.n_startup_trials),
             pruner=create_pruner(self.args.pruner, self.args.n_startup_trials, self.n_evaluations),
             direction="maximize",
             load_if_exists=True,
@@ -367,7 +373,7 @@ class Tuner:
             # sampler's first proposals, the ones the study already tried: seed it by the
             # study's size too, so a restart proposes new points (and the same ones every time).
             study.sampler = create_sampler(
-                self.args.sampler, self.args.seed + 7919 * existing, self.args.n_startup_trials
+                self.args.sampler, self.sampler_seed + 7919 * existing, self.args.n_startup_trials
             )
         mine = self.setup()
         theirs = study.user_attrs.get(SETUP_ATTR)
@@ -397,34 +403,17 @@ class Tuner:
     # ------------------------------------------------------------------ one trial
 
     def _build(self, resolved: ResolvedHyperparams, seed: int, trial_number: int) -> _Run:
-        from harness.algos import get_algo
         from harness.experiment import Experiment, sb3_logger
 
-        kwargs = {
-            **self.kwargs,
-            "resolved": resolved,
-            "seed": seed,
-            "verbose": 0,
-            "n_timesteps": self.budget,
-            "eval_freq": -1,
-            "save_freq": -1,
-            "show_progress": False,
-            "tensorboard_log": "",
-        }
-        experiment = Experiment(self.args, **kwargs)
-        hyperparams, saved = experiment.read_hyperparameters()
-        hyperparams, experiment.env_wrapper, _, experiment.vec_env_wrapper = experiment._preprocess_hyperparams(
-            hyperparams
-        )
-        env = experiment.create_envs(experiment.n_envs, no_log=True)
+        # The factory of every run (Experiment.build_model), in its trial form: no files.
+        experiment = Experiment(self.base_run.for_trial(resolved, seed), trial=True)
+        model, _ = experiment.build_model()
+        model.verbose = self.trial_verbose
         try:
-            hyperparams = experiment._preprocess_action_noise(hyperparams, saved, env)
-            model = get_algo(self.args.algo)(
-                env=env, seed=seed, verbose=self.trial_verbose, device=experiment.device, **hyperparams
-            )
             eval_env = experiment.create_envs(self.args.n_eval_envs, eval_env=True)
         except BaseException:
-            env.close()
+            if model.env is not None:
+                model.env.close()
             raise
         if self.args.tensorboard_log:
             # -tb: each seed of each trial is one TensorBoard run, its evaluations included.
@@ -703,7 +692,7 @@ def export_best(study: optuna.Study, trial: FrozenTrial, path: Path, task: str) 
     path.write_text(text)
 
 
-def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
+def trial_hyperparams(args: TrainArgs, task: str) -> dict[str, Any]:
     """The full hyperparameter entry trial ``--trial-id`` trained with (for replaying it).
 
     :raises ConfigError: for a missing storage, study or trial, or a trial of another algorithm.
@@ -717,6 +706,8 @@ def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
         known = optuna.get_all_study_names(storage)
         raise choice_error(f"--study-name in {redacted_url(url)}", name, known) from None
     trials = study.get_trials(deepcopy=False)
+    if args.trial_id is None:
+        raise ConfigError("internal: trial_hyperparams without --trial-id")
     if args.trial_id >= len(trials):
         raise ConfigError(f"study {name!r} has trials 0..{len(trials) - 1}, got --trial-id {args.trial_id}")
     trial = trials[args.trial_id]
@@ -730,13 +721,9 @@ def trial_hyperparams(args: argparse.Namespace, task: str) -> dict[str, Any]:
     return hyperparams
 
 
-def optimize(args: argparse.Namespace, prepare: Callable[[argparse.Namespace], dict[str, Any]]) -> str:
-    """The ``-optimize`` path of ``harness.train``: validate, run the study, return the export path."""
-    from harness.algos import register_with_rl_zoo
-
-    kwargs = prepare(args)
-    register_with_rl_zoo()
-    threads.apply(args.num_threads, args.env)
-    tuner = Tuner(args, kwargs)
+def optimize(run: ResolvedRun) -> str:
+    """The ``-optimize`` path of ``harness.train``: run the study of ``run``, return the export path."""
+    threads.apply(run.args.num_threads, run.task)
+    tuner = Tuner(run)
     tuner.run()
     return str(tuner.export_path)

@@ -12,6 +12,7 @@ import yaml
 
 from harness import registry, report
 from harness.errors import ConfigError
+from harness.report import reference_curves
 from harness.report.build import build_report
 from harness.report.curves import block_returns, moving_average, panel_order, paper_band, seed_band
 from harness.report.plots import algo_bars_figure, plot_algo_bars
@@ -517,3 +518,59 @@ def test_step_ticks_are_short() -> None:
     from harness.report.plots import step_label
 
     assert [step_label(v) for v in (0, 500, 20_000, 125_000, 1_500_000)] == ["0", "500", "20k", "125k", "1.5M"]
+
+
+# --------------------------------------------------------------------------- reference curves
+
+
+def test_the_bundled_drqv2_curve_is_the_references_figures() -> None:
+    frames, mean, std, seeds = reference_curves.CURVES[0].band()
+    assert seeds == 10 and frames[0] == 0 and frames[-1] == 2_980_000 and np.all(np.diff(frames) == 20_000)
+    at = dict(zip(frames.tolist(), mean.tolist(), strict=True))
+    # The reference's own means (facebookresearch/drqv2 curves/dmc_reach_duplo.csv).
+    for frame, published in ((100_000, 12.5), (200_000, 35.0), (300_000, 87.5), (500_000, 146.3), (1_000_000, 202.3)):
+        assert at[frame] == pytest.approx(published, abs=0.06), frame
+    assert np.all(std >= 0) and std[frames == 500_000][0] > 0
+
+
+def _drqv2_run(logs: Path, seed: int, **config_changes: Any) -> Path:
+    folder = make_run(logs, "drqv2", "reach_duplo", seed, [(float(seed), 125)] * 8, evals=[(1000, [1.0])])
+    config: dict[str, Any] = {"policy": "CnnPolicy", "policy_kwargs": {}}
+    for key, value in reference_curves.REFERENCE_SETTINGS.items():
+        _, _, inner = key.partition(".")
+        if inner:
+            config["policy_kwargs"][inner] = value
+        else:
+            config[key] = value
+    config.update(config_changes)
+    (folder / "reach_duplo" / "config.yml").write_text(yaml.safe_dump(config))
+    record = yaml.safe_load((folder / "reach_duplo" / "run.yml").read_text())
+    record["env"].update(reference_curves.REFERENCE_ENV)
+    (folder / "reach_duplo" / "run.yml").write_text(yaml.safe_dump(record))
+    return folder
+
+
+def test_the_reference_band_is_drawn_only_beside_runs_at_the_references_settings(tmp_path: Path) -> None:
+    logs = tmp_path / "logs"
+    _drqv2_run(logs, 0)
+    _drqv2_run(logs, 1, learning_rate=1.0e-4)  # the same value, written differently
+    path = build_report(logs, tmp_path / "out", baseline_episodes=0)
+    text = path.read_text()
+    assert "DrQ-v2 reference (evaluation return" in text and "MIT" in text and "not drawn" not in text
+    grouped = group(load_runs(logs)[0])
+    assert list(reference_curves.reference_bands(grouped)[0]) == ["reach_duplo"]
+    # One run at another learning rate: no band, and the report says which setting differs.
+    _drqv2_run(logs, 2, learning_rate=3.0e-4)
+    bands, notes = reference_curves.reference_bands(group(load_runs(logs)[0]))
+    assert bands == {} and notes == [
+        "reach_duplo: DrQ-v2 reference (evaluation return, mean and std of 10 seeds) not drawn: the runs differ "
+        "from it in learning_rate=0.0003 (reference 0.0001)"
+    ]
+    # Another action repeat splits the row (never pooled); the split row says why it has no band.
+    folder = _drqv2_run(logs, 3)
+    _set_record(folder, "reach_duplo", action_repeat=4)
+    (logs / "drqv2" / "reach_duplo_3").rename(tmp_path / "set_aside")  # seed 2, the other learning rate
+    notes = reference_curves.reference_bands(group(load_runs(logs)[0]))[1]
+    assert any("action_repeat=4 (reference 2)" in n for n in notes)
+    # No DrQ-v2 on reach_duplo: nothing to say.
+    assert reference_curves.reference_bands({"reach_site": {}}) == ({}, [])

@@ -61,8 +61,8 @@ def test_run_folders_follow_rl_zoo_layout(tmp_path: Path) -> None:
     run = sweep.runs[1]
     assert run.folder(tmp_path / "tiny") == tmp_path / "tiny" / "ppo" / "reach_site_features_2"
     assert run.run_id == "ppo/reach_site_features/1"
-    train_args = run.train_args()
-    assert train_args[:6] == ["--algo", "ppo", "--env", "reach_site_features", "--protocol", "default"]
+    train_args = run.flags(tmp_path / "tiny").to_argv()
+    assert train_args[:6] == ["--algo", "ppo", "--env", "reach_site_features", "-n", str(run.n_timesteps)]
 
 
 def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path, capsys: Any) -> None:

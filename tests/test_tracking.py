@@ -187,7 +187,9 @@ def test_sweep_file_tracking_keys_are_checked(tmp_path: Path) -> None:
     tracked = load_sweep(write_sweep(tmp_path, track=True)).runs[0]
     plain = load_sweep(write_sweep(tmp_path)).runs[0]
     assert tracked.fingerprint() == plain.fingerprint(), "tracking changes nothing a run computes"
-    assert tracked.tracking_args(tmp_path)[:2] == ["-tb", str(tmp_path / "tensorboard")]
+    flags = tracked.flags(tmp_path)
+    assert flags.track and flags.wandb_group == tracked.sweep
+    assert flags.tensorboard_log == str(tracked.folder(tmp_path) / "tensorboard")
 
 
 # --------------------------------------------------------------------------- tuning

@@ -6,7 +6,6 @@ Budgets are tiny (300 agent steps of reach_site_features per trial, 16x16 networ
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import glob
 import os
@@ -30,6 +29,7 @@ from optuna.trial import TrialState
 import wrappers
 from harness import optuna_storage, registry, samplers, tuning
 from harness.config import resolve_hyperparams
+from harness.resolved import TrainArgs
 from harness.train import main
 from harness.values import load_yaml
 
@@ -268,12 +268,12 @@ def test_a_trial_past_max_total_trials_is_not_run() -> None:
     for _ in range(2):
         study.ask()  # running in "other workers"
     tuner = tuning.Tuner.__new__(tuning.Tuner)  # only the budget check runs
-    tuner.args = argparse.Namespace(max_total_trials=2)
+    tuner.args = TrainArgs(algo="sac", env=TASK, max_total_trials=2)
     study.optimize(tuner.objective, n_trials=1, catch=(tuning._OverBudgetError,))
     late = study.trials[2]
     assert late.state is TrialState.FAIL and late.user_attrs[tuning.OVER_BUDGET] is True
     assert late.params == {}, "nothing was sampled or trained"
-    tuner.args = argparse.Namespace(max_total_trials=4)
+    tuner.args = TrainArgs(algo="sac", env=TASK, max_total_trials=4)
     assert not tuner._over_budget(study.ask()), "placeholders do not use up the budget"
 
 
@@ -520,7 +520,7 @@ def test_a_stopped_trial_is_queued_again_once_and_not_counted() -> None:
 def test_a_trial_that_raises_records_its_error(tmp_path: Path) -> None:
     study = optuna.create_study()
     tuner = tuning.Tuner.__new__(tuning.Tuner)
-    tuner.args = argparse.Namespace(max_total_trials=None)
+    tuner.args = TrainArgs(algo="sac", env=TASK)
 
     def broken(_trial: optuna.Trial) -> float:
         raise tuning.ConfigError("bad entry")
@@ -573,7 +573,8 @@ def test_a_trial_left_running_by_a_killed_worker_is_failed_and_queued_again(
     time.sleep(2.5)
     monkeypatch.setattr(tuning, "open_storage", lambda url: storage)
     tuner = tuning.Tuner.__new__(tuning.Tuner)
-    tuner.args = argparse.Namespace(verbose=0, sampler="random", seed=0, n_startup_trials=1, pruner="none")
+    tuner.args = TrainArgs(algo="sac", env=TASK, verbose=0, sampler="random", n_startup_trials=1, pruner="none")
+    tuner.sampler_seed = 0
     tuner.storage_url, tuner.study_name, tuner.n_evaluations = "sqlite:///x.db", "s", 1
     monkeypatch.setattr(tuner, "setup", lambda: {"algo": "sac"})
     opened = tuner.open_study()

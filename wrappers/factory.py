@@ -8,7 +8,7 @@ a keyword argument, so ``gym.make(id, **env_kwargs)`` and YAML ``env_kwargs`` ca
 from __future__ import annotations
 
 import enum
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -41,22 +41,34 @@ _MODES_FOR: dict[Modality, tuple[ObservationMode, ...]] = {
 
 @dataclass(frozen=True)
 class EnvSettings:
-    """The resolved options an env was built with; run records store :meth:`as_dict`."""
+    """The resolved options of an env (:func:`resolve_settings`); run records store :meth:`as_dict`.
 
-    task: str
+    :func:`make_env` takes one as ``settings=`` and builds from it without checking or
+    resolving anything again.
+    """
+
+    spec: TaskSpec
     observation: ObservationMode
     frame_stack: int
     action_repeat: int
     render_quality: RenderQuality
     render_size: tuple[int, int]
 
+    @property
+    def task(self) -> str:
+        """The task's short name."""
+        return self.spec.name
+
     def as_dict(self) -> dict[str, Any]:
         """Plain-typed values (strings, ints, lists), ready for YAML or JSON."""
-        out = asdict(self)
-        out["observation"] = self.observation.value
-        out["render_quality"] = self.render_quality.value
-        out["render_size"] = list(self.render_size)
-        return out
+        return {
+            "task": self.task,
+            "observation": self.observation.value,
+            "frame_stack": self.frame_stack,
+            "action_repeat": self.action_repeat,
+            "render_quality": self.render_quality.value,
+            "render_size": list(self.render_size),
+        }
 
 
 def _parse_mode(value: str | ObservationMode | None, task: TaskSpec) -> ObservationMode:
@@ -102,7 +114,7 @@ def resolve_settings(
     """
     spec = resolve_task(task)
     return EnvSettings(
-        task=spec.name,
+        spec=spec,
         observation=_parse_mode(observation, spec),
         frame_stack=check_positive_int("frame_stack", frame_stack),
         action_repeat=check_positive_int("action_repeat", action_repeat),
@@ -162,6 +174,7 @@ def make_env(
     render_quality: str = "default",
     render_mode: str | None = None,
     render_size: tuple[int, int] | list[int] = (256, 256),
+    settings: EnvSettings | None = None,
 ) -> gym.Env[Any, np.ndarray]:
     """Build one manipulation task as a gymnasium env.
 
@@ -176,19 +189,34 @@ def make_env(
     :param render_quality: ``default`` (dm_control's pixels) or ``fast`` (see RenderQuality).
     :param render_mode: ``None`` or ``rgb_array`` (frames for videos from ``env.render()``).
     :param render_size: ``(height, width)`` of ``render()`` frames, at most 480.
+    :param settings: options already resolved by :func:`resolve_settings` (what the harness
+        passes: it checked them once), in place of the five options above, which must then
+        keep their defaults; ``task`` must be its short name.
     :raises UnknownTaskError: for a task that is not registered.
     :raises EnvConfigError: for an invalid keyword argument, naming the allowed values.
     """
-    settings = resolve_settings(
-        task,
-        observation=observation,
-        frame_stack=frame_stack,
-        action_repeat=action_repeat,
-        render_quality=render_quality,
-        render_size=render_size,
-    )
+    if settings is None:
+        settings = resolve_settings(
+            task,
+            observation=observation,
+            frame_stack=frame_stack,
+            action_repeat=action_repeat,
+            render_quality=render_quality,
+            render_size=render_size,
+        )
+    else:
+        given = {
+            "observation": observation is not None,
+            "frame_stack": frame_stack != 1,
+            "action_repeat": action_repeat != 1,
+            "render_quality": render_quality != "default",
+            "render_size": tuple(render_size) != (256, 256),
+        }
+        if any(given.values()) or task != settings.task:
+            named = [k for k, v in given.items() if v] or [f"task {task!r} (settings are for {settings.task!r})"]
+            raise EnvConfigError(f"settings= replaces the env options; got {', '.join(named)} beside it")
     _check_render_mode(render_mode)
-    spec = resolve_task(settings.task)
+    spec = settings.spec
     mode, quality = settings.observation, settings.render_quality
     height, width = settings.render_size
     frame_stack, action_repeat = settings.frame_stack, settings.action_repeat

@@ -9,6 +9,7 @@ from harness import run_record
 from harness.errors import ConfigError
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
 from harness.report.reference import baseline_cells, load_paper
+from harness.report.reference_curves import reference_bands
 from harness.report.runs import Run, algo_key, algos_for, group, load_runs, row_task, unique_runs
 from harness.report.stats import aggregates, final_scores, mer_cells
 from harness.report.tables import final_markdown, mer_markdown, mer_rows, provenance, summary_lines, write_csv
@@ -86,7 +87,8 @@ def build_report(
         [{"algo": a.algo, "iqm": a.iqm, "ci_low": a.low, "ci_high": a.high, "tasks": " ".join(a.tasks),
           "runs_per_task": a.runs_per_task} for a in aggs],
     )  # fmt: skip
-    plot_curves(grouped, baselines, out / "curves.png", curve_style)
+    references, reference_notes = reference_bands(grouped)
+    plot_curves(grouped, baselines, out / "curves.png", curve_style, references)
     plot_bars(mer, baselines, out / "bars.png")
     plot_algo_bars(mer, baselines, out / "algo_bars.png")
     # Missing means missing from what was asked for: the sweep files the runs came from, else
@@ -131,6 +133,9 @@ def build_report(
         "",
         "![learning curves](curves.png)",
         "",
+        *(f"- {row}: {c.label} from {c.source}, {c.licence}" for row, c in references.items()),
+        *(f"- {note}" for note in reference_notes),
+        *([""] if references or reference_notes else []),
         "![MER per task and algorithm](bars.png)",
         "",
         "![MER per algorithm, averaged over tasks (the paper's Fig. 3)](algo_bars.png)",

@@ -11,6 +11,7 @@ import numpy as np
 from harness import registry
 from harness.report.curves import MOVING_AVERAGE, PAPER_BLOCK, panel_order, paper_band, seed_band
 from harness.report.reference import BASELINE_ROWS
+from harness.report.reference_curves import ReferenceCurve
 from harness.report.runs import Run, algo_key, display_name
 from harness.report.stats import Cell, algo_means
 
@@ -54,23 +55,30 @@ def plot_curves(
     baselines: dict[str, dict[str, Cell]],
     path: Path,
     style: str = "default",
+    references: dict[str, ReferenceCurve] | None = None,
 ) -> Path:
     """The learning-curves figure, one panel per table row, x in simulated time.
 
     ``default``: every episode at its control step, a 10-episode trailing mean, one std over
     seeds. ``paper``: Fig. 2 of the paper: x = 2000-control-step blocks, the block's mean
     episode return smoothed over ten blocks, one std over seeds, the paper's panel order.
+    ``references``: a published curve per row (:mod:`harness.report.reference_curves`), drawn
+    in black over the x range of the row's runs.
     """
     import matplotlib.pyplot as plt
 
     fig, axes = _panels(len(grouped))
     colors = _colors([a for seeds_by_algo in grouped.values() for a in seeds_by_algo])
     for ax, (row, title) in zip(axes, panel_order(list(grouped), style), strict=True):
+        end = 0.0
         for algo, seeds in grouped[row].items():
             grid, mean, std, _ = paper_band(seeds) if style == "paper" else seed_band(seeds)
             color = colors.get(algo)
             ax.plot(grid, mean, color=color, label=f"{algo} (n={len(seeds)})")
             ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
+            end = max(end, float(grid[-1]))
+        if references and row in references:
+            _draw_reference(ax, references[row], end, PAPER_BLOCK if style == "paper" else 1)
         for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
             if policy in baselines.get(row, {}):
                 ax.axhline(baselines[row][policy].mean, color="gray", linestyle=line, label=policy)
@@ -89,6 +97,17 @@ def plot_curves(
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _draw_reference(ax: Any, curve: ReferenceCurve, end: float, per_x: int) -> None:
+    # Frames are control steps; the paper style counts 2000-control-step blocks. Up to the
+    # first reference point past the runs' end, so the band spans what the runs span.
+    frames, mean, std, _ = curve.band()
+    x = frames / per_x
+    keep = x <= end
+    keep[: int(np.searchsorted(x, end)) + 1] = True
+    ax.plot(x[keep], mean[keep], color="black", linestyle="-.", linewidth=1.2, label=curve.label)
+    ax.fill_between(x[keep], (mean - std)[keep], (mean + std)[keep], color="black", alpha=0.1, linewidth=0)
 
 
 def _family_style(algo: str) -> tuple[str, str | None]:

@@ -33,10 +33,10 @@ from typing import Any
 
 import wrappers
 from harness import registry, tracking
-from harness.config import PROTOCOLS, resolve_hyperparams
+from harness.config import PROTOCOLS, ResolvedHyperparams, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
+from harness.resolved import ResolvedRun, TrainArgs, from_hyperparams
 from harness.values import load_yaml
-from wrappers.factory import check_env_kwargs
 
 #: Keys of a sweep file and what they hold.
 KEYS = {
@@ -110,7 +110,8 @@ class RunSpec:
     :param n_timesteps: budget in agent steps.
     :param action_repeat: control steps per agent step (for ``plan``).
     :param observation: ``pixels``, ``pixels_proprio`` or ``features``.
-    :param hyperparams: the resolved, validated entry (budget included).
+    :param resolved: the resolved, validated entry (budget included) and its env settings: the
+        worker trains from it (:meth:`train_run`), without reading or checking it again.
     :param overrides: the sweep's ``params``/``algo_params`` for this run (``-params``).
     :param env_kwargs: the sweep's ``env_kwargs`` (``--env-kwargs``).
     :param eval: evaluation settings.
@@ -129,7 +130,7 @@ class RunSpec:
     n_timesteps: int
     action_repeat: int
     observation: str
-    hyperparams: dict[str, Any] = field(hash=False, compare=False)
+    resolved: ResolvedHyperparams = field(hash=False, compare=False, repr=False)
     overrides: dict[str, Any] = field(hash=False, compare=False)
     env_kwargs: dict[str, Any] = field(hash=False, compare=False)
     eval: dict[str, int] = field(hash=False, compare=False)
@@ -137,6 +138,11 @@ class RunSpec:
     device: str = "auto"
     tensorboard: bool = False
     track: dict[str, Any] | None = field(default=None, hash=False, compare=False)
+
+    @property
+    def hyperparams(self) -> dict[str, Any]:
+        """The resolved entry (budget included)."""
+        return self.resolved.hyperparams
 
     @property
     def run_id(self) -> str:
@@ -160,38 +166,69 @@ class RunSpec:
             "device": self.device,
         }
 
-    def train_args(self) -> list[str]:
-        """``harness.train`` arguments that train this run (the same numbers, outside the sweep)."""
-        args = ["--algo", self.algo, "--env", self.task, "--protocol", self.protocol, "--seed", str(self.seed)]
-        args += ["-n", str(self.n_timesteps), "--eval-freq", str(self.eval["freq"])]
-        args += ["--eval-episodes", str(self.eval["episodes"]), "--n-eval-envs", str(self.eval["n_envs"])]
-        args += ["--device", self.device]
-        if self.overrides:
-            args += ["-params", *(f"{k}:{json.dumps(v)}" for k, v in self.overrides.items())]
-        if self.env_kwargs:
-            args += ["--env-kwargs", *(f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items())]
-        return args
+    def flags(
+        self,
+        sweep_root: Path,
+        *,
+        log_folder: Path | None = None,
+        num_threads: int = 0,
+        track_all: bool = False,
+        continue_from: Path | None = None,
+        from_step: int = 0,
+    ) -> TrainArgs:
+        """The ``harness.train`` flags of this run (the same numbers, inside the sweep or outside it).
 
-    def tracking_args(self, folder: Path, track_all: bool = False) -> list[str]:
-        """``harness.train``'s TensorBoard and W&B flags for this run in ``folder``.
-
+        :param sweep_root: the sweep folder (TensorBoard events go to ``<run>/tensorboard``).
+        :param log_folder: ``-f`` (default: the sweep folder).
+        :param num_threads: ``--num-threads``.
         :param track_all: track it even when the sweep file does not (``sweep run --track``).
+        :param continue_from: the checkpoint's model to continue (``-i``) ...
+        :param from_step: ... at this step, for the steps left (``-n``).
         """
-        track = self.track if self.track is not None or not track_all else {}
-        args = ["-tb", str(folder / "tensorboard")] if self.tensorboard or track is not None else []
-        if track is not None:
-            args += [
-                "--track",
-                "--wandb-group",
-                self.sweep,
-                "--wandb-project-name",
-                str(track.get("project", tracking.DEFAULT_PROJECT)),
-            ]
-            if track.get("entity"):
-                args += ["--wandb-entity", str(track["entity"])]
-            if track.get("tags"):
-                args += ["-tags", *map(str, track["tags"])]
-        return args
+        track = self._track(track_all)
+        tensorboard = self.tensorboard or track is not None
+        return TrainArgs(
+            algo=self.algo,
+            env=self.task,
+            protocol=self.protocol,
+            seed=self.seed,
+            n_timesteps=self.n_timesteps - from_step,
+            eval_freq=self.eval["freq"],
+            eval_episodes=self.eval["episodes"],
+            n_eval_envs=self.eval["n_envs"],
+            device=self.device,
+            log_folder=str(log_folder or sweep_root),
+            num_threads=num_threads,
+            hyperparams=[f"{k}:{json.dumps(v)}" for k, v in self.overrides.items()] or None,
+            env_kwargs=[f"{k}:{json.dumps(v)}" for k, v in self.env_kwargs.items()] or None,
+            trained_agent=str(continue_from) if continue_from else "",
+            tensorboard_log=str(self.folder(sweep_root) / "tensorboard") if tensorboard else "",
+            track=track is not None,
+            wandb_group=self.sweep if track is not None else None,
+            wandb_project_name=str((track or {}).get("project", tracking.DEFAULT_PROJECT)),
+            wandb_entity=(track or {}).get("entity") or None,
+            wandb_tags=[str(t) for t in (track or {}).get("tags", [])],
+        )
+
+    def train_run(
+        self,
+        sweep_root: Path,
+        num_threads: int,
+        track_all: bool = False,
+        continue_from: Path | None = None,
+        from_step: int = 0,
+    ) -> ResolvedRun:
+        """This run resolved, from the entry its sweep file resolved (nothing read or checked again).
+
+        The same run as ``harness.train`` with :meth:`flags` (``tests/test_resolved.py``).
+        """
+        flags = self.flags(
+            sweep_root, num_threads=num_threads, track_all=track_all, continue_from=continue_from, from_step=from_step
+        )
+        return from_hyperparams(flags, self.resolved)
+
+    def _track(self, track_all: bool) -> dict[str, Any] | None:
+        return self.track if self.track is not None or not track_all else {}
 
 
 def _plain(value: Any) -> Any:
@@ -343,7 +380,7 @@ def load_sweep(path: str | Path) -> Sweep:
                     resolved = resolve_hyperparams(algo, spec, protocol, None, overrides, env_kwargs)
                 except ConfigError as exc:
                     raise SweepError(f"{path.name}: {algo} on {task}: {exc}") from None
-                settings = check_env_kwargs(spec.name, resolved.env_kwargs)
+                settings = resolved.env
                 runs.append(
                     RunSpec(
                         sweep=name,
@@ -354,7 +391,7 @@ def load_sweep(path: str | Path) -> Sweep:
                         n_timesteps=int(resolved.hyperparams["n_timesteps"]),
                         action_repeat=settings.action_repeat,
                         observation=settings.observation.value,
-                        hyperparams=resolved.hyperparams,
+                        resolved=resolved,
                         overrides=overrides,
                         env_kwargs=env_kwargs,
                         eval=evaluation,

@@ -52,10 +52,11 @@ def find_run(runs: list[RunSpec], run_id: str) -> RunSpec:
     raise SweepError(f"no run {run_id!r} in this sweep (runs are named algo/task/seed, e.g. {runs[0].run_id!r})")
 
 
-def _write_fingerprint(folder: Path, spec: RunSpec, log_folder: Path) -> None:
+def _write_fingerprint(folder: Path, spec: RunSpec, sweep_root: Path) -> None:
     if (folder / FINGERPRINT).is_file():
         return
-    command = ["python", "-m", "harness.train", *spec.train_args(), "-f", str(log_folder)]
+    # The same run outside the sweep: harness.train into <log folder>/<algo>/<task>_<N>.
+    command = ["python", "-m", "harness.train", *spec.flags(sweep_root, log_folder=sweep_root.parent).to_argv()]
     write_yaml(
         folder / FINGERPRINT,
         {
@@ -105,7 +106,7 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int, t
         if (folder / DONE).is_file():
             return EXIT_DONE
         check_fingerprints([spec], sweep_root)
-        _write_fingerprint(folder, spec, sweep_root.parent)
+        _write_fingerprint(folder, spec, sweep_root)
         try:
             return _train(spec, sweep_file, folder, sweep_root, threads, track)
         except Exception:
@@ -119,7 +120,7 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int, t
 
 def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int, track: bool) -> int:
     import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
-    from harness.train import build_experiment, build_parser
+    from harness.train import build_experiment
 
     clean_stale_checkpoints(folder)
     # The newest checkpoint that verifies (the previous one when it is damaged); an error, never
@@ -127,9 +128,6 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
     found = usable_checkpoint(folder)
     checkpoint: Path | None = None
     state: dict[str, Any] | None = None
-    argv = [*spec.train_args(), "-f", str(sweep_root), "--num-threads", str(threads), "--verbose", "1"]
-    # A resumed run continues its W&B run: the id is kept in the run folder (harness.tracking).
-    argv += spec.tracking_args(folder, track_all=track)
     if found is None:
         _fresh_start(folder)
         from_step = 0
@@ -137,7 +135,11 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
         checkpoint, state = found
         from_step = int(state["num_timesteps"])
         restore_run_files(folder, state)
-        argv += ["-i", str(checkpoint / "model.zip"), "-n", str(spec.n_timesteps - from_step)]
+    # The run its sweep file resolved, handed on as it is (no command line in between); a
+    # resumed run continues its W&B run: the id is kept in the run folder (harness.tracking).
+    run = spec.train_run(
+        sweep_root, threads, track, checkpoint / "model.zip" if checkpoint else None, from_step=from_step
+    )
     (folder / ERROR).unlink(missing_ok=True)
     segment = _append_segment(folder, from_step)
     print(f"{spec.run_id}: segment {segment}, from step {from_step}, in {folder}", flush=True)
@@ -152,7 +154,7 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
         "segments": segment,
     }
     model, experiment = build_experiment(
-        build_parser().parse_args(argv), run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra
+        run, run_folder=str(folder), resuming=checkpoint is not None, extra_record=extra
     )
     code = EXIT_FAILED
     try:

@@ -1,0 +1,340 @@
+"""One training run, resolved once: ``harness.train``'s flags as a typed, frozen object.
+
+:func:`resolve` checks every flag, resolves the task, the registry entry, the hyperparameter
+entry and both envs' settings, and draws the seed when none is given, in that order and only
+there. What it returns, a :class:`ResolvedRun`, is what everything downstream takes:
+``harness.train``, each tuning trial (:meth:`ResolvedRun.for_trial`), the sweep worker
+(:func:`from_hyperparams`, from the runs its sweep file resolved) and the benchmarks. Their envs
+and models all come from one factory, :meth:`harness.experiment.Experiment.build_model`, which
+builds from the resolved values and never looks a name up or checks a setting again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import uuid
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import wrappers
+from harness import registry, run_record, threads, tracking, tuning
+from harness.cli_args import from_namespace
+from harness.config import PROTOCOLS, ResolvedHyperparams, resolve_hyperparams, resolve_recorded
+from harness.devices import check_device
+from harness.errors import ConfigError, check_int, choice_error
+from harness.registry import AlgoSpec
+from harness.values import parse_key_values
+from wrappers.factory import EnvSettings, check_env_kwargs
+from wrappers.registry import TaskSpec
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.base_class import BaseAlgorithm
+
+
+@dataclass(frozen=True)
+class TrainArgs:
+    """The flags of ``harness.train`` (``build_parser``'s, same names, same defaults), typed.
+
+    Built from argparse's result by :func:`harness.cli_args.from_namespace`, or directly by
+    code that trains a run without a command line (the sweep worker); the defaults here are
+    the parser's, which ``tests/test_resolved.py`` checks.
+    """
+
+    algo: str
+    env: str
+    protocol: str = "default"
+    tensorboard_log: str = ""
+    trained_agent: str = ""
+    n_timesteps: int = -1
+    num_threads: int = 0
+    log_interval: int = -1
+    eval_freq: int = 25000
+    eval_episodes: int = 5
+    n_eval_envs: int = 1
+    save_freq: int = -1
+    save_replay_buffer: bool = False
+    log_folder: str = "logs"
+    seed: int = -1
+    vec_env: str = "dummy"
+    device: str = "auto"
+    verbose: int = 1
+    env_kwargs: list[str] | None = None
+    eval_env_kwargs: list[str] | None = None
+    hyperparams: list[str] | None = None
+    conf_file: str | None = None
+    uuid: bool = False
+    progress: bool = False
+    # tuning (harness.tuning)
+    optimize_hyperparameters: bool = False
+    n_trials: int = 500
+    max_total_trials: int | None = None
+    n_jobs: int = 1
+    sampler: str = "tpe"
+    pruner: str = "median"
+    n_startup_trials: int = 10
+    n_evaluations: int | None = None
+    n_seeds: int = 1
+    storage: str | None = None
+    study_name: str | None = None
+    trial_id: int | None = None
+    export_best: str | None = None
+    # tracking (harness.tracking)
+    track: bool = False
+    wandb_project_name: str = tracking.DEFAULT_PROJECT
+    wandb_entity: str | None = None
+    wandb_tags: list[str] = field(default_factory=list)
+    wandb_group: str | None = None
+
+    @classmethod
+    def from_namespace(cls, namespace: argparse.Namespace) -> TrainArgs:
+        """The flags argparse parsed (``build_parser().parse_args(argv)``)."""
+        return from_namespace(cls, namespace)
+
+    def as_namespace(self, **changes: Any) -> argparse.Namespace:
+        """The flags as argparse's ``Namespace`` (what rl-zoo's ``ExperimentManager`` keeps)."""
+        return argparse.Namespace(**{**dataclasses.asdict(self), **changes})
+
+    def to_argv(self) -> list[str]:
+        """The command-line arguments that parse back to these flags (those off their defaults)."""
+        from harness.train import build_parser
+
+        argv: list[str] = []
+        for action in build_parser()._actions:
+            if not action.option_strings or action.dest == "help":
+                continue
+            value = getattr(self, action.dest)
+            if value == action.default and action.required is False:
+                continue
+            flag = action.option_strings[0]
+            if isinstance(action, argparse._StoreTrueAction):
+                argv.append(flag)
+            elif isinstance(value, list):
+                argv += [flag, *map(str, value)]
+            else:
+                argv += [flag, str(value)]
+        return argv
+
+
+@dataclass(frozen=True)
+class ResolvedRun:
+    """Everything one run of ``harness.train`` means, checked and resolved.
+
+    :param args: the flags as given (``seed`` may be -1: :attr:`seed` is the one used).
+    :param algo: the algorithm's registry entry.
+    :param algo_cls: its class.
+    :param resolved: the validated hyperparameter entry, with where it came from and the
+        training envs' settings.
+    :param eval_env_kwargs: ``--eval-env-kwargs`` (merged over the entry's for evaluation envs).
+    :param eval_env: the evaluation envs' settings.
+    :param seed: the training seed (drawn when ``--seed`` is negative).
+    :param n_timesteps: the budget in agent steps (``-n``, or the entry's ``n_timesteps``).
+    :param uuid_str: the run folder's suffix (``-uuid``), or empty.
+    """
+
+    args: TrainArgs
+    algo: AlgoSpec
+    algo_cls: type[BaseAlgorithm]
+    resolved: ResolvedHyperparams
+    eval_env_kwargs: dict[str, Any]
+    eval_env: EnvSettings
+    seed: int
+    n_timesteps: int
+    uuid_str: str = ""
+
+    @property
+    def task(self) -> TaskSpec:
+        """The task."""
+        return self.resolved.task
+
+    @property
+    def env(self) -> EnvSettings:
+        """The training envs' settings."""
+        return self.resolved.env
+
+    @property
+    def hyperparams(self) -> dict[str, Any]:
+        """The validated entry (plain YAML values)."""
+        return self.resolved.hyperparams
+
+    def for_trial(self, resolved: ResolvedHyperparams, seed: int) -> ResolvedRun:
+        """This run with a tuning trial's entry and seed (its evaluation settings follow the entry).
+
+        :raises ConfigError: when ``--eval-env-kwargs`` do not fit the trial's env settings.
+        """
+        if resolved.task != self.task or resolved.algo != self.algo.name:
+            raise ConfigError(f"internal: a trial of {resolved.algo} on {resolved.task.name} for {self.algo.name}")
+        eval_env = _eval_settings(resolved, self.eval_env_kwargs)
+        budget = int(resolved.hyperparams["n_timesteps"])
+        return dataclasses.replace(self, resolved=resolved, eval_env=eval_env, seed=seed, n_timesteps=budget)
+
+
+def _eval_settings(resolved: ResolvedHyperparams, eval_env_kwargs: dict[str, Any]) -> EnvSettings:
+    if not eval_env_kwargs:
+        return resolved.env
+    return check_env_kwargs(resolved.task.name, {**resolved.env_kwargs, **eval_env_kwargs})
+
+
+def _check_flags(args: TrainArgs) -> None:
+    """The cheap checks of every flag, in the order the CLI reports them."""
+    if args.protocol not in PROTOCOLS and not args.conf_file:
+        raise choice_error("--protocol", args.protocol, PROTOCOLS)
+    check_device("--device", args.device)
+    check_int("--eval-episodes", args.eval_episodes)
+    check_int("--n-eval-envs", args.n_eval_envs)
+    threads.check(args.num_threads)
+    if args.vec_env not in ("dummy", "subproc"):
+        raise choice_error("--vec-env", args.vec_env, ("dummy", "subproc"))
+    if args.verbose not in (0, 1, 2):
+        raise ConfigError(f"--verbose must be 0, 1 or 2, got {args.verbose}")
+    if args.log_interval not in (-1, -2):  # -1: the algorithm's default, -2: no logging
+        check_int("--log-interval (or -1: default, -2: none)", args.log_interval)
+    if args.n_timesteps != -1:  # -1: the hyperparameter file's budget
+        check_int("--n-timesteps", args.n_timesteps)
+    if args.trained_agent:
+        path = Path(args.trained_agent)
+        if path.suffix != ".zip" or not path.is_file():
+            raise ConfigError(f"-i/--trained-agent must be an existing .zip model, got {args.trained_agent!r}")
+        check_model_zip(path, args.algo)
+
+
+def check_model_zip(path: Path, algo: str) -> None:
+    """Refuse a model file SB3 could not load, before any run folder exists.
+
+    :raises ConfigError: for a file that is not a zip, lacks SB3's ``data`` entry, or was saved
+        by another algorithm.
+    """
+    from harness.algos import get_algo
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+            archive.testzip()
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError) as exc:
+        reason = "not a zip file" if isinstance(exc, zipfile.BadZipFile) else f"{type(exc).__name__}: {exc}"
+        raise ConfigError(f"-i/--trained-agent {str(path)!r} is not a readable SB3 model ({reason})") from None
+    saved = data.get("policy_class", {}).get("__module__")
+    allowed = {cls.__module__ for cls in get_algo(algo).policy_aliases.values()}
+    if saved is not None and saved not in allowed:
+        raise ConfigError(
+            f"-i/--trained-agent {str(path)!r} holds a {saved} policy, which {algo} cannot load "
+            f"(its policies live in {', '.join(sorted(allowed))})"
+        )
+
+
+def recorded_config(model: Path, task: str) -> tuple[Path, str] | None:
+    """The ``config.yml`` of the run a model zip belongs to, and that run's protocol.
+
+    rl-zoo's layout: ``<run>/<task>/config.yml`` beside ``<run>/<task>.zip``, ``best_model.zip``
+    and ``rl_model_<k>_steps.zip``; a hub folder keeps it beside the model. ``None`` for a bare
+    zip (and for the sweep's resume checkpoints, which rebuild the sweep's own settings).
+    """
+    for folder in (model.parent / task, model.parent):
+        config = folder / "config.yml"
+        if config.is_file():
+            record = run_record.read_mapping(folder / "run.yml", missing_ok=True)
+            return config, str(record.get("protocol") or "custom")
+    return None
+
+
+def check_tensorboard() -> None:
+    """Import what SB3's TensorBoard output needs, so ``-tb`` fails before anything is built.
+
+    SB3 itself swallows the ImportError at import time and raises only inside ``learn()``,
+    after the run folder exists.
+
+    :raises ConfigError: when ``torch.utils.tensorboard`` (the ``tensorboard`` package) cannot be imported.
+    """
+    try:
+        import torch.utils.tensorboard  # noqa: F401
+    except ImportError as exc:
+        raise ConfigError(f"-tb needs the tensorboard package ({exc}): pip install tensorboard") from None
+
+
+def resolve(args: TrainArgs) -> ResolvedRun:
+    """Check every flag and resolve the run ``args`` describe; nothing is built or written.
+
+    :raises ConfigError: for the first invalid flag or hyperparameter (one line, naming it).
+    """
+    from harness.algos import get_algo
+
+    spec = registry.get(args.algo)
+    algo_cls = get_algo(args.algo)
+    if args.tensorboard_log or args.track:
+        check_tensorboard()
+    tracking.check(args)
+    task = wrappers.resolve_task(args.env)
+    _check_flags(args)
+    tuning.check_arguments(args)
+    overrides = parse_key_values(args.hyperparams, "-params")
+    if args.trial_id is not None:
+        # A tuned trial's entry, with -params still on top (rl-zoo's order).
+        overrides = {**tuning.trial_hyperparams(args, task.name), **overrides}
+    env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
+    eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
+    recorded = recorded_config(Path(args.trained_agent), task.name) if args.trained_agent else None
+    if recorded is not None and args.conf_file:
+        raise ConfigError(f"-i {args.trained_agent} continues with its run's {recorded[0]}; -conf cannot replace it")
+    if recorded is not None:
+        config_path, protocol = recorded
+        print(f"Continuing with the hyperparameters of {config_path} (-params on top)", file=sys.stderr)
+        resolved = resolve_recorded(args.algo, task, config_path, protocol, overrides, env_kwargs)
+    else:
+        resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
+    return _assemble(args, spec, algo_cls, resolved, eval_env_kwargs)
+
+
+def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> ResolvedRun:
+    """The run of ``args`` whose entry was resolved already (a sweep file's run): flags checked, nothing re-read.
+
+    ``resolved`` must be what ``args``'s ``--protocol``, ``-conf``, ``-params`` and
+    ``--env-kwargs`` resolve to (the sweep resolved its runs from the same values); those
+    flags are recorded (``args.yml``), not read again.
+
+    :raises ConfigError: for an invalid flag.
+    """
+    if args.algo != resolved.algo or args.env != resolved.task.name:
+        theirs = f"{resolved.algo} on {resolved.task.name}"
+        raise ConfigError(f"internal: {args.algo} on {args.env} beside an entry of {theirs}")
+    from harness.algos import get_algo
+
+    if args.tensorboard_log or args.track:
+        check_tensorboard()
+    tracking.check(args)
+    _check_flags(args)
+    tuning.check_arguments(args)
+    eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
+    return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, eval_env_kwargs)
+
+
+def _assemble(
+    args: TrainArgs,
+    spec: AlgoSpec,
+    algo_cls: type[BaseAlgorithm],
+    resolved: ResolvedHyperparams,
+    eval_env_kwargs: dict[str, Any],
+) -> ResolvedRun:
+    import numpy as np
+
+    eval_env = _eval_settings(resolved, eval_env_kwargs)
+    seed = args.seed
+    if seed < 0:
+        seed = int(np.random.default_rng().integers(2**31 - 1))
+        if not args.optimize_hyperparameters:
+            print(f"Seed {seed} (drawn; recorded in run.yml; --seed {seed} repeats it)", file=sys.stderr)
+    budget = args.n_timesteps if args.n_timesteps > 0 else int(resolved.hyperparams["n_timesteps"])
+    return ResolvedRun(
+        args=args,
+        algo=spec,
+        algo_cls=algo_cls,
+        resolved=resolved,
+        eval_env_kwargs=eval_env_kwargs,
+        eval_env=eval_env,
+        seed=seed,
+        n_timesteps=budget,
+        uuid_str=f"_{uuid.uuid4()}" if args.uuid else "",
+    )

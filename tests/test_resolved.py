@@ -1,0 +1,154 @@
+"""One resolved run: ``harness.train``'s flags resolved once, and everything built from that."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import wrappers
+from harness import registry, run_record
+from harness.algos import get_algo
+from harness.config import resolve_hyperparams, resolve_recorded, validate_hyperparams
+from harness.resolved import ResolvedRun, TrainArgs, resolve
+from harness.sweeps import worker
+from harness.sweeps.spec import load_sweep
+from harness.sweeps.state import DONE
+from harness.train import build_experiment, build_parser, parse_args
+from wrappers.errors import EnvConfigError
+from wrappers.factory import check_env_kwargs, resolve_settings
+
+TASK = "reach_site_features"
+#: Everything that looks a name up or checks a setting: none may run once a run is resolved.
+RESOLVERS: tuple[Callable[..., Any], ...] = (
+    wrappers.resolve_task,
+    resolve_settings,
+    check_env_kwargs,
+    validate_hyperparams,
+    resolve_hyperparams,
+    resolve_recorded,
+    registry.get,
+    get_algo,
+)
+
+
+def forbid_resolving(
+    monkeypatch: pytest.MonkeyPatch, resolvers: tuple[Callable[..., Any], ...] = RESOLVERS
+) -> list[str]:
+    """Replace every resolver, wherever a module of the project imported it, by one that records its call."""
+    calls: list[str] = []
+    for module in list(sys.modules.values()):
+        name = getattr(module, "__name__", "")
+        if name.split(".")[0] not in ("harness", "wrappers", "drqv2", "vpg"):
+            continue
+        for attr, value in list(vars(module).items()):
+            for resolver in resolvers:
+                if value is resolver:
+
+                    def called(*args: Any, _name: str = resolver.__name__, **kwargs: Any) -> Any:
+                        calls.append(_name)
+                        raise AssertionError(f"{_name} called after the run was resolved")
+
+                    monkeypatch.setattr(module, attr, called)
+    return calls
+
+
+def test_train_args_defaults_are_the_parsers() -> None:
+    parsed = parse_args(["--algo", "sac", "--env", TASK])
+    assert parsed == TrainArgs(algo="sac", env=TASK)
+
+
+def test_train_args_round_trip_through_the_command_line() -> None:
+    args = TrainArgs(
+        algo="ppo",
+        env=TASK,
+        protocol="paper",
+        n_timesteps=1000,
+        seed=3,
+        hyperparams=["n_steps:64", "normalize:true"],
+        env_kwargs=["action_repeat:2"],
+        save_replay_buffer=True,
+        wandb_tags=["a", "b"],
+        num_threads=1,
+    )
+    assert parse_args(args.to_argv()) == args
+    assert parse_args(TrainArgs(algo="sac", env=TASK).to_argv()) == TrainArgs(algo="sac", env=TASK)
+    # A flag added to the parser but not to TrainArgs is caught (here: one too many).
+    parser = build_parser()
+    parser.add_argument("--new-flag", default=1)
+    namespace = parser.parse_args(["--algo", "sac", "--env", TASK])
+    with pytest.raises(TypeError, match="disagree"):
+        TrainArgs.from_namespace(namespace)
+
+
+def test_a_resolved_run_is_frozen_and_draws_its_seed_once(capsys: Any) -> None:
+    run = resolve(parse_args(["--algo", "sac", "--env", TASK]))
+    assert run.args.seed == -1 and run.seed >= 0
+    assert f"Seed {run.seed}" in capsys.readouterr().err
+    with pytest.raises(AttributeError):
+        run.seed = 1  # type: ignore[misc]
+    assert run.n_timesteps == run.hyperparams["n_timesteps"]
+    assert run.env.action_repeat == run.eval_env.action_repeat == 2
+    assert run.algo.name == "sac" and run.algo_cls is get_algo("sac")
+
+
+def test_eval_env_kwargs_resolve_into_their_own_settings() -> None:
+    run = resolve(parse_args(["--algo", "sac", "--env", TASK, "--eval-env-kwargs", "action_repeat:4", "--seed", "0"]))
+    assert (run.env.action_repeat, run.eval_env.action_repeat) == (2, 4)
+    with pytest.raises(EnvConfigError, match="action_repeat"):
+        resolve(parse_args(["--algo", "sac", "--env", TASK, "--eval-env-kwargs", "action_repeat:0"]))
+
+
+@pytest.mark.parametrize(
+    ("algo", "params"),
+    [
+        ("sac", ["learning_starts:64", "batch_size:32", "buffer_size:1000"]),
+        ("ppo", ["n_steps:64", "batch_size:32", "n_envs:2", "normalize:true"]),
+    ],
+)
+def test_nothing_is_resolved_again_once_the_run_is(
+    algo: str, params: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    argv = ["--algo", algo, "--env", TASK, "-n", "128", "--eval-freq", "64", "--eval-episodes", "1"]
+    argv += ["--seed", "0", "-f", str(tmp_path), "--num-threads", "1", "--verbose", "0", "-params", *params]
+    run = resolve(parse_args(argv))
+    calls = forbid_resolving(monkeypatch)
+    model, experiment = build_experiment(run)
+    experiment.learn(model)
+    experiment.save_trained_model(model)
+    experiment.write_run_record("finished", model)
+    assert calls == []
+    record = run_record.read_mapping(Path(experiment.params_path) / "run.yml")
+    assert record["env"] == run.env.as_dict() and record["seed"] == 0
+    assert (Path(experiment.save_path) / "evaluations.npz").is_file()
+    assert model.num_timesteps >= 128
+
+
+def test_the_sweep_worker_trains_the_run_its_sweep_resolved(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    sweep_file = tmp_path / "s.yml"
+    sweep_file.write_text(
+        "name: s\nalgos: [sac]\ntasks: [reach_site_features]\nseeds: [0]\nn_timesteps: 128\n"
+        "params: {learning_starts: 64, batch_size: 32}\neval: {freq: 64, episodes: 1}\ncheckpoint_freq: 64\n"
+    )
+    spec = load_sweep(sweep_file).runs[0]
+    root = tmp_path / "runs" / "s"
+    # The run the worker trains is the one harness.train resolves from the same flags.
+    handed = spec.train_run(root, num_threads=1)
+    parsed = resolve(parse_args(spec.flags(root, num_threads=1).to_argv()))
+    assert isinstance(handed, ResolvedRun)
+    assert (handed.hyperparams, handed.env, handed.seed, handed.n_timesteps) == (
+        parsed.hyperparams,
+        parsed.env,
+        parsed.seed,
+        parsed.n_timesteps,
+    )
+    assert handed.args == parsed.args
+    # The worker's one resolution is its sweep file's (load_sweep) and the registry entry of the
+    # run's algorithm (spec.train_run); its task, entry and env settings are never resolved again.
+    calls = forbid_resolving(monkeypatch, tuple(r for r in RESOLVERS if r not in (registry.get, get_algo)))
+    assert worker.train_run(spec, sweep_file, root, threads=1) == worker.EXIT_DONE
+    assert calls == []
+    assert run_record.read_mapping(spec.folder(root) / DONE)["num_timesteps"] >= 128
