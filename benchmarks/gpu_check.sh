@@ -3,8 +3,11 @@
 #
 #   bash benchmarks/gpu_check.sh [OUT_DIR]      # default: results/gpu/<card name>
 #
-# Needs the project's Python environment on that machine (`make setup` there, or the project's
-# wheels carried in and installed with pip --no-index) and MUJOCO_GL=egl rendering on the GPU.
+# Needs the project's Python environment on that machine: `make setup` where that works, or on
+# the lent machines (Python 3.12, their own torch, no network) the device pack that
+# benchmarks/device_pack.py builds, carried as .devicepack and installed first:
+#   source .devicepack/install.sh && bash benchmarks/gpu_check.sh
+# and MUJOCO_GL=egl rendering on the GPU.
 # Every step is bounded with `timeout`, so one that hangs cannot eat the others' time; a step
 # that fails is recorded in its log and the next one runs. What it writes:
 #   system.txt      the card, driver, torch/CUDA versions, CPU count
@@ -14,7 +17,12 @@
 #                   they hide behind the update), and EGL agent steps/s (frames/s) of reach_site
 #   profile.txt     benchmarks/drqv2_profile.py --device cuda: DrQ-v2 (reference arithmetic,
 #                   default, pinned + prefetch) and pixel SAC time split, steps/s against the first
-#   sharing.txt     1, 2 and 4 DrQ-v2 runs on reach_duplo sharing the GPU: agent steps/s each
+#   sharing.txt     1 and 2 DrQ-v2 runs on reach_duplo sharing the GPU: agent steps/s each
+#   learning.txt    DrQ-v2 on reach_duplo at the default protocol (the reference's settings) for
+#   learning.png    about 5 minutes, evaluated every 10k agent steps, beside the reference's own
+#                   published curve (benchmarks/learning_check.py): a sanity check of learning,
+#                   one seed, a short budget, not a result
+# The steps' limits add up to about 10 minutes.
 set -u
 PY=${PYTHON:-python}
 export MUJOCO_GL=egl PYTHONUNBUFFERED=1
@@ -30,9 +38,9 @@ step() {  # step NAME SECONDS COMMAND...: run one bounded step, its output into 
   tail -3 "$OUT/$name"
 }
 step system.txt 30 bash -c "nvidia-smi; $PY -c 'import torch, os; print(torch.__version__, torch.version.cuda, torch.cuda.get_device_name(0), os.cpu_count(), \"CPUs\")'"
-step gpu_tests.txt 120 $PY -m pytest -q -p no:cacheprovider -m gpu tests/test_gpu.py
-step speed.txt 150 $PY benchmarks/drqv2_speed.py --device cuda --repeats 3 --env-seconds 10
-step profile.txt 180 $PY benchmarks/drqv2_profile.py --device cuda --seed-steps 500 --train-steps 300 \
+step gpu_tests.txt 90 $PY -m pytest -q -p no:cacheprovider -m gpu tests/test_gpu.py
+step speed.txt 100 $PY benchmarks/drqv2_speed.py --device cuda --repeats 2 --env-seconds 10
+step profile.txt 100 $PY benchmarks/drqv2_profile.py --device cuda --seed-steps 500 --train-steps 200 \
   --algos drqv2:reference-arithmetic drqv2 drqv2:pinned-prefetch sac
 sharing() {  # N runs of DrQ-v2 at once, each 3000 agent steps after a 1000-step seed phase
   local n=$1 dir; dir=$(mktemp -d)
@@ -48,5 +56,14 @@ sharing() {  # N runs of DrQ-v2 at once, each 3000 agent steps after a 1000-step
   grep -l -i error "$dir"/log* 2>/dev/null | sed 's/^/  failed: /'
 }
 export -f sharing; export PY
-step sharing.txt 170 bash -c "sharing 1; sharing 2; sharing 4"
+step sharing.txt 80 bash -c "sharing 1; sharing 2"
+learning() {  # DrQ-v2 on reach_duplo until SIGINT at the time limit (the run saves and records itself)
+  local dir; dir=$(mktemp -d)
+  timeout -s INT 290 $PY -m harness.train --algo drqv2 --env reach_duplo --device cuda --seed 0 -n 500000 \
+    --eval-freq 10000 --eval-episodes 5 --verbose 0 -f "$dir" > "$dir/train.log" 2>&1
+  tail -3 "$dir/train.log"
+  $PY benchmarks/learning_check.py "$dir/drqv2/reach_duplo_1" --out "$OUT/learning.png"
+}
+export -f learning; export OUT
+step learning.txt 320 bash -c learning
 echo "gpu_check: figures in $OUT"

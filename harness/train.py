@@ -120,7 +120,9 @@ def train(run: ResolvedRun) -> str:
             _fresh_seed_phase_without_replay(model)
         experiment.learn(model)
         experiment.save_trained_model(model)
-        experiment.write_run_record(status="finished", model=model)
+        # Ctrl-C (or SIGINT from a time limit) saves the model as it is: a run that stopped
+        # short of its budget says so, and reports leave it out.
+        experiment.write_run_record(status="interrupted" if experiment.interrupted else "finished", model=model)
         exit_code = 0
     finally:
         tracking.finish(experiment.tracked, exit_code)

@@ -89,7 +89,7 @@ def test_a_resolved_run_is_frozen_and_draws_its_seed_once(capsys: Any) -> None:
     assert run.args.seed == -1 and run.seed >= 0
     assert f"Seed {run.seed}" in capsys.readouterr().err
     with pytest.raises(AttributeError):
-        run.seed = 1  # type: ignore[misc]
+        run.seed = 1
     assert run.n_timesteps == run.hyperparams["n_timesteps"]
     assert run.env.action_repeat == run.eval_env.action_repeat == 2
     assert run.algo.name == "sac" and run.algo_cls is get_algo("sac")

@@ -100,6 +100,33 @@ def read_monitor(folder: Path) -> tuple[np.ndarray, np.ndarray]:
     return returns, ends
 
 
+def read_run(folder: Path) -> Run | str:
+    """The run in ``folder`` (rl-zoo layout), whatever its status, or why it cannot be read."""
+    record_path = next(folder.glob("*/run.yml"), None)
+    if record_path is None or not any(folder.glob("*.monitor.csv")):
+        return f"{folder}: not a run folder (no <task>/run.yml and monitor file)"
+    record = run_record.read_mapping(record_path)
+    returns, ends = read_monitor(folder)
+    if len(returns) == 0:
+        return f"{folder}: no finished training episode"
+    eval_steps, eval_returns = np.empty(0, np.int64), np.empty(0)
+    if (folder / "evaluations.npz").is_file():
+        data = np.load(folder / "evaluations.npz")
+        eval_steps, eval_returns = data["timesteps"].astype(np.int64), data["results"].mean(axis=1)
+    return Run(
+        folder=folder,
+        algo=str(record["algo"]),
+        task=str(record["task"]),
+        seed=int(record["seed"]),
+        steps=int(record.get("num_timesteps", ends[-1])),
+        returns=returns,
+        episode_end=ends,
+        eval_steps=eval_steps,
+        eval_returns=eval_returns,
+        record=record,
+    )
+
+
 def load_runs(root: Path) -> tuple[list[Run], list[str]]:
     """Every finished run under ``root`` (rl-zoo layout), and a note for every folder skipped."""
     runs: list[Run] = []
@@ -112,28 +139,11 @@ def load_runs(root: Path) -> tuple[list[Run], list[str]]:
         if record.get("status") != "finished":
             skipped.append(f"{folder}: status {record.get('status')!r}")
             continue
-        returns, ends = read_monitor(folder)
-        if len(returns) == 0:
-            skipped.append(f"{folder}: no finished training episode")
-            continue
-        eval_steps, eval_returns = np.empty(0, np.int64), np.empty(0)
-        if (folder / "evaluations.npz").is_file():
-            data = np.load(folder / "evaluations.npz")
-            eval_steps, eval_returns = data["timesteps"].astype(np.int64), data["results"].mean(axis=1)
-        runs.append(
-            Run(
-                folder=folder,
-                algo=str(record["algo"]),
-                task=str(record["task"]),
-                seed=int(record["seed"]),
-                steps=int(record.get("num_timesteps", ends[-1])),
-                returns=returns,
-                episode_end=ends,
-                eval_steps=eval_steps,
-                eval_returns=eval_returns,
-                record=record,
-            )
-        )
+        run = read_run(folder)
+        if isinstance(run, str):
+            skipped.append(run)
+        else:
+            runs.append(run)
     return runs, skipped
 
 
