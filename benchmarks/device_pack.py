@@ -250,8 +250,9 @@ def check(pack: Path, python312: str, venv: Path) -> None:
         subprocess.run([python312, "-m", "venv", str(venv)], check=True)
     py = str(venv / "bin" / "python")
     # The image's side: torch 2.11 (PyPI's CUDA build runs on the CPU too) and the image's packages
-    # the check uses, at the image's versions where known, else PyPI's current ones.
-    needed = sorted(IMAGE_HAS & set(traced_distributions(str(ROOT / ".venv" / "bin" / "python"))))
+    # that this project's venv has too, at the image's versions where known, else PyPI's current ones.
+    ours = {normal(d.metadata["Name"]) for d in md.distributions()}
+    needed = sorted(IMAGE_HAS & ours)
     pins = [f"{n}=={IMAGE_VERSIONS[n]}" if n in IMAGE_VERSIONS else n for n in needed]
     subprocess.run([py, "-m", "pip", "install", "-q", "torch==2.11.0", *pins], check=True)
     site = Path("/tmp/device-pack-site")

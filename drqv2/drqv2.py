@@ -78,7 +78,10 @@ class DrQV2(OffPolicyAlgorithm):
     :param augmentation_pad: the random shift in pixels (0: no augmentation).
     :param augmentation_mode: ``"grid_sample"`` (the reference's bilinear sampling) or ``"crop"``
         (the same shifts as an exact integer crop on uint8: faster, equal up to rounding).
-    :param compute_dtype: ``"float32"`` or ``"bfloat16"``: autocast for the convolutions.
+    :param compute_dtype: ``"float32"``, ``"bfloat16"`` (autocast for the convolutions) or
+        ``"auto"``: bfloat16 where the device computes it natively (AMX or AVX-512 BF16 CPUs,
+        Ampere and newer GPUs), float32 elsewhere. A saved ``auto`` is resolved again where
+        the model is loaded; :attr:`compute_dtype_in_use` says what runs.
     :param channels_last: NHWC memory format for the convolutions (faster on CPU with oneDNN).
     :param prefetch: draw the next replay batch on a background thread during each update
         (needs :class:`~drqv2.buffers.FrameStackReplayBuffer`; see :mod:`drqv2.prefetch`).
@@ -169,6 +172,11 @@ class DrQV2(OffPolicyAlgorithm):
             self._setup_model()
 
     # ------------------------------------------------------------------ setup
+
+    @property
+    def compute_dtype_in_use(self) -> str:
+        """The convolutions' precision on this device (``compute_dtype`` with ``auto`` resolved)."""
+        return str(getattr(self.policy.features_extractor, "compute_dtype", self.compute_dtype))
 
     def _check_settings(self) -> None:
         # Run on construction *and* on load (SB3's load and rl-zoo's resume overwrite

@@ -29,8 +29,10 @@ from torch import nn
 
 from drqv2.errors import DrQV2ConfigError, check_int, did_you_mean
 
-#: Precisions for the convolutions (``compute_dtype``): ``bfloat16`` runs them under autocast.
-COMPUTE_DTYPES = ("float32", "bfloat16")
+#: Precisions for the convolutions (``compute_dtype``): ``bfloat16`` runs them under autocast;
+#: ``auto`` picks bfloat16 where the hardware computes it natively, else float32
+#: (:func:`resolve_compute_dtype`).
+COMPUTE_DTYPES = ("float32", "bfloat16", "auto")
 
 #: The action clamp of the reference's ``TruncatedNormal`` (``[-1 + eps, 1 - eps]``).
 _CLAMP_EPS = 1e-6
@@ -45,6 +47,32 @@ def check_compute_dtype(value: object) -> str:
         hint = did_you_mean(str(value), COMPUTE_DTYPES)
         raise DrQV2ConfigError(f"compute_dtype must be one of {list(COMPUTE_DTYPES)}, got {value!r}.{hint}")
     return str(value)
+
+
+def native_bfloat16(device: th.device) -> bool:
+    """Whether ``device`` computes bfloat16 convolutions natively (fast), not by emulation.
+
+    CUDA: what ``torch.cuda.is_bf16_supported`` says (Ampere and newer). CPU: AMX or AVX-512
+    BF16, as oneDNN needs for its bfloat16 kernels; elsewhere (AVX2-only CPUs) torch falls back
+    to a reference convolution, measured 9x slower than float32 on one such CPU (an AMD EPYC,
+    one 32-channel 3x3 conv at batch 256, channels_last, 1 thread: 1.58 s against 0.17 s).
+    """
+    if device.type == "cuda":
+        return bool(th.cuda.is_bf16_supported())
+    if device.type != "cpu":
+        return False
+    return bool(th.cpu._is_amx_tile_supported() or th.cpu._is_avx512_bf16_supported())
+
+
+def resolve_compute_dtype(value: str, device: th.device) -> str:
+    """``compute_dtype`` as run on ``device``: ``auto`` becomes ``bfloat16`` or ``float32``.
+
+    :raises DrQV2ConfigError: for an unknown value.
+    """
+    value = check_compute_dtype(value)
+    if value != "auto":
+        return value
+    return "bfloat16" if native_bfloat16(device) else "float32"
 
 
 def weight_init(module: nn.Module) -> None:
@@ -273,7 +301,8 @@ class DrQV2Policy(BasePolicy):
     def set_compute(self, compute_dtype: str, channels_last: bool) -> None:
         """Choose the convolutions' precision and memory format (numerics only, not the maths).
 
-        :param compute_dtype: ``float32`` or ``bfloat16`` (autocast around the convolutions).
+        :param compute_dtype: ``float32``, ``bfloat16`` (autocast around the convolutions), or
+            ``auto`` (bfloat16 where this policy's device computes it natively).
         :param channels_last: keep conv inputs and weights in NHWC memory format (faster with
             oneDNN on CPU, including AMX bfloat16 kernels).
         :raises DrQV2ConfigError: for an unknown ``compute_dtype``.
@@ -281,7 +310,7 @@ class DrQV2Policy(BasePolicy):
         encoder = self.features_extractor
         if not isinstance(encoder, DrQV2Encoder):
             return
-        encoder.compute_dtype = check_compute_dtype(compute_dtype)
+        encoder.compute_dtype = resolve_compute_dtype(compute_dtype, self.device)
         encoder.channels_last = bool(channels_last)
         # Changes strides only; values, names and optimizer bindings stay the same tensors.
         memory_format = th.channels_last if channels_last else th.contiguous_format

@@ -395,6 +395,9 @@ class Experiment(ExperimentManager):
         }
         if model is not None:
             record["num_timesteps"] = int(model.num_timesteps)
+            if hasattr(model, "compute_dtype_in_use"):
+                # compute_dtype: auto resolves per machine (drqv2.policies.resolve_compute_dtype).
+                record["compute_dtype_in_use"] = model.compute_dtype_in_use
             record["finished_at"] = run_record.now()
             record["wall_time_s"] = round(time.time() - self.started, 1)
         return record

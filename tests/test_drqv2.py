@@ -566,14 +566,16 @@ def test_cli_trains_saves_and_resumes_drqv2(tmp_path: Path) -> None:
     for name in ("reach_site.zip", "best_model.zip", "evaluations.npz", "replay_buffer.pkl"):
         assert (run / name).is_file(), name
     config = yaml.safe_load((run / "reach_site" / "config.yml").read_text())
-    assert config["compute_dtype"] == "bfloat16" and config["channels_last"] is True
+    assert config["compute_dtype"] == "auto" and config["channels_last"] is True
     assert config["stddev_schedule"] == "linear(1.0,0.1,500000)" and config["n_steps"] == 3
     assert config["replay_buffer_class"] == "FrameStackReplayBuffer"
     assert yaml.safe_load((run / "reach_site" / "run.yml").read_text())["status"] == "finished"
     resume = cli_args(tmp_path, extra=["--save-replay-buffer", "-i", str(run / "reach_site.zip")])
     assert main(resume) == 0
     model = DrQV2.load(tmp_path / "drqv2" / "reach_site_2" / "reach_site.zip", device="cpu")
-    assert model.num_timesteps == 200 and model.compute_dtype == "bfloat16"
+    assert model.num_timesteps == 200 and model.compute_dtype == "auto"
+    record = yaml.safe_load((tmp_path / "drqv2" / "reach_site_2" / "reach_site" / "run.yml").read_text())
+    assert record["compute_dtype_in_use"] == model.compute_dtype_in_use in ("float32", "bfloat16")
     model.load_replay_buffer(tmp_path / "drqv2" / "reach_site_2" / "replay_buffer.pkl")
     assert isinstance(model.replay_buffer, FrameStackReplayBuffer) and model.replay_buffer.size() == 200
 
@@ -651,7 +653,10 @@ def test_frame_buffer_serves_sb3_off_policy_algorithms(algo: type[SAC | TD3]) ->
             ["-params", "stddev_schedule:linear(1.0,0.1)"],
             "stddev_schedule must be a number or 'linear(init,final,duration)'",
         ),
-        (["-params", "compute_dtype:bfloat"], "compute_dtype must be one of ['float32', 'bfloat16'], got 'bfloat'"),
+        (
+            ["-params", "compute_dtype:bfloat"],
+            "compute_dtype must be one of ['float32', 'bfloat16', 'auto'], got 'bfloat'",
+        ),
         (["-params", "stddev_clip:-1"], "stddev_clip must be a finite number >= 0, got -1"),
         (["-params", "augmentation_mode:bilinear"], "augmentation_mode must be one of ['grid_sample', 'crop']"),
         (["-params", "replay_buffer_class:FrameReplay"], "Did you mean: 'FrameStackReplayBuffer'"),
@@ -679,9 +684,27 @@ def test_protocol_files() -> None:
         assert (hp["batch_size"], hp["n_steps"], hp["gamma"], hp["tau"], hp["stddev_clip"]) == (256, 3, 0.99, 0.01, 0.3)
         assert (hp["learning_starts"], hp["train_freq"], hp["gradient_steps"]) == (2000, 2, 1)
     default = resolve_hyperparams("drqv2", resolve_task("reach_duplo"), "default").hyperparams
-    assert default["compute_dtype"] == "bfloat16" and default["buffer_size"] == 800_000
+    assert default["compute_dtype"] == "auto" and default["buffer_size"] == 800_000
     assert default["augmentation_mode"] == "crop" and hp["augmentation_mode"] == "grid_sample"
     # 800k transitions in the frame buffer fit a 24 GB machine with room for the rest.
     space = spaces.Box(0, 255, (9, 84, 84), np.uint8)
     small = FrameStackReplayBuffer(8000, space, spaces.Box(-1, 1, (9,)), device="cpu", n_steps=3, gamma=0.99)
     assert small.nbytes / 8000 * 800_000 < 18e9
+
+
+@pytest.mark.parametrize(
+    ("amx", "avx512_bf16", "expected"),
+    [(True, False, "bfloat16"), (False, True, "bfloat16"), (False, False, "float32")],
+)
+def test_auto_compute_dtype_is_bfloat16_only_where_the_cpu_has_it(
+    amx: bool, avx512_bf16: bool, expected: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from drqv2.policies import resolve_compute_dtype
+
+    monkeypatch.setattr(th.cpu, "_is_amx_tile_supported", lambda: amx)
+    monkeypatch.setattr(th.cpu, "_is_avx512_bf16_supported", lambda: avx512_bf16)
+    assert resolve_compute_dtype("auto", th.device("cpu")) == expected
+    assert resolve_compute_dtype("float32", th.device("cpu")) == "float32"
+    assert resolve_compute_dtype("bfloat16", th.device("cpu")) == "bfloat16"  # asked for: kept
+    model = tiny_model(compute_dtype="auto")
+    assert model.compute_dtype == "auto" and model.compute_dtype_in_use == expected

@@ -8,7 +8,11 @@
 # keeps 1e6 (21.9 GB here).
 #
 # Speed (benchmarks/drqv2_speed.py), each changing numerics only, not the maths:
-# - bfloat16 autocast and channels_last for the convolutions (nearly all the FLOPs);
+# - compute_dtype auto: bfloat16 autocast for the convolutions (nearly all the FLOPs) where the
+#   hardware has native bfloat16 (AMX or AVX-512 BF16 CPUs, Ampere+ GPUs), float32 elsewhere:
+#   on an AVX2-only CPU (AMD EPYC, 2026-12-18) torch's bfloat16 convolution is a reference
+#   kernel, 9x slower than float32 (drqv2/policies.py native_bfloat16); run.yml records
+#   compute_dtype_in_use. channels_last for the convolutions;
 # - augmentation_mode crop: the random shift as an exact integer crop on uint8 instead of
 #   bilinear grid_sample (equal up to grid_sample's rounding, < 0.004 on the 0-255 scale).
 # Together an update at batch 256 ran 2.6x faster than fp32 (2.2 s -> 0.86 s, 1 torch thread,
@@ -39,7 +43,7 @@ default:
   stddev_clip: 0.3
   augmentation_pad: 4
   augmentation_mode: crop  # the same shifts as grid_sample, exact, on uint8, 7-10x faster
-  compute_dtype: bfloat16
+  compute_dtype: auto  # bfloat16 where native (AMX, AVX-512 BF16, Ampere+), else float32
   channels_last: true
   # true: draw the next batch on a background thread while the update runs (drqv2/prefetch.py;
   # a train call's first batch then predates the rollout's 2 newest transitions). No gain shows
