@@ -266,7 +266,8 @@ def check(pack: Path, python312: str, venv: Path) -> None:
     if out.returncode != 0:
         raise SystemExit("device_pack --check: the training in the clean Python 3.12 venv failed")
     tests = [py, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_gpu.py", "tests/test_drqv2.py", "-x"]
-    done = subprocess.run([*tests, "-k", "not learns"], cwd=ROOT, env=env, check=False)
+    # What the GPU check runs records no video, so the pack has no ffmpeg: the hub tests stay out.
+    done = subprocess.run([*tests, "-k", "not learns and not hub"], cwd=ROOT, env=env, check=False)
     if done.returncode != 0:
         raise SystemExit("device_pack --check: tests failed in the clean Python 3.12 venv")
     print("device_pack --check: the pack installs into a clean Python 3.12 venv and trains")
