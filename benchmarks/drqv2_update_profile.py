@@ -79,12 +79,19 @@ def conv_floor(model: DrQV2, batch_size: int) -> Callable[[], None]:
     bf16 = encoder.compute_dtype == "bfloat16"
     convnet = encoder.convnet
 
+    convs = [layer for layer in convnet if isinstance(layer, th.nn.Conv2d)]
+
+    def stack(x: th.Tensor) -> th.Tensor:
+        for conv in convs:  # the convolutions only: no ReLU, no normalisation, no flatten
+            x = conv(x)
+        return x
+
     def run() -> None:
         with th.autocast(device_type=obs.device.type, dtype=th.bfloat16, enabled=bf16):
-            out = convnet(obs)
-        out.float().sum().backward()
+            out = stack(obs)
+        th.autograd.backward(out.float().sum())
         with th.no_grad(), th.autocast(device_type=nxt.device.type, dtype=th.bfloat16, enabled=bf16):
-            convnet(nxt)
+            stack(nxt)
         for p in convnet.parameters():
             p.grad = None
 

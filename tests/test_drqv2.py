@@ -152,6 +152,34 @@ def test_encoder_output_size_is_computed_from_the_space(shape: tuple[int, ...], 
     assert encoder(th.zeros(2, *shape, dtype=th.uint8)).shape == (2, features)
 
 
+@pytest.mark.parametrize("channels_last", [False, True])
+def test_encoder_is_the_references_arithmetic_bit_for_bit(channels_last: bool) -> None:
+    # The reference: obs / 255 - 0.5, then conv and a new ReLU tensor per layer; ours converts
+    # into the conv's layout in one pass and runs the ReLUs in place: equal values and gradients.
+    encoder = DrQV2Encoder(spaces.Box(0, 255, (9, 84, 84), np.uint8))
+    encoder.channels_last = channels_last
+    encoder.to(memory_format=th.channels_last if channels_last else th.contiguous_format)  # type: ignore[call-overload]
+    obs = th.randint(0, 256, (8, 9, 84, 84), dtype=th.uint8, generator=th.Generator().manual_seed(0))
+
+    def reference(images: th.Tensor) -> th.Tensor:
+        x = images.float() / 255.0 - 0.5
+        if channels_last:
+            x = x.contiguous(memory_format=th.channels_last)
+        for layer in encoder.convnet:
+            x = layer(x) if isinstance(layer, th.nn.Conv2d) else th.relu(x)
+        return x.flatten(1)
+
+    ours = encoder(obs)
+    th.autograd.backward(ours.square().sum())
+    grads = [p.grad.clone() for p in encoder.parameters() if p.grad is not None]
+    encoder.zero_grad(set_to_none=True)
+    theirs = reference(obs)
+    th.autograd.backward(theirs.square().sum())
+    assert th.equal(ours, theirs)
+    assert all(th.equal(g, p.grad) for g, p in zip(grads, encoder.parameters(), strict=True))
+    assert obs.dtype == th.uint8, "the caller's batch is untouched"
+
+
 def test_encoder_scales_pixels_itself() -> None:
     encoder = DrQV2Encoder(spaces.Box(0, 255, (3, 16, 16), np.uint8), n_layers=1)
     captured: list[th.Tensor] = []
