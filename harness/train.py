@@ -23,6 +23,7 @@ from harness import registry, run_record, threads, tracking, tuning
 from harness.config import PROTOCOLS
 from harness.errors import run_cli
 from harness.resolved import ResolvedRun, TrainArgs, resolve
+from harness.signals import sigterm_as_interrupt
 
 if TYPE_CHECKING:
     from harness.experiment import Experiment
@@ -118,7 +119,8 @@ def train(run: ResolvedRun) -> str:
     try:
         if experiment.continue_training:
             _fresh_seed_phase_without_replay(model)
-        experiment.learn(model)
+        with sigterm_as_interrupt():  # kill, timeout, a scheduler's limit: save, as Ctrl-C does
+            experiment.learn(model)
         experiment.save_trained_model(model)
         # Ctrl-C (or SIGINT from a time limit) saves the model as it is: a run that stopped
         # short of its budget says so, and reports leave it out.

@@ -35,17 +35,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import signal
 import socket
 import sys
-import threading
 import time
 import warnings
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from types import FrameType
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -64,6 +59,7 @@ from harness.config import ResolvedHyperparams, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
+from harness.signals import TerminatedError, sigterm_as_interrupt
 from harness.values import parse_key_values
 
 if TYPE_CHECKING:
@@ -238,31 +234,6 @@ def _schedules_over_budget(model: BaseAlgorithm, total: int) -> None:
         update(num_timesteps, total)
 
     model._update_current_progress_remaining = against_budget  # type: ignore[method-assign,assignment]
-
-
-class TerminatedError(KeyboardInterrupt):
-    """SIGTERM arrived during a study.
-
-    A ``KeyboardInterrupt`` so that Optuna treats it as it treats Ctrl-C: it marks the running
-    trial FAIL in the storage before it lets the exception through.
-    """
-
-
-@contextmanager
-def _sigterm_as_interrupt() -> Iterator[None]:
-    """Turn SIGTERM into :class:`TerminatedError` while the study runs (main thread only)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield  # signal handlers can only be set from the main thread
-        return
-
-    def on_sigterm(signum: int, _frame: FrameType | None) -> None:
-        raise TerminatedError(f"signal {signal.Signals(signum).name}")
-
-    previous = signal.signal(signal.SIGTERM, on_sigterm)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def _jsonable(value: Any) -> Any:
@@ -601,7 +572,7 @@ class Tuner:
                 n_trials = 0
         if n_trials != 0:
             try:
-                with _sigterm_as_interrupt():
+                with sigterm_as_interrupt():
                     study.optimize(
                         self.objective,
                         n_trials=n_trials,

@@ -389,20 +389,23 @@ def test_records_name_hyperparameter_files_without_local_paths(tmp_path: Path, m
     assert str(tmp_path) not in record
 
 
-def test_ctrl_c_saves_the_model_and_records_the_run_as_interrupted(tmp_path: Path) -> None:
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_or_sigterm_saves_the_model_and_records_the_run_as_interrupted(tmp_path: Path, sig: str) -> None:
     import signal
     import time
 
     argv = [sys.executable, "-m", "harness.train", "--algo", "sac", "--env", "reach_site_features", "-n", "1000000"]
     argv += ["--seed", "0", "-f", str(tmp_path), "--eval-freq", "-1", "--num-threads", "1", "--verbose", "0"]
     argv += ["-params", "learning_starts:100", "batch_size:16", "policy_kwargs:{net_arch: [8]}"]
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT as a terminal sends it (xdist's workers ignore it, and children inherit that).
+    restore = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)  # noqa: E731
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=restore)
     params = tmp_path / "sac" / "reach_site_features_1" / "reach_site_features"
     deadline = time.time() + 120
     while not (params / "run.yml").is_file() and time.time() < deadline:
         time.sleep(0.5)
     time.sleep(3)  # into the training loop
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(getattr(signal, sig))
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
     record = yaml.safe_load((params / "run.yml").read_text())
