@@ -57,9 +57,9 @@ sharing() {  # N runs of DrQ-v2 at once, each 3000 agent steps after a 1000-step
 }
 export -f sharing; export PY
 step sharing.txt 80 bash -c "sharing 1; sharing 2"
-learning() {  # DrQ-v2 on reach_duplo until SIGINT at the time limit (the run saves and records itself)
+learning() {  # DrQ-v2 on reach_duplo until SIGTERM at the time limit (the run saves and records itself)
   local dir; dir=$(mktemp -d)
-  timeout -s INT 290 $PY -m harness.train --algo drqv2 --env reach_duplo --device cuda --seed 0 -n 500000 \
+  timeout 290 $PY -m harness.train --algo drqv2 --env reach_duplo --device cuda --seed 0 -n 500000 \
     --eval-freq 10000 --eval-episodes 5 --verbose 0 -f "$dir" > "$dir/train.log" 2>&1
   tail -3 "$dir/train.log"
   $PY benchmarks/learning_check.py "$dir/drqv2/reach_duplo_1" --out "$OUT/learning.png"
