@@ -12,11 +12,13 @@ import os
 import shutil
 import signal
 import socket
+import sqlite3
 import subprocess
 import sys
 import tempfile
 import time
 from collections.abc import Iterator
+from contextlib import closing
 from pathlib import Path
 from typing import Any
 
@@ -475,12 +477,17 @@ def test_sigterm_marks_the_running_trial_failed_and_prints_the_summary(tmp_path:
     )
 
     def running() -> bool:
-        if not (tmp_path / "sac" / f"{STUDY}.db").is_file():
+        # Read-only SQL: opening the study with Optuna here would create its tables too, racing
+        # the worker that is creating them.
+        db = tmp_path / "sac" / f"{STUDY}.db"
+        if not db.is_file():
             return False
         try:
-            return any(t.state is TrialState.RUNNING for t in load(tmp_path).get_trials())
-        except KeyError:  # the file exists, the study is not created in it yet
+            with closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True)) as connection:
+                rows = connection.execute("SELECT count(*) FROM trials WHERE state = 'RUNNING'").fetchone()
+        except sqlite3.OperationalError:  # the worker has not created the tables yet
             return False
+        return bool(rows[0])
 
     deadline = time.monotonic() + 120
     while not running():
