@@ -1,25 +1,25 @@
-# Best trial (0) of Optuna study 'ppo-reach_site_features', exported by harness.tuning.
-# Objective: mean over seeds [0, 1] of the final evaluation return (10 deterministic episodes each): 4.605, std over seeds 0.871.
+# Best trial (5) of Optuna study 'ppo-reach_site_features', exported by harness.tuning.
+# Objective: mean over seeds [10, 11] of the final evaluation return (10 deterministic episodes each): 12.382, std over seeds 9.944.
 # Tuned at n_timesteps 300000 agent steps per seed (kept below; override with -n).
 # Train: python -m harness.train --algo ppo --env reach_site_features -conf logs/tune_onpolicy/ppo/best.yml
 reach_site_features:
   n_timesteps: 300000
   policy: MlpPolicy
-  n_steps: 256
-  batch_size: 32
-  n_epochs: 10
-  learning_rate: 0.00029680927283562777
+  n_steps: 2048
+  batch_size: 64
+  n_epochs: 5
+  learning_rate: 2.9444509434055105e-05
   clip_range: 0.3
-  gamma: 0.9863199047
-  gae_lambda: 0.9290106374
-  ent_coef: 5.456347144827909e-06
+  gamma: 0.9793244645
+  gae_lambda: 0.9981053734
+  ent_coef: 0.00016951534474543122
   policy_kwargs:
     net_arch:
-      pi: [256, 256]
-      vf: [256, 256]
-    log_std_init: 0.17503037061704774
+      pi: [64, 64]
+      vf: [64, 64]
+    log_std_init: -1.9161223848817417
     activation_fn: Tanh
   env_kwargs: {action_repeat: 2}
   normalize: {norm_obs: true, norm_reward: false}
   n_envs: 4
-  max_grad_norm: 1.2663377130767024
+  max_grad_norm: 0.7075256416817268
