@@ -44,7 +44,7 @@ from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from harness import normalization, run_record
-from harness.config import constructor_defaults, materialize
+from harness.config import ResolvedHyperparams, constructor_defaults, materialize
 from harness.errors import ConfigError
 from harness.resolved import ResolvedRun
 from harness.resume import RecordEpisodes
@@ -140,7 +140,6 @@ class Experiment(ExperimentManager):
             uuid_str=run.uuid_str,
         )
         self.run = run
-        self.resolved = run.resolved
         self.trial = trial
         #: Continuing the same run folder from a checkpoint (the sweep runner): the monitor
         #: appends, and config.yml/args.yml/command.txt of the first start are kept.
@@ -174,6 +173,11 @@ class Experiment(ExperimentManager):
                 "versions": run_record.package_versions(),
             }
         )
+
+    @property
+    def resolved(self) -> ResolvedHyperparams:
+        """The run's validated hyperparameter entry."""
+        return self.run.resolved
 
     def read_hyperparameters(self) -> tuple[dict[str, Any], dict[str, Any]]:
         """Return the already-validated entry (and the copy that ``config.yml`` records).

@@ -313,15 +313,19 @@ def policies() -> dict[str, str]:
     return found
 
 
+def _load_registered(registry: dict[str, str], name: str, key: str, what: str) -> type:
+    # One registered class by name, or a "must be one of" naming the file key and the registered names.
+    if name not in registry:
+        raise choice_error(key, name, list(registry))
+    return load_ref(registry[name], f"{what} {name!r}")  # type: ignore[no-any-return]
+
+
 def load_features_extractor(name: str) -> type:
     """The features extractor class registered as ``name``.
 
     :raises ConfigError: naming the registered ones when ``name`` is not one.
     """
-    registry = features_extractors()
-    if name not in registry:
-        raise choice_error("policy_kwargs features_extractor_class", name, list(registry))
-    return load_ref(registry[name], f"features extractor {name!r}")  # type: ignore[no-any-return]
+    return _load_registered(features_extractors(), name, "policy_kwargs features_extractor_class", "features extractor")
 
 
 def load_policy(name: str) -> type:
@@ -329,10 +333,7 @@ def load_policy(name: str) -> type:
 
     :raises ConfigError: naming the registered ones when ``name`` is not one.
     """
-    registry = policies()
-    if name not in registry:
-        raise choice_error("policy", name, list(registry))
-    return load_ref(registry[name], f"policy {name!r}")  # type: ignore[no-any-return]
+    return _load_registered(policies(), name, "policy", "policy")
 
 
 def clear_cache() -> None:

@@ -108,7 +108,7 @@ class TrainArgs:
             if not action.option_strings or action.dest == "help":
                 continue
             value = getattr(self, action.dest)
-            if value == action.default and action.required is False:
+            if value == action.default:
                 continue
             flag = action.option_strings[0]
             if isinstance(action, argparse._StoreTrueAction):
@@ -180,7 +180,7 @@ def _eval_settings(resolved: ResolvedHyperparams, eval_env_kwargs: dict[str, Any
 
 
 def _check_flags(args: TrainArgs) -> None:
-    """The cheap checks of every flag, in the order the CLI reports them."""
+    """The cheap checks of every flag, the tuning ones last, in the order the CLI reports them."""
     if args.protocol not in PROTOCOLS and not args.conf_file:
         raise choice_error("--protocol", args.protocol, PROTOCOLS)
     check_device("--device", args.device)
@@ -200,6 +200,7 @@ def _check_flags(args: TrainArgs) -> None:
         if path.suffix != ".zip" or not path.is_file():
             raise ConfigError(f"-i/--trained-agent must be an existing .zip model, got {args.trained_agent!r}")
         check_model_zip(path, args.algo)
+    tuning.check_arguments(args)
 
 
 def check_model_zip(path: Path, algo: str) -> None:
@@ -269,7 +270,6 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     tracking.check(args)
     task = wrappers.resolve_task(args.env)
     _check_flags(args)
-    tuning.check_arguments(args)
     overrides = parse_key_values(args.hyperparams, "-params")
     if args.trial_id is not None:
         # A tuned trial's entry, with -params still on top (rl-zoo's order).
@@ -306,7 +306,6 @@ def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> Resolved
         check_tensorboard()
     tracking.check(args)
     _check_flags(args)
-    tuning.check_arguments(args)
     eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
     return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, eval_env_kwargs)
 

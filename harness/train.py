@@ -122,8 +122,8 @@ def train(run: ResolvedRun) -> str:
         with sigterm_as_interrupt():  # kill, timeout, a scheduler's limit: save, as Ctrl-C does
             experiment.learn(model)
         experiment.save_trained_model(model)
-        # Ctrl-C (or SIGINT from a time limit) saves the model as it is: a run that stopped
-        # short of its budget says so, and reports leave it out.
+        # Ctrl-C or SIGTERM saved the model as it is: a run that stopped short of its budget
+        # says so, and reports leave it out.
         experiment.write_run_record(status="interrupted" if experiment.interrupted else "finished", model=model)
         exit_code = 0
     finally:

@@ -100,12 +100,16 @@ def read_monitor(folder: Path) -> tuple[np.ndarray, np.ndarray]:
     return returns, ends
 
 
-def read_run(folder: Path) -> Run | str:
-    """The run in ``folder`` (rl-zoo layout), whatever its status, or why it cannot be read."""
-    record_path = next(folder.glob("*/run.yml"), None)
-    if record_path is None or not any(folder.glob("*.monitor.csv")):
-        return f"{folder}: not a run folder (no <task>/run.yml and monitor file)"
-    record = run_record.read_mapping(record_path)
+def read_run(folder: Path, record: dict[str, Any] | None = None) -> Run | str:
+    """The run in ``folder`` (rl-zoo layout), whatever its status, or why it cannot be read.
+
+    :param record: its ``run.yml``, when the caller has read it already.
+    """
+    if record is None:
+        record_path = next(folder.glob("*/run.yml"), None)
+        if record_path is None or not any(folder.glob("*.monitor.csv")):
+            return f"{folder}: not a run folder (no <task>/run.yml and monitor file)"
+        record = run_record.read_mapping(record_path)
     returns, ends = read_monitor(folder)
     if len(returns) == 0:
         return f"{folder}: no finished training episode"
@@ -139,7 +143,7 @@ def load_runs(root: Path) -> tuple[list[Run], list[str]]:
         if record.get("status") != "finished":
             skipped.append(f"{folder}: status {record.get('status')!r}")
             continue
-        run = read_run(folder)
+        run = read_run(folder, record)
         if isinstance(run, str):
             skipped.append(run)
         else:
