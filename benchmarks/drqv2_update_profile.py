@@ -1,6 +1,9 @@
 """Where one DrQ-v2 update's time goes, operation by operation, beside the convolution floor (prints figures).
 
     python benchmarks/drqv2_update_profile.py [--threads 2] [--updates 20] [--rounds 5]
+    # and the reference's own update beside ours (a facebookresearch/drqv2 checkout, outside
+    # this repo, with hydra-core importable: pip install --target DEPS hydra-core):
+    PYTHONPATH=DEPS python benchmarks/drqv2_update_profile.py --reference PATH/TO/drqv2
 
 The update is the default protocol's (batch 256, 3x84x84 frame stacks, compute_dtype auto,
 channels_last, crop shifts) on a replay of random frames (``benchmarks/drqv2_speed.py``'s).
@@ -15,6 +18,11 @@ channels_last, crop shifts) on a replay of random frames (``benchmarks/drqv2_spe
 3. **Operations**: the same profile by operator (self time, calls, FLOPs where torch counts
    them, input shapes), grouped into convolution, linear (matmul), LayerNorm, element-wise,
    casts and copies, optimizer and the rest, with the bytes the copies and casts move.
+
+With ``--reference``, each round also times the reference's ``DrQV2Agent.update`` (its default
+config: lr 1e-4, feature_dim 50, hidden_dim 1024, tau 0.01, reach_duplo's stddev schedule) on one
+batch of the same replay, handed to it as its data loader would (numpy arrays; its loader runs
+in worker processes, so the sampling is outside its timing, while ours includes ``sample``).
 
 The profiler adds a little overhead per operator; phase and operation tables are shares of the
 profiled time, the floor ratio comes from unprofiled timings.
@@ -119,6 +127,56 @@ def conv_flops(model: DrQV2, batch_size: int) -> float:
     return batch_size * (forward * 3 - first + forward)
 
 
+def reference_update(reference: Path, model: DrQV2, batch_size: int) -> Callable[[], None]:
+    """The reference's own ``DrQV2Agent.update`` (facebookresearch/drqv2 at ``reference``) on one batch.
+
+    The agent is built with the reference's default config on this model's shapes; the batch is
+    one sample of this model's replay as numpy arrays, served as the reference's replay iterator
+    would serve it. Its file is loaded under another module name (it is also ``drqv2``).
+    """
+    import importlib.util
+    import itertools
+
+    source = reference / "drqv2.py"
+    if not source.is_file():
+        raise FileNotFoundError(f"--reference {reference}: no drqv2.py there (a facebookresearch/drqv2 checkout)")
+    sys.path.insert(0, str(reference))  # its ``import utils``
+    spec = importlib.util.spec_from_file_location("reference_drqv2", source)
+    if spec is None or spec.loader is None:
+        raise ImportError(source)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    obs_shape, action_shape = model.observation_space.shape, model.action_space.shape
+    agent = module.DrQV2Agent(
+        obs_shape=obs_shape,
+        action_shape=action_shape,
+        device="cpu",
+        lr=1e-4,
+        feature_dim=50,
+        hidden_dim=1024,
+        critic_target_tau=0.01,
+        num_expl_steps=2000,
+        update_every_steps=2,
+        stddev_schedule="linear(1.0,0.1,500000)",
+        stddev_clip=0.3,
+        use_tb=True,
+    )
+    if model.replay_buffer is None:
+        raise ValueError("the model has no replay buffer")
+    sample = model.replay_buffer.sample(batch_size)
+    discounts = getattr(sample, "discounts", None)  # gamma^n per sample (n-step windows)
+    discount = (discounts if discounts is not None else th.full_like(sample.rewards, 0.99**3)).numpy()
+    batch = (
+        sample.observations.numpy(),
+        sample.actions.numpy(),
+        sample.rewards.numpy(),
+        discount,
+        sample.next_observations.numpy(),
+    )
+    replay = itertools.repeat(batch)
+    return lambda: agent.update(replay, 100_000)
+
+
 @contextmanager
 def phases(model: DrQV2) -> Iterator[None]:
     """Wrap the parts of ``DrQV2.train`` in ``record_function`` scopes (undone on exit)."""
@@ -209,6 +267,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=5, help="alternating timed rounds of update and floor")
     parser.add_argument("--batch-size", type=int, default=256)
     parser.add_argument("--setting", action="append", default=[], help="key=value DrQ-v2 arguments on top")
+    parser.add_argument("--reference", type=Path, help="a facebookresearch/drqv2 checkout: time its update too")
     args = parser.parse_args(argv)
     th.set_num_threads(args.threads)
     th.manual_seed(0)
@@ -221,15 +280,17 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# settings: {kwargs} (compute_dtype in use: {model.compute_dtype_in_use}), batch {args.batch_size}")
     floor = conv_floor(model, args.batch_size)
     update = lambda: model.train(gradient_steps=1, batch_size=args.batch_size)  # noqa: E731
-    for fn in (floor, update):
+    timed: dict[str, tuple[Callable[[], Any], list[float]]] = {"update": (update, []), "floor": (floor, [])}
+    if args.reference is not None:
+        timed["reference"] = (reference_update(args.reference, model, args.batch_size), [])
+    for fn, _ in timed.values():
         fn()
-    floors: list[float] = []
-    updates: list[float] = []
     for _ in range(args.rounds):
-        for fn, out in ((update, updates), (floor, floors)):
+        for fn, out in timed.values():
             start = time.perf_counter()
             fn()
             out.append(time.perf_counter() - start)
+    updates, floors = timed["update"][1], timed["floor"][1]
     f, u = statistics.median(floors), statistics.median(updates)
     flops = conv_flops(model, args.batch_size)
     rate = flops / f / 1e12
@@ -238,6 +299,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     each = [round(x * 1e3) for x in updates]
     print(f"update / floor = {u / f:.2f} (medians of {args.rounds} alternating rounds; updates {each} ms)")
+    if args.reference is not None:
+        r = statistics.median(timed["reference"][1])
+        each = [round(x * 1e3) for x in timed["reference"][1]]
+        print(
+            f"reference update {r * 1e3:.0f} ms ({each} ms): reference / ours = {r / u:.2f}, "
+            f"reference / floor = {r / f:.2f}"
+        )
     profile(model, args.batch_size, args.updates)
     return 0
 

@@ -21,6 +21,12 @@ Reference: facebookresearch/drqv2 @ c0c650b (``drqv2.py``, ``utils.py``). What f
 reference overlaps through its DataLoader workers); what that changes is declared in
 :mod:`drqv2.prefetch`.
 
+Numerics that differ from the reference's arithmetic (not its maths): ``compute_dtype``
+bfloat16 runs the convolutions under autocast; ``channels_last`` flattens the encoder's output in
+``(H, W, C)`` order and the trunks read their (reference-ordered) weight in that order
+(:class:`~drqv2.policies.FeaturesLinear`), which changes only float32 summation order (trunk
+outputs within about 1e-6 relative of the reference's, ``tests/test_drqv2.py``).
+
 Where SB3's loop differs by construction: the first update comes at agent step 2002 (SB3 trains
 once ``num_timesteps > learning_starts``), the reference's at 2000.
 """

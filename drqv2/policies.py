@@ -3,8 +3,10 @@
 The layout is the reference's (facebookresearch/drqv2 ``drqv2.py``):
 
 - :class:`DrQV2Encoder`: ``obs / 255 - 0.5``, then ``Conv(C->32, 3x3, stride 2)`` and three
-  ``Conv(32->32, 3x3, stride 1)``, ReLU after each, no padding, flattened. Its output size is
-  computed from the observation space (32 * 35 * 35 = 39200 for 84x84), not hard-coded.
+  ``Conv(32->32, 3x3, stride 1)``, ReLU after each, no padding, flattened (the reference's
+  ``(C, H, W)`` order; ``(H, W, C)`` under channels_last, read so by the trunks'
+  :class:`FeaturesLinear`). Its output size is computed from the observation space
+  (32 * 35 * 35 = 39200 for 84x84), not hard-coded.
 - :class:`DrQV2Actor`: its own trunk ``Linear -> LayerNorm -> Tanh`` (``feature_dim``), an MLP
   (``net_arch``, 1024-1024 in the reference), ``tanh`` mean; the std comes from the schedule.
 - :class:`DrQV2Critic`: its own trunk and two Q heads on ``cat(h, action)``.
@@ -145,9 +147,11 @@ class DrQV2Encoder(BaseFeaturesExtractor):
             layers += [nn.Conv2d(n_filters, n_filters, 3, stride=1), nn.ReLU(inplace=True)]
         convnet = nn.Sequential(*layers)
         with th.no_grad():  # the output size for these images, never hard-coded
-            n_flatten = int(convnet(th.zeros(1, channels, height, width)).flatten(1).shape[1])
-        super().__init__(observation_space, n_flatten)
+            out_shape = convnet(th.zeros(1, channels, height, width)).shape[1:]
+        super().__init__(observation_space, int(out_shape.numel()))
         self.convnet = convnet
+        #: ``(C, H, W)`` of the last conv's output, the features before flattening.
+        self.output_chw: tuple[int, int, int] = (int(out_shape[0]), int(out_shape[1]), int(out_shape[2]))
         #: Set by :meth:`DrQV2Policy.set_compute`; the defaults are plain fp32, NCHW.
         self.compute_dtype = "float32"
         self.channels_last = False
@@ -162,10 +166,49 @@ class DrQV2Encoder(BaseFeaturesExtractor):
         x = observations.to(dtype=th.float32, memory_format=memory_format, copy=True)
         x = x.div_(255.0).sub_(0.5)
         # Autocast covers only the convolutions (nearly all of the FLOPs); trunks, heads and
-        # losses stay fp32. flatten() reads in logical NCHW order whatever the memory format.
+        # losses stay fp32.
         with th.autocast(device_type=x.device.type, dtype=th.bfloat16, enabled=self.compute_dtype == "bfloat16"):
-            h: th.Tensor = self.convnet(x)
-        return h.float().flatten(1)
+            h: th.Tensor = self.convnet(x).float()
+        if self.channels_last:
+            # NHWC memory flattened as it lies, (H, W, C) order: a view, where flatten() in
+            # (C, H, W) order would copy the 256 x 39200 batch forward and its gradient backward
+            # (38 ms per update here). The trunks' FeaturesLinear reads its weight in this order.
+            return h.permute(0, 2, 3, 1).flatten(1)
+        return h.flatten(1)
+
+    @property
+    def feature_order(self) -> str:
+        """``chw`` (the reference's flatten order) or ``hwc`` (channels_last: NHWC memory as it lies)."""
+        return "hwc" if self.channels_last else "chw"
+
+
+class FeaturesLinear(nn.Linear):
+    """The trunks' first layer: a Linear on encoder features flattened in either order.
+
+    Its weight is always stored in the reference's order (columns for features flattened from
+    ``(C, H, W)``), so checkpoints, the reference's arithmetic and either memory format agree.
+    When the encoder hands over ``(H, W, C)``-ordered features (channels_last), it permutes its
+    weight to match: one copy of the 50 x 39200 weight instead of one of the 256 x 39200
+    activations, forward and backward (a trunk's forward and backward: 94 -> 52 ms here). The
+    products are the same up to float32 summation order (about 1e-6 relative).
+    """
+
+    def __init__(self, in_features: int, out_features: int) -> None:
+        super().__init__(in_features, out_features)
+        #: ``(C, H, W)`` when the features arrive in ``(H, W, C)`` order; None for ``(C, H, W)``.
+        self.hwc_from: tuple[int, int, int] | None = None
+
+    def forward(self, features: th.Tensor) -> th.Tensor:
+        """``features @ W.T + b``, ``W`` read in the order the features arrive in."""
+        if self.hwc_from is None:
+            return super().forward(features)
+        c, h, w = self.hwc_from
+        weight = self.weight.view(self.out_features, c, h, w).permute(0, 2, 3, 1).reshape(self.out_features, -1)
+        return nn.functional.linear(features, weight, self.bias)
+
+
+def _trunk(repr_dim: int, feature_dim: int) -> nn.Sequential:
+    return nn.Sequential(FeaturesLinear(repr_dim, feature_dim), nn.LayerNorm(feature_dim), nn.Tanh())
 
 
 class DrQV2Actor(nn.Module):
@@ -179,7 +222,7 @@ class DrQV2Actor(nn.Module):
 
     def __init__(self, repr_dim: int, action_dim: int, feature_dim: int, net_arch: list[int]) -> None:
         super().__init__()
-        self.trunk = nn.Sequential(nn.Linear(repr_dim, feature_dim), nn.LayerNorm(feature_dim), nn.Tanh())
+        self.trunk = _trunk(repr_dim, feature_dim)
         self.policy = _mlp(feature_dim, net_arch, action_dim)
         self.apply(weight_init)
 
@@ -199,7 +242,7 @@ class DrQV2Critic(nn.Module):
 
     def __init__(self, repr_dim: int, action_dim: int, feature_dim: int, net_arch: list[int]) -> None:
         super().__init__()
-        self.trunk = nn.Sequential(nn.Linear(repr_dim, feature_dim), nn.LayerNorm(feature_dim), nn.Tanh())
+        self.trunk = _trunk(repr_dim, feature_dim)
         self.q1 = _mlp(feature_dim + action_dim, net_arch, 1)
         self.q2 = _mlp(feature_dim + action_dim, net_arch, 1)
         self.apply(weight_init)
@@ -320,6 +363,11 @@ class DrQV2Policy(BasePolicy):
         # Changes strides only; values, names and optimizer bindings stay the same tensors.
         memory_format = th.channels_last if channels_last else th.contiguous_format
         encoder.to(memory_format=memory_format)  # type: ignore[call-overload]  # torch's stubs omit it
+        # The trunks read the features in the order the encoder now flattens them in.
+        for critic_or_actor in (self.actor, self.critic, self.critic_target):
+            first = critic_or_actor.trunk[0]
+            if isinstance(first, FeaturesLinear):
+                first.hwc_from = encoder.output_chw if encoder.feature_order == "hwc" else None
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()

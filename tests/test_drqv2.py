@@ -29,7 +29,7 @@ from drqv2 import DrQV2
 from drqv2.augmentation import RandomShiftsAug
 from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.errors import DrQV2ConfigError
-from drqv2.policies import DrQV2Encoder, DrQV2Policy, sample_action
+from drqv2.policies import DrQV2Encoder, DrQV2Policy, FeaturesLinear, sample_action
 from drqv2.prefetch import BatchPrefetcher
 from drqv2.schedules import ConstantSchedule, LinearSchedule, parse_schedule
 from harness import evaluate, push_to_hub, registry
@@ -167,7 +167,8 @@ def test_encoder_is_the_references_arithmetic_bit_for_bit(channels_last: bool) -
             x = x.contiguous(memory_format=th.channels_last)
         for layer in encoder.convnet:
             x = layer(x) if isinstance(layer, th.nn.Conv2d) else th.relu(x)
-        return x.flatten(1)
+        # channels_last hands the features over in (H, W, C) order (FeaturesLinear reads them so)
+        return (x.permute(0, 2, 3, 1) if channels_last else x).flatten(1)
 
     ours = encoder(obs)
     th.autograd.backward(ours.square().sum())
@@ -203,7 +204,9 @@ def test_target_critic_has_no_encoder_and_starts_equal() -> None:
     ):
         assert th.equal(a, b), name
     layers = {type(m) for m in model.actor.trunk} | {type(m) for m in model.critic.trunk}
-    assert layers == {th.nn.Linear, th.nn.LayerNorm, th.nn.Tanh}
+    # FeaturesLinear is a Linear whose weight keeps the reference's layout (it only reads it
+    # permuted under channels_last): the state dict is the reference's.
+    assert layers == {FeaturesLinear, th.nn.LayerNorm, th.nn.Tanh} and issubclass(FeaturesLinear, th.nn.Linear)
     assert model.actor.trunk is not model.critic.trunk
 
 
@@ -529,14 +532,30 @@ def test_saved_model_keeps_the_waiting_batch(tmp_path: Path) -> None:
 
 def test_bfloat16_channels_last_match_fp32_numerically() -> None:
     model = tiny_model()
+    policy = model.policy
     x = th.randint(0, 256, (32, 9, 16, 16), dtype=th.uint8)
-    reference = model.encoder(x)
-    model.policy.set_compute("float32", channels_last=True)
-    th.testing.assert_close(model.encoder(x), reference, atol=1e-5, rtol=1e-5)
-    model.policy.set_compute("bfloat16", channels_last=True)
-    fast = model.encoder(x)
+    actions = th.rand(32, model.action_space.shape[0]) * 2 - 1
+
+    def outputs() -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        features = policy.encoder(x)
+        return features, policy.actor(features), policy.critic(features, actions)[0]
+
+    encoded, mean, q = outputs()
+    policy.set_compute("float32", channels_last=True)
+    encoded_hwc, mean_hwc, q_hwc = outputs()
+    # channels_last: the same features in (H, W, C) order, read so by the trunks: actor and
+    # critic agree with the reference's order up to float32 summation order.
+    c, h, w = policy.encoder.output_chw
+    th.testing.assert_close(encoded_hwc, encoded.view(-1, c, h, w).permute(0, 2, 3, 1).flatten(1), atol=1e-5, rtol=1e-5)
+    th.testing.assert_close(mean_hwc, mean, atol=1e-5, rtol=1e-5)
+    th.testing.assert_close(q_hwc, q, atol=1e-5, rtol=1e-5)
+    assert not th.equal(encoded_hwc, encoded), "the order did change (else this test compares nothing)"
+    policy.set_compute("float32", channels_last=False)
+    assert th.equal(outputs()[2], q), "back in (C, H, W) order: the reference's arithmetic again"
+    policy.set_compute("bfloat16", channels_last=True)
+    fast, _, q_fast = outputs()
     assert fast.dtype == th.float32
-    assert (fast - reference).abs().max().item() < 0.05 * reference.abs().max().item()
+    assert (q_fast - q).abs().max().item() < 0.05 * q.abs().max().item()
     with pytest.raises(DrQV2ConfigError, match="compute_dtype must be one of"):
         tiny_model(compute_dtype="float16")
     bf16 = filled_model(compute_dtype="bfloat16", channels_last=True)

@@ -311,7 +311,7 @@ def _checkpoint_marks(root: Path) -> dict[Path, float]:
 
 @pytest.mark.slow
 def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Path) -> None:
-    """20 kill -9s of workers while they train (a checkpoint every 50 steps: some land mid-write).
+    """12 kill -9s of workers while they train (a checkpoint every 50 steps: some land mid-write).
 
     Each trial starts the sweep, waits until a worker writes a new checkpoint (so it is past its
     start-up and training), then kills a random worker 0-300 ms later, and stops the rest with
@@ -325,7 +325,9 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
     rng = random.Random(0)
     done_records: dict[Path, bytes] = {}
     kills = trials = 0
-    while kills < 20 and trials < 60 and len(done_records) < 3:
+    # 12 kills, not more: each costs a sweep's and a worker's start-up (~20 s here), and a write
+    # torn at a chosen byte is tested on its own (test_a_torn_newest_checkpoint_...).
+    while kills < 12 and trials < 36 and len(done_records) < 3:
         trials += 1
         before = _checkpoint_marks(logs / "tiny")
         parent = subprocess.Popen(
@@ -355,7 +357,7 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
         for record in (logs / "tiny").glob("*/*/done.yml"):
             data = record.read_bytes()
             assert done_records.setdefault(record, data) == data, "a finished run was trained again"
-    assert kills >= 20, f"only {kills} kills in {trials} trials: the runs ended too soon"
+    assert kills >= 12, f"only {kills} kills in {trials} trials: the runs ended too soon"
     run_sweep("run", str(sweep), "-f", str(logs), "--workers", "2")
     for seed in range(3):
         name = f"reach_site_features_{seed + 1}"
