@@ -48,6 +48,7 @@ from harness.config import ResolvedHyperparams, constructor_defaults, materializ
 from harness.errors import ConfigError
 from harness.resolved import ResolvedRun
 from harness.resume import RecordEpisodes
+from harness.signals import StopOnSignal
 from wrappers.registry import TaskSpec
 
 #: Flags of ``harness.train`` that name files or folders (recorded without local paths).
@@ -105,7 +106,10 @@ class Experiment(ExperimentManager):
     :param run_folder: the run folder (the sweep's); default: rl-zoo's next ``<task>_<N>``.
     :param resuming: continuing the same run folder from a checkpoint (the sweep runner).
     :param extra_record: more keys for ``run.yml`` (the sweep's).
-    :param trial: a tuning trial's model: no folder, files, callbacks or console output.
+    :param trial: a tuning trial's model: no folder, files or callbacks, and console output only
+        as ``verbose`` asks.
+    :param verbose: the model's (and this manager's) verbosity; default ``--verbose`` for a run,
+        0 for a trial (the tuner passes 2 when ``--verbose 2`` asks for the trials' output).
     """
 
     def __init__(
@@ -115,8 +119,11 @@ class Experiment(ExperimentManager):
         resuming: bool = False,
         extra_record: dict[str, Any] | None = None,
         trial: bool = False,
+        verbose: int | None = None,
     ) -> None:
         args = run.args
+        if verbose is None:
+            verbose = 0 if trial else args.verbose
         super().__init__(
             # args.yml records the seed this run uses, drawn or given.
             args.as_namespace(seed=run.seed),
@@ -132,7 +139,7 @@ class Experiment(ExperimentManager):
             seed=run.seed,
             log_interval=args.log_interval,
             save_replay_buffer=args.save_replay_buffer,
-            verbose=0 if trial else args.verbose,
+            verbose=verbose,
             vec_env_type=args.vec_env,
             n_eval_envs=args.n_eval_envs,
             device=args.device,
@@ -332,8 +339,8 @@ class Experiment(ExperimentManager):
             kwargs["log_interval"] = self.log_interval
         elif self.log_interval < -1:
             kwargs["log_interval"] = None
-        if self.callbacks:
-            kwargs["callback"] = self.callbacks
+        # StopOnSignal: a SIGTERM whose exception Python swallowed still stops the run at its next step.
+        kwargs["callback"] = [*self.callbacks, StopOnSignal()]
         if model.tensorboard_log is None:
             # With -tb, SB3's own logger writes under the TensorBoard folder, as it should.
             model.set_logger(sb3_logger(self.save_path, model.verbose))

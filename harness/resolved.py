@@ -134,6 +134,9 @@ class ResolvedRun:
     :param seed: the training seed (drawn when ``--seed`` is negative).
     :param n_timesteps: the budget in agent steps (``-n``, or the entry's ``n_timesteps``).
     :param uuid_str: the run folder's suffix (``-uuid``), or empty.
+    :param params: ``-params`` as given, parsed (already merged into ``resolved``; a tuning
+        study pins them in every trial).
+    :param env_overrides: ``--env-kwargs`` as given, parsed (likewise).
     """
 
     args: TrainArgs
@@ -145,6 +148,8 @@ class ResolvedRun:
     seed: int
     n_timesteps: int
     uuid_str: str = ""
+    params: dict[str, Any] = field(default_factory=dict)
+    env_overrides: dict[str, Any] = field(default_factory=dict)
 
     @property
     def task(self) -> TaskSpec:
@@ -270,12 +275,11 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     tracking.check(args)
     task = wrappers.resolve_task(args.env)
     _check_flags(args)
-    overrides = parse_key_values(args.hyperparams, "-params")
+    params, env_kwargs = _parsed_overrides(args)
+    overrides = params
     if args.trial_id is not None:
         # A tuned trial's entry, with -params still on top (rl-zoo's order).
-        overrides = {**tuning.trial_hyperparams(args, task.name), **overrides}
-    env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
-    eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
+        overrides = {**tuning.trial_hyperparams(args, task.name), **params}
     recorded = recorded_config(Path(args.trained_agent), task.name) if args.trained_agent else None
     if recorded is not None and args.conf_file:
         raise ConfigError(f"-i {args.trained_agent} continues with its run's {recorded[0]}; -conf cannot replace it")
@@ -285,7 +289,7 @@ def resolve(args: TrainArgs) -> ResolvedRun:
         resolved = resolve_recorded(args.algo, task, config_path, protocol, overrides, env_kwargs)
     else:
         resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
-    return _assemble(args, spec, algo_cls, resolved, eval_env_kwargs)
+    return _assemble(args, spec, algo_cls, resolved, (params, env_kwargs))
 
 
 def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> ResolvedRun:
@@ -306,8 +310,12 @@ def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> Resolved
         check_tensorboard()
     tracking.check(args)
     _check_flags(args)
-    eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
-    return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, eval_env_kwargs)
+    return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, _parsed_overrides(args))
+
+
+def _parsed_overrides(args: TrainArgs) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``-params`` and ``--env-kwargs``, parsed (once per run: the ResolvedRun carries them)."""
+    return parse_key_values(args.hyperparams, "-params"), parse_key_values(args.env_kwargs, "--env-kwargs")
 
 
 def _assemble(
@@ -315,10 +323,11 @@ def _assemble(
     spec: AlgoSpec,
     algo_cls: type[BaseAlgorithm],
     resolved: ResolvedHyperparams,
-    eval_env_kwargs: dict[str, Any],
+    overrides: tuple[dict[str, Any], dict[str, Any]],
 ) -> ResolvedRun:
     import numpy as np
 
+    eval_env_kwargs = parse_key_values(args.eval_env_kwargs, "--eval-env-kwargs")
     eval_env = _eval_settings(resolved, eval_env_kwargs)
     seed = args.seed
     if seed < 0:
@@ -336,4 +345,6 @@ def _assemble(
         seed=seed,
         n_timesteps=budget,
         uuid_str=f"_{uuid.uuid4()}" if args.uuid else "",
+        params=overrides[0],
+        env_overrides=overrides[1],
     )

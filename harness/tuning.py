@@ -59,8 +59,7 @@ from harness.config import ResolvedHyperparams, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
-from harness.signals import TerminatedError, sigterm_as_interrupt
-from harness.values import parse_key_values
+from harness.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
 
 if TYPE_CHECKING:
     from harness.resolved import ResolvedRun, TrainArgs
@@ -297,8 +296,8 @@ class Tuner:
         self.args = args
         self.base: ResolvedHyperparams = run.resolved
         self.task = self.base.task
-        self.pinned = parse_key_values(args.hyperparams, "-params")
-        self.cli_env_kwargs = parse_key_values(args.env_kwargs, "--env-kwargs")
+        self.pinned = run.params
+        self.cli_env_kwargs = run.env_overrides
         self.budget = run.n_timesteps
         self.n_evaluations = args.n_evaluations or max(1, self.budget // 100_000)
         if self.n_evaluations > self.budget:
@@ -377,9 +376,8 @@ class Tuner:
         from harness.experiment import Experiment, sb3_logger
 
         # The factory of every run (Experiment.build_model), in its trial form: no files.
-        experiment = Experiment(self.base_run.for_trial(resolved, seed), trial=True)
+        experiment = Experiment(self.base_run.for_trial(resolved, seed), trial=True, verbose=self.trial_verbose)
         model, _ = experiment.build_model()
-        model.verbose = self.trial_verbose
         try:
             eval_env = experiment.create_envs(self.args.n_eval_envs, eval_env=True)
         except BaseException:
@@ -402,7 +400,9 @@ class Tuner:
         try:
             if first or run.model.num_timesteps < target:
                 run.model.learn(
-                    target - (0 if first else run.model.num_timesteps), callback=run.guard, reset_num_timesteps=first
+                    target - (0 if first else run.model.num_timesteps),
+                    callback=[run.guard, StopOnSignal()],
+                    reset_num_timesteps=first,
                 )
             problem = non_finite(run.model)
             if problem is not None:
@@ -463,6 +463,7 @@ class Tuner:
                 self._tracked = None
 
     def _trial(self, trial: optuna.Trial) -> float:
+        raise_if_terminated()  # a SIGTERM swallowed between two trials stops this one before it starts
         if self._over_budget(trial):
             trial.set_user_attr(OVER_BUDGET, True)
             trial.study.stop()

@@ -173,6 +173,20 @@ def test_one_trial_of_every_features_algorithm(algo: str, tmp_path: Path) -> Non
     assert trial.state is TrialState.COMPLETE and trial.params
 
 
+@pytest.mark.parametrize("verbose", ["0", "2"])
+def test_verbose_2_shows_each_trial_models_own_output(verbose: str, tmp_path: Path, capsys: Any) -> None:
+    # The trial's model is built at the trials' verbosity (SB3's constructor prints its device
+    # at verbose >= 1), not set after it was built; -params stays pinned in the trial.
+    pin = ["-params", "policy_kwargs:{net_arch: [16]}", "n_steps:64", "n_epochs:1"]
+    args = study_args(
+        tmp_path, "--n-trials", "1", "--pruner", "none", "--verbose", verbose, *pin, algo="ppo", steps=128
+    )
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert ("Using cpu device" in out) == (verbose == "2"), out[-2000:]
+    assert load(tmp_path, "ppo").trials[0].user_attrs["hyperparams"]["n_steps"] == 64
+
+
 def _entry(algo: str) -> tuple[Any, dict[str, Any]]:
     task = wrappers.resolve_task(TASK if registry.get(algo).takes("features") else "reach_site")
     return task, resolve_hyperparams(algo, task).hyperparams
