@@ -7,7 +7,8 @@
 # run on the same seeds and budget in cpu_onpolicy_check_current.yml; the comparison:
 #   python -m harness.sweep run benchmarks/sweeps/cpu_onpolicy_check.yml -f results/onpolicy_check/runs --workers 1
 #   python -m harness.sweep run benchmarks/sweeps/cpu_onpolicy_check_current.yml -f results/onpolicy_check/runs --workers 1
-#   python benchmarks/onpolicy_check.py results/onpolicy_check/runs -o results/onpolicy_check/check.md
+#   python benchmarks/onpolicy_check.py results/onpolicy_check/runs/cpu_onpolicy_check \
+#       results/onpolicy_check/runs/cpu_onpolicy_check_current -o results/onpolicy_check/check.md
 name: cpu_onpolicy_check
 description: the tuning studies' best point for PPO and TRPO on reach_site_features, seeds 100-102, 300k agent steps
 protocol: default

@@ -1,0 +1,47 @@
+sweep: cpu_onpolicy_check
+run: ppo/reach_site_features/100
+fingerprint:
+  algo: ppo
+  task: reach_site_features
+  seed: 100
+  protocol: default
+  n_timesteps: 300000
+  hyperparams:
+    batch_size: 64
+    clip_range: 0.3
+    ent_coef: 0.000169515
+    env_kwargs:
+      action_repeat: 2
+    gae_lambda: 0.998105
+    gamma: 0.979324
+    learning_rate: 2.94445e-05
+    max_grad_norm: 0.707526
+    n_envs: 4
+    n_epochs: 5
+    n_steps: 2048
+    n_timesteps: 300000
+    normalize:
+      norm_obs: true
+      norm_reward: false
+    policy: MlpPolicy
+    policy_kwargs:
+      activation_fn: Tanh
+      log_std_init: -1.91612
+      net_arch:
+        pi:
+        - 64
+        - 64
+        vf:
+        - 64
+        - 64
+  eval:
+    freq: 50000
+    episodes: 20
+    n_envs: 1
+  device: auto
+train_command: 'python -m harness.train --algo ppo --env reach_site_features -n 300000
+  --eval-freq 50000 --eval-episodes 20 -f results/onpolicy_check/runs --seed 100 -params
+  n_envs:4 n_steps:2048 batch_size:64 n_epochs:5 learning_rate:2.94445e-05 clip_range:0.3
+  gamma:0.979324 gae_lambda:0.998105 ent_coef:0.000169515 max_grad_norm:0.707526 normalize:{"norm_obs":
+  true, "norm_reward": false} policy_kwargs:{"net_arch": {"pi": [64, 64], "vf": [64,
+  64]}, "log_std_init": -1.91612, "activation_fn": "Tanh"} n_timesteps:300000'

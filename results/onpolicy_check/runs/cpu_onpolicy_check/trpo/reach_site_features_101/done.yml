@@ -1,0 +1,7 @@
+run: trpo/reach_site_features/100
+num_timesteps: 303104
+wall_time_s: 863.4
+segments: 2
+finished_at: '2026-12-21T23:52:36+00:00'
+commit: c558c9137b6d4f6dd1f83e47fad909cc884f92d6
+host: vm

@@ -1,0 +1,11 @@
+segments:
+- started_at: '2026-12-18T17:19:18+00:00'
+  from_step: 0
+  commit: c558c9137b6d4f6dd1f83e47fad909cc884f92d6
+  host: vm
+  pid: 2469
+- started_at: '2026-12-21T23:48:50+00:00'
+  from_step: 229376
+  commit: c558c9137b6d4f6dd1f83e47fad909cc884f92d6
+  host: vm
+  pid: 2489

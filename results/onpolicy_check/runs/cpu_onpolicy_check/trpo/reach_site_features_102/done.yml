@@ -1,0 +1,7 @@
+run: trpo/reach_site_features/101
+num_timesteps: 303104
+wall_time_s: 988.7
+segments: 1
+finished_at: '2026-12-22T00:24:16+00:00'
+commit: c558c9137b6d4f6dd1f83e47fad909cc884f92d6
+host: vm
