@@ -11,8 +11,10 @@ baselines (the report's rule, ``harness.report.stats.beats``: the interval lies 
   reach_site moves by 10 between two evaluations 50k steps apart (results/onpolicy_tuning/).
 
 The rule, declared before the check's runs finished: the tuned entry wins where its seed mean of
-``last-k`` is higher than the current entry's on the same seeds and budget; the table also says
-whether the two intervals are apart, so a win inside the noise reads as one.
+``last-k`` is higher than the current entry's on the same seeds and budget (while one entry's
+runs are still going, the verdict compares the seeds both have finished and says which are to
+come); the table also says whether the two intervals are apart, so a win inside the noise reads
+as one.
 
     python benchmarks/onpolicy_check.py results/onpolicy_check/runs/cpu_onpolicy_check \\
         results/onpolicy_check/runs/cpu_onpolicy_check_current -o results/onpolicy_check/check.md
@@ -65,18 +67,34 @@ def _load(folders: list[Path]) -> tuple[Entries, list[str]]:
     return entries, skipped
 
 
-def _verdict(algo: str, task: str, by_entry: dict[str, list[float]], last: int) -> str:
-    """Which of two entries has the higher seed mean, and whether their intervals are apart."""
-    high, low = sorted(by_entry, key=lambda n: -float(np.mean(by_entry[n])))
-    if min(len(by_entry[high]), len(by_entry[low])) < 2:
+def _seeds(seeds: list[int]) -> str:
+    """``seed 3`` or ``seeds 3, 4``."""
+    return ("seed " if len(seeds) == 1 else "seeds ") + ", ".join(map(str, seeds))
+
+
+def _verdict(algo: str, task: str, by_entry: dict[str, dict[int, float]], last: int) -> str:
+    """Which of two entries has the higher mean on the seeds both have run, and whether intervals are apart.
+
+    A seed one entry has not finished yet is left out of both sides (the rule compares the same
+    seeds), and the line says which seeds are still to come.
+    """
+    names = list(by_entry)
+    common = sorted(set(by_entry[names[0]]).intersection(by_entry[names[1]]))
+    pending = sorted(set(by_entry[names[0]]).symmetric_difference(by_entry[names[1]]))
+    waiting = f"; {_seeds(pending)} not finished by both yet" if pending else ""
+    if not common:
+        return f"- {algo} on {task}: no seed finished by both entries yet{waiting}"
+    values = {name: [by_entry[name][seed] for seed in common] for name in names}
+    high, low = sorted(names, key=lambda n: -float(np.mean(values[n])))
+    if len(common) < 2:
         spread = "one seed, no interval"
-    elif mean_interval(by_entry[high])[0] > mean_interval(by_entry[low])[1]:
+    elif mean_interval(values[high])[0] > mean_interval(values[low])[1]:
         spread = "intervals apart"
     else:
         spread = "intervals overlap"
     return (
-        f"- {algo} on {task}: {high} ({np.mean(by_entry[high]):.1f}) above {low} ({np.mean(by_entry[low]):.1f}) "
-        f"on last-{last}; {spread}"
+        f"- {algo} on {task}: {high} ({np.mean(values[high]):.1f}) above {low} ({np.mean(values[low]):.1f}) "
+        f"on last-{last} over {_seeds(common)}; {spread}{waiting}"
     )
 
 
@@ -112,12 +130,14 @@ def check(folders: list[Path], last: int, baseline_episodes: int, baseline_seed:
     ]
     finals: dict[tuple[str, str], dict[str, list[float]]] = defaultdict(dict)
     lasts: dict[tuple[str, str], dict[str, list[float]]] = defaultdict(dict)
+    by_seed: dict[tuple[str, str], dict[str, dict[int, float]]] = defaultdict(dict)
     for name, by in entries.items():
         for algo in sorted(by, key=algo_key):
             for task, runs in sorted(by[algo].items()):
                 measured = [_measures(run, last) for run in runs]
                 finals[(algo, task)][name] = [m[0] for m in measured]
                 lasts[(algo, task)][name] = [m[1] for m in measured]
+                by_seed[(algo, task)][name] = {run.seed: m[1] for run, m in zip(runs, measured, strict=True)}
                 for run, (final, mean_last) in zip(runs, measured, strict=True):
                     evals = ", ".join(
                         f"{s // 1000}k: {r:.1f}" for s, r in zip(run.eval_steps, run.eval_returns, strict=True)
@@ -139,7 +159,7 @@ def check(folders: list[Path], last: int, baseline_episodes: int, baseline_seed:
                 f"{beats(values, base.get('random'))} | {beats(values, base.get('zero'))} |"
             )
         if len(lasts[key]) == 2:
-            verdicts.append(_verdict(algo, task, lasts[key], last))
+            verdicts.append(_verdict(algo, task, by_seed[key], last))
     lines += ["", "## Baselines", "", *_baseline_lines(baselines)]
     lines += ["", f"## Verdict (higher seed mean of last-{last} wins)", "", *(verdicts or ["- nothing to compare"])]
     lines += ["", "## Provenance", "", *provenance([r for by in grouped.values() for rs in by.values() for r in rs])]
