@@ -40,8 +40,8 @@ $(STAMP): pyproject.toml
 demo: setup
 	@echo "== 1/4 reach_site from pixels, one episode of uniform random actions: what no learning scores"
 	$(PY) -m harness.demo --skip-build-all
-	@echo "== 2/4 TD3 on reach_site_features for 6000 agent steps: far below the ~60k where it starts to"
-	@echo "   reach the target (tests/test_learning.py), so expect returns at the random policy's level"
+	@echo "== 2/4 TD3 on reach_site_features for 6000 agent steps: far below the ~60k it needs to"
+	@echo "   reach the target clearly with this small net, so expect returns at the random policy's level"
 	$(PY) -m harness.train --algo td3 --env reach_site_features -n 6000 --eval-freq 6000 --eval-episodes 5 \
 	  -f logs/demo --seed 0 -P --verbose 0 \
 	  -params learning_starts:1000 batch_size:128 "policy_kwargs:{net_arch: [128, 128]}"

@@ -128,7 +128,7 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         f"wall time per trial {min(durations):.0f}-{max(durations):.0f} s, "
         f"{sum(durations) / 60:.1f} min in all, one torch thread"
         + (f" (trial-measured: {sum(w for w in walls if w) / 60:.1f} min for completed trials)." if walls else "."),
-        "- For scale: TD3 needs ~60k steps to learn this task clearly (tests/test_learning.py). What a "
+        "- For scale: TD3 (128x128 nets, batch 128) needs ~60k steps to learn reach_site clearly. What a "
         f"study can find is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is "
         "large (reach_site pays only within ~10 cm of the target; a random policy averages ~4-5 per "
         "episode, mostly from episodes that start near it).",
