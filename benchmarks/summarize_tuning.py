@@ -97,12 +97,15 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         for t in study.trials
         if t.datetime_complete and t.datetime_start
     ]
-    best = study.best_trial
-    best_file = _first(study_dir / algo / "best.yml", study_dir / "best.yml")
-    best_entry = load_yaml(best_file)[TASK]
-    default_entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK)).hyperparams
+    # A study whose first trials are still running has no best trial and no exported YAML yet.
+    complete = states["COMPLETE"] > 0
     results.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(best_file, results / f"{algo}_{TASK}_best.yml")
+    if complete:
+        best = study.best_trial
+        best_file = _first(study_dir / algo / "best.yml", study_dir / "best.yml")
+        best_entry = load_yaml(best_file)[TASK]
+        default_entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK)).hyperparams
+        shutil.copyfile(best_file, results / f"{algo}_{TASK}_best.yml")
     other = ", ".join(f"{n} {k.lower()}" for k, n in states.items() if n and k not in ("COMPLETE", "PRUNED"))
 
     out = [
@@ -125,8 +128,12 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         f"- Trials: {len(study.trials)} ({states['COMPLETE']} complete, {states['PRUNED']} pruned"
         + (f", {other}" if other else "")
         + "); "
-        f"wall time per trial {min(durations):.0f}-{max(durations):.0f} s, "
-        f"{sum(durations) / 60:.1f} min in all, one torch thread"
+        + (
+            f"wall time per trial {min(durations):.0f}-{max(durations):.0f} s, "
+            f"{sum(durations) / 60:.1f} min in all, one torch thread"
+            if durations
+            else "no trial has finished yet"
+        )
         + (f" (trial-measured: {sum(w for w in walls if w) / 60:.1f} min for completed trials)." if walls else "."),
         "- For scale: TD3 (128x128 nets, batch 128) needs ~60k steps to learn reach_site clearly. What a "
         f"study can find is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is "
@@ -141,6 +148,10 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         "",
         *_evaluation_lines(study),
         "",
+    ]
+    if not complete:
+        return "\n".join([*out, "No trial has completed yet: no best trial to compare with the default entry.", ""])
+    out += [
         f"## Best trial ({best.number}) against the default entry",
         "",
         f"Study objective of the best trial: {best.value:.2f} (std over its seeds "
