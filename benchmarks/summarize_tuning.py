@@ -98,7 +98,9 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         if t.datetime_complete and t.datetime_start
     ]
     # A study whose first trials are still running has no best trial and no exported YAML yet.
-    complete = states["COMPLETE"] > 0
+    # The worker exports best.yml when it stops: a running study may have a best trial but no file yet.
+    exported = [p for p in (study_dir / algo / "best.yml", study_dir / "best.yml") if p.is_file()]
+    complete = states["COMPLETE"] > 0 and bool(exported)
     results.mkdir(parents=True, exist_ok=True)
     if complete:
         best = study.best_trial
@@ -150,7 +152,8 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         "",
     ]
     if not complete:
-        return "\n".join([*out, "No trial has completed yet: no best trial to compare with the default entry.", ""])
+        why = "its worker has not exported the best trial yet" if states["COMPLETE"] else "no trial has completed yet"
+        return "\n".join([*out, f"No best trial to compare with the default entry: {why}.", ""])
     out += [
         f"## Best trial ({best.number}) against the default entry",
         "",

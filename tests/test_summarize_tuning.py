@@ -26,7 +26,7 @@ def test_a_study_without_a_completed_trial_is_summarized_and_copied(tmp_path: Pa
     text = summarize.summarize(tmp_path / "studies", results, "vpg", "bash benchmarks/tune_onpolicy.sh vpg")
     assert "- Trials: 1 (0 complete, 0 pruned, 1 running); no trial has finished yet." in text
     assert "- trial 0 (running): 50k: 1.5" in text
-    assert text.endswith("No trial has completed yet: no best trial to compare with the default entry.\n")
+    assert text.endswith("No best trial to compare with the default entry: no trial has completed yet.\n")
     assert not (results / "vpg_reach_site_features_best.yml").exists()
     copied = summarize.copy_study(tmp_path / "studies", results, "vpg")
     assert len(optuna.load_study(study_name="vpg-reach_site_features", storage=f"sqlite:///{copied}").trials) == 1
