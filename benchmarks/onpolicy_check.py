@@ -129,15 +129,13 @@ def check(folders: list[Path], last: int, baseline_episodes: int, baseline_seed:
         "|---|---|---|---|---|---|---|",
     ]
     finals: dict[tuple[str, str], dict[str, list[float]]] = defaultdict(dict)
-    lasts: dict[tuple[str, str], dict[str, list[float]]] = defaultdict(dict)
-    by_seed: dict[tuple[str, str], dict[str, dict[int, float]]] = defaultdict(dict)
+    lasts: dict[tuple[str, str], dict[str, dict[int, float]]] = defaultdict(dict)  # entry -> seed -> last-k
     for name, by in entries.items():
         for algo in sorted(by, key=algo_key):
             for task, runs in sorted(by[algo].items()):
                 measured = [_measures(run, last) for run in runs]
                 finals[(algo, task)][name] = [m[0] for m in measured]
-                lasts[(algo, task)][name] = [m[1] for m in measured]
-                by_seed[(algo, task)][name] = {run.seed: m[1] for run, m in zip(runs, measured, strict=True)}
+                lasts[(algo, task)][name] = {run.seed: m[1] for run, m in zip(runs, measured, strict=True)}
                 for run, (final, mean_last) in zip(runs, measured, strict=True):
                     evals = ", ".join(
                         f"{s // 1000}k: {r:.1f}" for s, r in zip(run.eval_steps, run.eval_returns, strict=True)
@@ -152,14 +150,15 @@ def check(folders: list[Path], last: int, baseline_episodes: int, baseline_seed:
     verdicts = []
     for key in sorted(lasts, key=lambda k: (algo_key(k[0]), k[1])):
         (algo, task), base = key, baselines.get(key[1], {})
-        for name, values in lasts[key].items():
+        for name, per_seed in lasts[key].items():
+            values = list(per_seed.values())
             lines.append(
                 f"| {algo} | {task} | {name} | {len(values)} | {np.mean(finals[key][name]):.1f} "
                 f"{_interval(finals[key][name])} | {np.mean(values):.1f} {_interval(values)} | "
                 f"{beats(values, base.get('random'))} | {beats(values, base.get('zero'))} |"
             )
         if len(lasts[key]) == 2:
-            verdicts.append(_verdict(algo, task, by_seed[key], last))
+            verdicts.append(_verdict(algo, task, lasts[key], last))
     lines += ["", "## Baselines", "", *_baseline_lines(baselines)]
     lines += ["", f"## Verdict (higher seed mean of last-{last} wins)", "", *(verdicts or ["- nothing to compare"])]
     lines += ["", "## Provenance", "", *provenance([r for by in grouped.values() for rs in by.values() for r in rs])]

@@ -97,14 +97,14 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
         for t in study.trials
         if t.datetime_complete and t.datetime_start
     ]
-    # A study whose first trials are still running has no best trial and no exported YAML yet.
-    # The worker exports best.yml when it stops: a running study may have a best trial but no file yet.
+    # The worker exports best.yml when it stops: a running study may have no completed trial, or
+    # a best trial but no file yet.
     exported = [p for p in (study_dir / algo / "best.yml", study_dir / "best.yml") if p.is_file()]
     complete = states["COMPLETE"] > 0 and bool(exported)
     results.mkdir(parents=True, exist_ok=True)
     if complete:
         best = study.best_trial
-        best_file = _first(study_dir / algo / "best.yml", study_dir / "best.yml")
+        best_file = exported[0]
         best_entry = load_yaml(best_file)[TASK]
         default_entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK)).hyperparams
         shutil.copyfile(best_file, results / f"{algo}_{TASK}_best.yml")

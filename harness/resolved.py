@@ -276,10 +276,8 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     task = wrappers.resolve_task(args.env)
     _check_flags(args)
     params, env_kwargs = _parsed_overrides(args)
-    overrides = params
-    if args.trial_id is not None:
-        # A tuned trial's entry, with -params still on top (rl-zoo's order).
-        overrides = {**tuning.trial_hyperparams(args, task.name), **params}
+    # A tuned trial's entry, with -params still on top (rl-zoo's order).
+    overrides = {**tuning.trial_hyperparams(args, task.name), **params} if args.trial_id is not None else params
     recorded = recorded_config(Path(args.trained_agent), task.name) if args.trained_agent else None
     if recorded is not None and args.conf_file:
         raise ConfigError(f"-i {args.trained_agent} continues with its run's {recorded[0]}; -conf cannot replace it")
@@ -289,7 +287,7 @@ def resolve(args: TrainArgs) -> ResolvedRun:
         resolved = resolve_recorded(args.algo, task, config_path, protocol, overrides, env_kwargs)
     else:
         resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
-    return _assemble(args, spec, algo_cls, resolved, (params, env_kwargs))
+    return _assemble(args, spec, algo_cls, resolved, params, env_kwargs)
 
 
 def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> ResolvedRun:
@@ -310,7 +308,7 @@ def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> Resolved
         check_tensorboard()
     tracking.check(args)
     _check_flags(args)
-    return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, _parsed_overrides(args))
+    return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, *_parsed_overrides(args))
 
 
 def _parsed_overrides(args: TrainArgs) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -323,7 +321,8 @@ def _assemble(
     spec: AlgoSpec,
     algo_cls: type[BaseAlgorithm],
     resolved: ResolvedHyperparams,
-    overrides: tuple[dict[str, Any], dict[str, Any]],
+    params: dict[str, Any],
+    env_overrides: dict[str, Any],
 ) -> ResolvedRun:
     import numpy as np
 
@@ -345,6 +344,6 @@ def _assemble(
         seed=seed,
         n_timesteps=budget,
         uuid_str=f"_{uuid.uuid4()}" if args.uuid else "",
-        params=overrides[0],
-        env_overrides=overrides[1],
+        params=params,
+        env_overrides=env_overrides,
     )
