@@ -175,6 +175,8 @@ def shifts(batch: th.Tensor) -> np.ndarray:
 def test_impala_output_shape_and_every_parameter_gets_a_gradient(
     shape: tuple[int, int, int], channels: tuple[int, ...]
 ) -> None:
+    # Seeded: with an unlucky initialisation every output unit of a narrow ReLU layer can be dead.
+    th.manual_seed(0)
     space = spaces.Box(0, 255, shape, np.uint8)
     net = ImpalaCNN(space, features_dim=8, channels=list(channels))  # a YAML list
     assert net.features_dim == 8 and net.channels == channels
@@ -199,9 +201,13 @@ def test_impala_layout_on_the_harness_frames() -> None:
 
 def test_impala_does_not_scale_its_input() -> None:
     # The policy scales uint8 to [0, 1] (normalize_images); x255 inputs must give other features.
-    net = ImpalaCNN(spaces.Box(0, 255, (3, 16, 16), np.uint8), features_dim=4)
+    # Seeded and 64 wide: an unseeded 4-wide ReLU output was once all zero for both inputs (CI).
+    th.manual_seed(0)
+    net = ImpalaCNN(spaces.Box(0, 255, (3, 16, 16), np.uint8), features_dim=64)
     x = th.rand(2, 3, 16, 16)
-    assert not th.allclose(net(x), net(255 * x))
+    out = net(x)
+    assert (out > 0).any(), "a test of scaling needs live output units"
+    assert not th.allclose(out, net(255 * x))
 
 
 @pytest.mark.parametrize(
