@@ -40,6 +40,11 @@ def _queue_empty() -> bool:
     return not subprocess.run(["squeue", "-h"], capture_output=True, text=True).stdout.strip()
 
 
+def _pending_reason(job: str) -> str:
+    out = subprocess.run(["squeue", "-h", "-j", job, "-t", "PENDING", "-o", "%r"], capture_output=True, text=True)
+    return out.stdout.strip()
+
+
 @pytest.mark.slow
 def test_smoke_sweep_on_slurm_survives_scancel_and_matches_local_runs(cluster: Path, tmp_path: Path) -> None:
     logs, local = tmp_path / "slurm-logs", tmp_path / "local-logs"
@@ -122,8 +127,15 @@ def test_preempted_job_checkpoints_requeues_itself_and_resumes(cluster: Path, tm
         assert time.time() < deadline and not (folder / "done.yml").is_file()
         time.sleep(0.05)
     subprocess.run(["scancel", "--signal=USR2", job], check=True)
+    released = False
     while not (folder / "done.yml").is_file():
         assert time.time() < deadline + 300, "the requeued job did not finish the run"
+        # Slurm holds a requeued job for about two minutes (pending, reason BeginTime) before it
+        # may start again; what is tested is that it requeues and resumes, not that hold, so the
+        # test moves its start time to now, as an administrator can.
+        if not released and _pending_reason(job) == "BeginTime":
+            subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"], check=True)
+            released = True
         time.sleep(0.5)
     segments = yaml.safe_load((folder / "segments.yml").read_text())["segments"]
     assert len(segments) == 2 and segments[1]["from_step"] > 0
