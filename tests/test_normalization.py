@@ -22,7 +22,7 @@ from harness.normalization import normalize_kwargs
 from harness.train import main as train_main
 
 TASK = "reach_site_features"
-TINY = ["n_steps:64", "batch_size:32", "n_epochs:1", "policy_kwargs:{net_arch: [8]}"]
+TINY = ["n_envs:1", "n_steps:64", "batch_size:32", "n_epochs:1", "policy_kwargs:{net_arch: [8]}"]
 
 
 def _resolve(algo: str, task: str, **overrides: Any) -> dict[str, Any]:
@@ -55,7 +55,7 @@ def test_normalize_kwargs_merge_and_false_is_off() -> None:
         (TASK, {"normalize": {"norm_ob": True}}, "Did you mean: 'norm_obs'"),
         (TASK, {"normalize": {"clip_obs": -1}}, "clip_obs must be a number > 0"),
         (TASK, {"normalize": "yes please"}, "must be true, false or a mapping"),
-        (TASK, {"normalize_kwargs": {"clip_obs": 5}}, "normalize is not"),
+        (TASK, {"normalize": False, "normalize_kwargs": {"clip_obs": 5}}, "normalize is not"),
         (TASK, {"normalize": {"norm_obs_keys": ["proprio"]}}, "features are one vector"),
         ("reach_site", {"normalize": True}, "camera images are never normalised"),
         ("reach_site", {"normalize": {"norm_obs": False, "norm_obs_keys": ["pixels"]}}, "camera images"),

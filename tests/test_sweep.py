@@ -171,7 +171,7 @@ def test_more_threads_than_cores_warns_but_runs(tmp_path: Path, capsys: Any) -> 
 
 def test_changed_settings_are_refused_unless_force_new(tmp_path: Path, capsys: Any) -> None:
     logs = tmp_path / "logs"
-    sweep = write_sweep(tmp_path, seeds=[0])
+    sweep = write_sweep(tmp_path, seeds=[0], algo_params={"ppo": {**TINY_PARAMS["ppo"], "learning_rate": 3e-4}})
     run_sweep("run", str(sweep), "-f", str(logs))
     folder = logs / "tiny" / "ppo" / "reach_site_features_1"
     before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file() and p.name != "lock"}

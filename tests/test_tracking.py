@@ -26,7 +26,7 @@ from tests.sweep_helpers import ROOT, write_sweep
 pytest.importorskip("wandb", reason="the [track] extra (make setup installs it)")
 
 TASK = "reach_site_features"
-PPO = ["-params", "n_steps:128", "batch_size:64", "n_epochs:1", "policy_kwargs:{net_arch: [8]}"]
+PPO = ["-params", "n_envs:1", "n_steps:128", "batch_size:64", "n_epochs:1", "policy_kwargs:{net_arch: [8]}"]
 
 
 def offline_env() -> dict[str, str]:

@@ -1,0 +1,38 @@
+sweep: cpu_onpolicy_check_current
+run: ppo/reach_site_features/102
+fingerprint:
+  algo: ppo
+  task: reach_site_features
+  seed: 102
+  protocol: default
+  n_timesteps: 300000
+  hyperparams:
+    batch_size: 64
+    clip_range: 0.2
+    ent_coef: 0.0
+    env_kwargs:
+      action_repeat: 2
+    gae_lambda: 0.95
+    gamma: 0.99
+    learning_rate: 0.0003
+    n_epochs: 10
+    n_steps: 2048
+    n_timesteps: 300000
+    policy: MlpPolicy
+    policy_kwargs:
+      log_std_init: -0.5
+      net_arch:
+        pi:
+        - 256
+        - 256
+        vf:
+        - 256
+        - 256
+  eval:
+    freq: 50000
+    episodes: 20
+    n_envs: 1
+  device: auto
+train_command: python -m harness.train --algo ppo --env reach_site_features -n 300000
+  --eval-freq 50000 --eval-episodes 20 -f results/onpolicy_check/runs --seed 102 -params
+  n_timesteps:300000

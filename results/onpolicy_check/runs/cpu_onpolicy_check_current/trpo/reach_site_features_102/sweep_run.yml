@@ -1,0 +1,37 @@
+sweep: cpu_onpolicy_check_current
+run: trpo/reach_site_features/101
+fingerprint:
+  algo: trpo
+  task: reach_site_features
+  seed: 101
+  protocol: default
+  n_timesteps: 300000
+  hyperparams:
+    batch_size: 128
+    env_kwargs:
+      action_repeat: 2
+    gae_lambda: 0.95
+    gamma: 0.99
+    learning_rate: 0.001
+    n_critic_updates: 20
+    n_steps: 2048
+    n_timesteps: 300000
+    policy: MlpPolicy
+    policy_kwargs:
+      log_std_init: -0.5
+      net_arch:
+        pi:
+        - 256
+        - 256
+        vf:
+        - 256
+        - 256
+    target_kl: 0.01
+  eval:
+    freq: 50000
+    episodes: 20
+    n_envs: 1
+  device: auto
+train_command: python -m harness.train --algo trpo --env reach_site_features -n 300000
+  --eval-freq 50000 --eval-episodes 20 -f results/onpolicy_check/runs --seed 101 -params
+  n_timesteps:300000

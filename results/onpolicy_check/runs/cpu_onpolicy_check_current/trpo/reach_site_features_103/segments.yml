@@ -1,0 +1,6 @@
+segments:
+- started_at: '2026-12-22T03:49:01+00:00'
+  from_step: 0
+  commit: c558c9137b6d4f6dd1f83e47fad909cc884f92d6
+  host: vm
+  pid: 3149
