@@ -132,7 +132,8 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
                 continue
             built[key] = resolved.hyperparams
             kwargs = materialize(resolved.hyperparams)
-            for harness_key in ("n_timesteps", "n_envs", "env_kwargs", "noise_std", "noise_type"):
+            # The keys the harness consumes itself (the policy and its kwargs go to the algorithm).
+            for harness_key in HARNESS_KEYS - {"policy", "policy_kwargs"}:
                 kwargs.pop(harness_key, None)
             if "noise_type" in resolved.hyperparams:
                 kwargs["action_noise"] = NormalActionNoise(np.zeros(9), resolved.hyperparams["noise_std"] * np.ones(9))
