@@ -13,6 +13,10 @@ published evaluation, the baselines, and whether the evaluation beats each basel
 non-overlapping 95% Student-t intervals over the episodes (the report's rule, one helper).
 ``tests/test_published.py`` replays every folder and checks these claims.
 
+``--algos`` publishes only some algorithms again (their rows were trained again, say) and keeps
+the other folders and their ``index.yml`` entries as they are; every entry records the commit
+that published it, and every claim is checked again against the baselines played this time.
+
 Needs the final model zips of the chosen runs (``<task>.zip`` in each run folder): run it where
 the sweep ran, or where ``harness.sweep collect --keep-models`` copied them.
 """
@@ -66,6 +70,11 @@ def main() -> None:
     # interval of +-60 around a good agent's mean; 50 cost seconds on a _features task.
     p.add_argument("--episodes", type=int, default=50, help="evaluation (and baseline) episodes per folder")
     p.add_argument(
+        "--algos",
+        nargs="+",
+        help="publish only these of the sweep's algorithms; keep the others' folders and index entries",
+    )
+    p.add_argument(
         "--cards-only",
         action="store_true",
         help="only write each folder's model card again from its files (no evaluation; index.yml unchanged)",
@@ -85,16 +94,25 @@ def main() -> None:
     sweep_folder = args.log_folder / sweep.name
     seeds = sorted({run.seed for run in sweep.runs})
     algos = list(dict.fromkeys(run.algo for run in sweep.runs))
+    kept = _kept_entries(args.out, algos, args.algos, args.tasks)
+    commit = run_record.git_state()["commit"]
     entries: list[dict[str, Any]] = []
     baselines: dict[str, dict[str, Any]] = {}
     results_by_folder: dict[str, list[float]] = {}
+    env_kwargs: dict[str, Any] = {}
     for task in args.tasks:
         for algo in algos:
+            name = f"{algo}-{task}"
+            if name in kept:
+                entries.append(kept[name])
+                results = run_record.read_mapping(args.out / name / "results.json")
+                results_by_folder[name] = [float(r) for r in results["returns"]]
+                env_kwargs = results["env_kwargs"]
+                continue
             finals = final_returns(sweep_folder, algo, task, seeds)
             if len(finals) < len(seeds):
                 sys.exit(f"error: {algo} on {task}: only seeds {sorted(finals)} of {seeds} are finished")
             best = max(sorted(finals), key=lambda s: finals[s])
-            name = f"{algo}-{task}"
             cmd = [sys.executable, "-m", "harness.push_to_hub", "--algo", algo, "--env", task]
             cmd += ["-f", str(sweep_folder), "--exp-id", str(best + 1), "--repo-id", f"{args.org}/{name}"]
             cmd += ["--output-dir", str(args.out / name), "--offline", "--n-eval-episodes", str(args.episodes)]
@@ -103,6 +121,7 @@ def main() -> None:
             subprocess.run(cmd, check=True, cwd=ROOT)
             results = run_record.read_mapping(args.out / name / "results.json")
             results_by_folder[name] = [float(r) for r in results["returns"]]
+            env_kwargs = results["env_kwargs"]
             entries.append(
                 {
                     "folder": name,
@@ -112,9 +131,9 @@ def main() -> None:
                     "chosen_by": f"highest final evaluation return of seeds {seeds}",
                     "final_eval_return_by_seed": {s: round(finals[s], 3) for s in sorted(finals)},
                     "published_eval": interval(results["returns"]),
+                    "published_at_commit": commit,
                 }
             )
-        env_kwargs = results["env_kwargs"]
         baselines[task] = {
             policy: interval(run_baseline(policy, task, args.episodes, DEFAULT_SEED, env_kwargs).returns)
             for policy in ("random", "zero")
@@ -126,7 +145,7 @@ def main() -> None:
     machine = run_record.machine()
     index = {
         "command": "python benchmarks/publish_best.py " + " ".join(sys.argv[1:]),
-        "commit": run_record.git_state()["commit"],
+        "commit": commit,
         "machine": {key: machine[key] for key in ("hostname", "cpu", "cpu_capability", "cpus")},
         "episodes": args.episodes,
         "eval_seed": DEFAULT_SEED,
@@ -137,6 +156,34 @@ def main() -> None:
     }
     run_record.write_yaml(args.out / "index.yml", index)
     print(f"wrote {args.out / 'index.yml'}")
+
+
+def _kept_entries(out: Path, algos: list[str], chosen: list[str] | None, tasks: list[str]) -> dict[str, dict[str, Any]]:
+    """The index entries ``--algos`` leaves as they are, by folder (none without ``--algos``).
+
+    :raises SystemExit: for an algorithm the sweep does not have, or a kept folder missing from
+        ``index.yml`` (nothing to keep: publish every algorithm).
+    """
+    if chosen is None:
+        return {}
+    unknown = sorted(set(chosen) - set(algos))
+    if unknown:
+        sys.exit(f"error: --algos {' '.join(unknown)}: not in the sweep (its algorithms: {', '.join(algos)})")
+    if not (out / "index.yml").is_file():
+        sys.exit(f"error: --algos keeps the other folders' entries, but {out / 'index.yml'} does not exist")
+    index = run_record.read_mapping(out / "index.yml")
+    previous = {e["folder"]: e for e in index["folders"]}
+    kept = {}
+    for task in tasks:
+        for algo in algos:
+            name = f"{algo}-{task}"
+            if algo in chosen:
+                continue
+            if name not in previous:
+                sys.exit(f"error: {name} is not in {out / 'index.yml'}: publish it too (add it to --algos)")
+            kept[name] = {k: v for k, v in previous[name].items() if not k.startswith("beats_")}
+            kept[name].setdefault("published_at_commit", index["commit"])
+    return kept
 
 
 if __name__ == "__main__":
