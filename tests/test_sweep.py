@@ -169,6 +169,26 @@ def test_more_threads_than_cores_warns_but_runs(tmp_path: Path, capsys: Any) -> 
     assert "would train ppo/reach_site_features/0" in capsys.readouterr().out
 
 
+def test_a_setting_pinned_at_its_default_matches_a_run_made_without_it(tmp_path: Path) -> None:
+    # An entry changed after its runs: the sweep file pins the old values, some at their
+    # defaults (ent_coef 0.0 is PPO's, n_envs 1 and normalize false the harness's "not set").
+    from harness.sweeps.spec import SweepError
+    from harness.sweeps.state import FINGERPRINT, check_fingerprints
+
+    pinned = {**TINY_PARAMS["ppo"], "ent_coef": 0.0, "normalize": False}
+    spec = load_sweep(write_sweep(tmp_path, seeds=[0], algo_params={"ppo": pinned})).runs[0]
+    root = tmp_path / "logs" / "tiny"
+    made = spec.fingerprint()
+    made["hyperparams"] = {k: v for k, v in made["hyperparams"].items() if k not in ("ent_coef", "normalize", "n_envs")}
+    spec.folder(root).mkdir(parents=True)
+    (spec.folder(root) / FINGERPRINT).write_text(yaml.safe_dump({"fingerprint": made}))
+    check_fingerprints([spec], root)
+    made["hyperparams"]["ent_coef"] = 0.01  # not the default: another setting
+    (spec.folder(root) / FINGERPRINT).write_text(yaml.safe_dump({"fingerprint": made}))
+    with pytest.raises(SweepError, match=r"ent_coef was 0.01, now 0.0\)"):
+        check_fingerprints([spec], root)
+
+
 def test_changed_settings_are_refused_unless_force_new(tmp_path: Path, capsys: Any) -> None:
     logs = tmp_path / "logs"
     sweep = write_sweep(tmp_path, seeds=[0], algo_params={"ppo": {**TINY_PARAMS["ppo"], "learning_rate": 3e-4}})

@@ -10,7 +10,7 @@ n_timesteps: 600
 params:
   policy_kwargs: {net_arch: [16, 16]}
 algo_params:
-  ppo: {n_steps: 100, batch_size: 50, n_epochs: 2}
+  ppo: {n_envs: 1, n_steps: 100, batch_size: 50, n_epochs: 2}
   sac: {learning_starts: 100, batch_size: 32, buffer_size: 10000}
 eval: {freq: 300, episodes: 2, n_envs: 1}
 checkpoint_freq: 100

@@ -158,24 +158,61 @@ def check_fingerprints(runs: list[RunSpec], sweep_root: Path) -> None:
         path = spec.folder(sweep_root) / FINGERPRINT
         if not path.is_file():
             continue
-        old = run_record.read_mapping(path, missing_ok=True).get("fingerprint", {})
-        new = spec.fingerprint()
+        made = run_record.read_mapping(path, missing_ok=True).get("fingerprint", {})
+        wanted = spec.fingerprint()
+        old, new = _without_defaults(spec.algo, made), _without_defaults(spec.algo, wanted)
         differ = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if differ:
-            detail = _first_difference(old, new, differ[0])
+            detail = _first_difference(old, new, differ[0], (made, wanted))
             raise SweepError(
                 f"{path.parent} was made with other settings ({', '.join(differ)} differ{detail}); "
                 "use --force-new for a new sweep folder, or remove that run folder to redo it"
             )
 
 
-def _first_difference(old: dict[str, Any], new: dict[str, Any], key: str) -> str:
+#: The harness's own keys (``harness.config.HARNESS_KEYS``) and the values that mean "not set".
+_HARNESS_UNSET: dict[str, tuple[Any, ...]] = {"n_envs": (1,), "normalize": (None, False), "normalize_kwargs": (None,)}
+
+
+def _without_defaults(algo: str, fingerprint: dict[str, Any]) -> dict[str, Any]:
+    """``fingerprint`` with the top-level hyperparameters that are at their defaults left out.
+
+    A key set to its default is the same setting as the key left out, so a sweep file that pins
+    the values an entry had (after the entry changed) still matches the runs made with it.
+    """
+    hyperparams = fingerprint.get("hyperparams")
+    if not isinstance(hyperparams, dict):
+        return fingerprint
+    from harness.algos import get_algo
+    from harness.config import constructor_defaults
+
+    defaults = constructor_defaults(get_algo(algo))
+    kept = {
+        key: value
+        for key, value in hyperparams.items()
+        if not (key in defaults and value == defaults[key]) and value not in _HARNESS_UNSET.get(key, ())
+    }
+    return {**fingerprint, "hyperparams": kept}
+
+
+def _first_difference(
+    old: dict[str, Any], new: dict[str, Any], key: str, shown: tuple[dict[str, Any], dict[str, Any]]
+) -> str:
+    """Where ``key`` differs between ``old`` and ``new``, as ``": key.inner was a, now b"``.
+
+    The values come from ``shown``, the fingerprints as written, so a default that ``old`` or
+    ``new`` leaves out shows as its value.
+    """
     a, b = old.get(key), new.get(key)
+    shown_a, shown_b = shown[0].get(key), shown[1].get(key)
     if isinstance(a, dict) and isinstance(b, dict):
         inner = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
         if inner:
-            return f": {key}.{inner[0]} was {a.get(inner[0])!r}, now {b.get(inner[0])!r}"
-    return f": was {a!r}, now {b!r}"
+            first = inner[0]
+            was = shown_a.get(first) if isinstance(shown_a, dict) else a.get(first)
+            now = shown_b.get(first) if isinstance(shown_b, dict) else b.get(first)
+            return f": {key}.{first} was {was!r}, now {now!r}"
+    return f": was {shown_a!r}, now {shown_b!r}"
 
 
 def new_sweep_root(log_folder: Path, name: str) -> Path:
