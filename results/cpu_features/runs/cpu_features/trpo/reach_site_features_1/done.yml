@@ -1,7 +1,7 @@
 run: trpo/reach_site_features/0
-num_timesteps: 100352
-wall_time_s: 486.4
+num_timesteps: 106496
+wall_time_s: 2705.1
 segments: 1
-finished_at: '2026-12-15T10:54:01+00:00'
-commit: 93768cd36c92ffcaaac1f15c07e9ead5459351dc
+finished_at: '2026-12-22T05:03:36+00:00'
+commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
 host: vm

@@ -21,11 +21,13 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 93768cd36c92ffcaaac1f15c07e9ead5459351dc
-  dirty: false
+  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
+  dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v4990-x86_64-with-glibc2.36
+  cpu: AMD EPYC
+  cpu_capability: AVX2
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -42,13 +44,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-15T10:45:52+00:00'
+started_at: '2026-12-22T04:18:28+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
   run: trpo/reach_site_features/0
 resumed_from_step: null
 segments: 1
-num_timesteps: 100352
-finished_at: '2026-12-15T10:54:01+00:00'
-wall_time_s: 486.3
+num_timesteps: 106496
+finished_at: '2026-12-22T05:03:36+00:00'
+wall_time_s: 2705.1

@@ -1,5 +1,0 @@
-segments:
-- started_at: '2026-12-15T18:05:21+00:00'
-  from_step: 0
-  host: vm
-  pid: 5258
