@@ -24,6 +24,11 @@ from wrappers import TASKS, Modality
 
 ALL_TASKS = sorted(TASKS)
 VISION_TASKS = [name for name in ALL_TASKS if TASKS[name].modality is Modality.VISION]
+#: Pixel tasks that gymnasium's checker runs on too. It resets each env about ten times, at about
+#: a second a reset with rendering, and what it checks beyond SB3's checker (reset seeding and
+#: determinism) is the task's, which each task's ``_features`` variant checks and ``test_seeding``
+#: checks with pixels; the camera wrapper is one for every task, checked on these two.
+GYM_CHECKED_VISION_TASKS = ("reach_site", "stack_3_bricks")
 
 # gymnasium's checker says the first of any wrapped env (our wrapper stack *is* the env), and
 # the other two of unbounded state vectors (joint velocities, positions are unbounded).
@@ -68,6 +73,10 @@ def _equal(a: Any, b: Any) -> bool:
     return bool(np.array_equal(a, b))
 
 
+def test_the_gym_checked_pixel_tasks_are_pixel_tasks() -> None:
+    assert set(GYM_CHECKED_VISION_TASKS) <= set(VISION_TASKS)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ALL_TASKS)
 def test_task_builds_passes_checkers_and_steps(name: str, make: Any) -> None:
@@ -75,7 +84,8 @@ def test_task_builds_passes_checkers_and_steps(name: str, make: Any) -> None:
     env = make(name, action_repeat=k, render_quality="fast")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        gym_check_env(env, skip_render_check=True)
+        if TASKS[name].modality is not Modality.VISION or name in GYM_CHECKED_VISION_TASKS:
+            gym_check_env(env, skip_render_check=True)
         sb3_check_env(env, warn=True)
     unexpected = [str(w.message) for w in caught if not any(e in str(w.message) for e in _EXPECTED_WARNINGS)]
     assert unexpected == []
