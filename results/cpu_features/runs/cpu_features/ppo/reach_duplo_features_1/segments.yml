@@ -1,11 +1,9 @@
 segments:
-- started_at: '2026-12-22T05:22:09+00:00'
+- started_at: '2026-12-15T13:26:20+00:00'
   from_step: 0
-  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
   host: vm
-  pid: 27872
-- started_at: '2026-12-22T05:52:06+00:00'
-  from_step: 0
-  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
+  pid: 5233
+- started_at: '2026-12-15T13:58:36+00:00'
+  from_step: 20480
   host: vm
-  pid: 2596
+  pid: 13126

@@ -8,37 +8,31 @@ fingerprint:
   n_timesteps: 100000
   hyperparams:
     batch_size: 64
-    clip_range: 0.3
-    ent_coef: 0.000169515
+    clip_range: 0.2
+    ent_coef: 0.0
     env_kwargs:
       action_repeat: 2
-    gae_lambda: 0.998105
-    gamma: 0.979324
-    learning_rate: 2.94445e-05
-    max_grad_norm: 0.707526
-    n_envs: 4
-    n_epochs: 5
+    gae_lambda: 0.95
+    gamma: 0.99
+    learning_rate: 0.0003
+    n_epochs: 10
     n_steps: 2048
     n_timesteps: 100000
-    normalize:
-      norm_obs: true
-      norm_reward: false
     policy: MlpPolicy
     policy_kwargs:
-      activation_fn: Tanh
-      log_std_init: -1.91612
+      log_std_init: -0.5
       net_arch:
         pi:
-        - 64
-        - 64
+        - 256
+        - 256
         vf:
-        - 64
-        - 64
+        - 256
+        - 256
   eval:
     freq: 10000
     episodes: 10
     n_envs: 1
   device: auto
-train_command: python -m harness.train --algo ppo --env reach_duplo_features -n 100000
-  --eval-freq 10000 --eval-episodes 10 -f results/cpu_features/runs --seed 0 -params
-  n_timesteps:100000
+train_command: python -m harness.train --algo ppo --env reach_duplo_features --protocol
+  default --seed 0 -n 100000 --eval-freq 10000 --eval-episodes 10 --n-eval-envs 1
+  --device auto -params n_timesteps:100000 -f results/cpu_features/runs

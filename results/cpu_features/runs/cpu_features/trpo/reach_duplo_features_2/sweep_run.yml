@@ -7,37 +7,31 @@ fingerprint:
   protocol: default
   n_timesteps: 100000
   hyperparams:
-    batch_size: 64
-    cg_max_steps: 15
+    batch_size: 128
     env_kwargs:
       action_repeat: 2
-    gae_lambda: 0.998105
-    gamma: 0.979324
-    learning_rate: 0.000200019
-    n_critic_updates: 5
-    n_envs: 4
+    gae_lambda: 0.95
+    gamma: 0.99
+    learning_rate: 0.001
+    n_critic_updates: 20
     n_steps: 2048
     n_timesteps: 100000
-    normalize:
-      norm_obs: true
-      norm_reward: false
     policy: MlpPolicy
     policy_kwargs:
-      activation_fn: Tanh
-      log_std_init: -1.91612
+      log_std_init: -0.5
       net_arch:
         pi:
-        - 64
-        - 64
+        - 256
+        - 256
         vf:
-        - 64
-        - 64
-    target_kl: 0.00255434
+        - 256
+        - 256
+    target_kl: 0.01
   eval:
     freq: 10000
     episodes: 10
     n_envs: 1
   device: auto
-train_command: python -m harness.train --algo trpo --env reach_duplo_features -n 100000
-  --eval-freq 10000 --eval-episodes 10 -f results/cpu_features/runs --seed 1 -params
-  n_timesteps:100000
+train_command: python -m harness.train --algo trpo --env reach_duplo_features --protocol
+  default --seed 1 -n 100000 --eval-freq 10000 --eval-episodes 10 --n-eval-envs 1
+  --device auto -params n_timesteps:100000 -f results/cpu_features/runs

@@ -21,13 +21,11 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
-  dirty: true
+  commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
+  dirty: false
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v4990-x86_64-with-glibc2.36
-  cpu: AMD EPYC
-  cpu_capability: AVX2
+  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -44,13 +42,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-22T05:12:46+00:00'
+started_at: '2026-12-15T13:20:36+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
   run: trpo/reach_duplo_features/0
 resumed_from_step: null
 segments: 1
-num_timesteps: 106496
-finished_at: '2026-12-22T05:22:05+00:00'
-wall_time_s: 554.5
+num_timesteps: 100352
+finished_at: '2026-12-15T13:26:17+00:00'
+wall_time_s: 340.0

@@ -8,7 +8,7 @@ hyperparams_entry: default_features
 seed: 1
 eval_seed: 1000001
 n_timesteps: 100000
-continued_from: null
+continued_from: results/cpu_features/runs/cpu_features/trpo/reach_duplo_features_2/resume/ckpt-000000020480/model.zip
 env:
   task: reach_duplo_features
   observation: features
@@ -21,13 +21,11 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
-  dirty: true
+  commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
+  dirty: false
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v4990-x86_64-with-glibc2.36
-  cpu: AMD EPYC
-  cpu_capability: AVX2
+  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -44,13 +42,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-22T06:26:57+00:00'
+started_at: '2026-12-15T17:07:04+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
   run: trpo/reach_duplo_features/1
-resumed_from_step: null
-segments: 1
-num_timesteps: 106496
-finished_at: '2026-12-22T06:49:06+00:00'
-wall_time_s: 1319.2
+resumed_from_step: 20480
+segments: 2
+num_timesteps: 100352
+finished_at: '2026-12-15T17:11:43+00:00'
+wall_time_s: 342.9
