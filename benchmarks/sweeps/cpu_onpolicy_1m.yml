@@ -1,5 +1,6 @@
 # Issue 21: do VPG, TRPO and PPO learn the reach tasks within 1M agent steps with their
-# default_features entries (tuned on reach_site_features: results/onpolicy_tuning/)? 3 seeds,
+# entries (PPO, TRPO: reach_site_features the point tuned there, results/onpolicy_tuning/;
+# reach_duplo_features the untuned default_features entry)? 3 seeds,
 # both reach tasks, the table's evaluation (10 deterministic episodes) every 50k steps.
 #   python -m harness.sweep plan benchmarks/sweeps/cpu_onpolicy_1m.yml
 #   python -m harness.sweep run benchmarks/sweeps/cpu_onpolicy_1m.yml -f results/onpolicy_1m/runs --workers 2
