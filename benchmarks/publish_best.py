@@ -13,9 +13,11 @@ published evaluation, the baselines, and whether the evaluation beats each basel
 non-overlapping 95% Student-t intervals over the episodes (the report's rule, one helper).
 ``tests/test_published.py`` replays every folder and checks these claims.
 
-``--algos`` publishes only some algorithms again (their rows were trained again, say) and keeps
-the other folders and their ``index.yml`` entries as they are; every entry records the commit
-that published it, and every claim is checked again against the baselines played this time.
+``--algos`` publishes only some algorithms again (their rows were trained again, say), and
+``--folders`` only some folders (``<algo>-<task>``); the other folders and their ``index.yml``
+entries stay as they are. Every entry records the commit that published it, and every claim is
+checked again against the baselines played this time, whose per-episode returns ``index.yml``
+keeps (the test replays a prefix of them instead of all).
 
 Needs the final model zips of the chosen runs (``<task>.zip`` in each run folder): run it where
 the sweep ran, or where ``harness.sweep collect --keep-models`` copied them.
@@ -75,6 +77,11 @@ def main() -> None:
         help="publish only these of the sweep's algorithms; keep the others' folders and index entries",
     )
     p.add_argument(
+        "--folders",
+        nargs="+",
+        help="publish only these folders (<algo>-<task>); keep the others' folders and index entries",
+    )
+    p.add_argument(
         "--cards-only",
         action="store_true",
         help="only write each folder's model card again from its files (no evaluation; index.yml unchanged)",
@@ -94,7 +101,7 @@ def main() -> None:
     sweep_folder = args.log_folder / sweep.name
     seeds = sorted({run.seed for run in sweep.runs})
     algos = list(dict.fromkeys(run.algo for run in sweep.runs))
-    kept = _kept_entries(args.out, algos, args.algos, args.tasks)
+    kept = _kept_entries(args.out, _chosen_folders(algos, args.tasks, args.algos, args.folders), algos, args.tasks)
     commit = run_record.git_state()["commit"]
     entries: list[dict[str, Any]] = []
     baselines: dict[str, dict[str, Any]] = {}
@@ -134,10 +141,10 @@ def main() -> None:
                     "published_at_commit": commit,
                 }
             )
-        baselines[task] = {
-            policy: interval(run_baseline(policy, task, args.episodes, DEFAULT_SEED, env_kwargs).returns)
-            for policy in ("random", "zero")
-        }
+        baselines[task] = {}
+        for policy in ("random", "zero"):
+            returns = [float(r) for r in run_baseline(policy, task, args.episodes, DEFAULT_SEED, env_kwargs).returns]
+            baselines[task][policy] = {**interval(returns), "returns": returns}
     for entry in entries:
         for policy, stats in baselines[entry["task"]].items():
             entry[f"beats_{policy}"] = beats_interval(results_by_folder[entry["folder"]], stats["ci_high"])
@@ -158,29 +165,45 @@ def main() -> None:
     print(f"wrote {args.out / 'index.yml'}")
 
 
-def _kept_entries(out: Path, algos: list[str], chosen: list[str] | None, tasks: list[str]) -> dict[str, dict[str, Any]]:
-    """The index entries ``--algos`` leaves as they are, by folder (none without ``--algos``).
+def _chosen_folders(
+    algos: list[str], tasks: list[str], chosen_algos: list[str] | None, chosen_folders: list[str] | None
+) -> set[str] | None:
+    """The folders to publish again: ``--algos`` on every task, plus ``--folders``; None for all.
 
-    :raises SystemExit: for an algorithm the sweep does not have, or a kept folder missing from
-        ``index.yml`` (nothing to keep: publish every algorithm).
+    :raises SystemExit: for an algorithm the sweep does not have, or a folder name that is not
+        one of the sweep's ``<algo>-<task>`` on ``tasks``.
+    """
+    if chosen_algos is None and chosen_folders is None:
+        return None
+    unknown = sorted(set(chosen_algos or []) - set(algos))
+    if unknown:
+        sys.exit(f"error: --algos {' '.join(unknown)}: not in the sweep (its algorithms: {', '.join(algos)})")
+    every = [f"{algo}-{task}" for task in tasks for algo in algos]
+    strays = sorted(set(chosen_folders or []) - set(every))
+    if strays:
+        sys.exit(f"error: --folders {' '.join(strays)}: not a folder of these tasks (they are: {', '.join(every)})")
+    return {f"{algo}-{task}" for algo in chosen_algos or [] for task in tasks} | set(chosen_folders or [])
+
+
+def _kept_entries(out: Path, chosen: set[str] | None, algos: list[str], tasks: list[str]) -> dict[str, dict[str, Any]]:
+    """The index entries left as they are, by folder: all but ``chosen`` (none when ``chosen`` is None).
+
+    :raises SystemExit: for a kept folder missing from ``index.yml`` (nothing to keep: publish it too).
     """
     if chosen is None:
         return {}
-    unknown = sorted(set(chosen) - set(algos))
-    if unknown:
-        sys.exit(f"error: --algos {' '.join(unknown)}: not in the sweep (its algorithms: {', '.join(algos)})")
     if not (out / "index.yml").is_file():
-        sys.exit(f"error: --algos keeps the other folders' entries, but {out / 'index.yml'} does not exist")
+        sys.exit(f"error: --algos/--folders keep the other folders' entries, but {out / 'index.yml'} does not exist")
     index = run_record.read_mapping(out / "index.yml")
     previous = {e["folder"]: e for e in index["folders"]}
     kept = {}
     for task in tasks:
         for algo in algos:
             name = f"{algo}-{task}"
-            if algo in chosen:
+            if name in chosen:
                 continue
             if name not in previous:
-                sys.exit(f"error: {name} is not in {out / 'index.yml'}: publish it too (add it to --algos)")
+                sys.exit(f"error: {name} is not in {out / 'index.yml'}: publish it too (add it to --folders)")
             kept[name] = {k: v for k, v in previous[name].items() if not k.startswith("beats_")}
             kept[name].setdefault("published_at_commit", index["commit"])
     return kept

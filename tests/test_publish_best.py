@@ -1,4 +1,4 @@
-"""benchmarks/publish_best.py --algos: which index entries it keeps and what it refuses."""
+"""benchmarks/publish_best.py --algos and --folders: which index entries it keeps and what it refuses."""
 
 from __future__ import annotations
 
@@ -20,29 +20,46 @@ def _index(out: Path, folders: list[str]) -> None:
     run_record.write_yaml(out / "index.yml", {"commit": "abc123", "folders": entries})
 
 
-def test_without_algos_nothing_is_kept(tmp_path: Path) -> None:
-    assert benchmark("publish_best")._kept_entries(tmp_path, ALGOS, None, TASKS) == {}
+def _kept(out: Path, algos: list[str] | None, folders: list[str] | None = None) -> dict[str, dict[str, object]]:
+    module = benchmark("publish_best")
+    return module._kept_entries(out, module._chosen_folders(ALGOS, TASKS, algos, folders), ALGOS, TASKS)
+
+
+def test_without_algos_or_folders_nothing_is_kept(tmp_path: Path) -> None:
+    assert _kept(tmp_path, None) == {}
 
 
 def test_the_other_algorithms_are_kept_without_their_claims(tmp_path: Path) -> None:
     _index(tmp_path, [f"{a}-{t}" for t in TASKS for a in ALGOS])
-    kept = benchmark("publish_best")._kept_entries(tmp_path, ALGOS, ["trpo", "ppo"], TASKS)
+    kept = _kept(tmp_path, ["trpo", "ppo"])
     assert sorted(kept) == sorted(f"{a}-{t}" for t in TASKS for a in ("vpg", "td3"))
     # The claims are decided again against the baselines played this time; the commit stays.
     entry = kept["td3-reach_site_features"]
     assert entry == {"folder": "td3-reach_site_features", "algo": "td3", "seed": 1, "published_at_commit": "abc123"}
 
 
+def test_folders_publish_single_folders_and_add_to_algos(tmp_path: Path) -> None:
+    _index(tmp_path, [f"{a}-{t}" for t in TASKS for a in ALGOS])
+    kept = _kept(tmp_path, None, ["ppo-reach_site_features"])
+    assert set(kept) == {f"{a}-{t}" for t in TASKS for a in ALGOS} - {"ppo-reach_site_features"}
+    kept = _kept(tmp_path, ["vpg"], ["ppo-reach_site_features"])
+    assert "ppo-reach_site_features" not in kept and "ppo-reach_duplo_features" in kept
+    assert not {"vpg-reach_site_features", "vpg-reach_duplo_features"} & set(kept)
+
+
 @pytest.mark.parametrize(
-    ("chosen", "folders", "message"),
+    ("chosen", "only", "folders", "message"),
     [
-        (["trpo", "ddpg"], None, "--algos ddpg: not in the sweep"),
-        (["trpo"], None, "does not exist"),
-        (["trpo"], ["vpg-reach_site_features"], "ppo-reach_site_features is not in"),
+        (["trpo", "ddpg"], None, None, "--algos ddpg: not in the sweep"),
+        (None, ["ppo-lift_brick_features"], None, "--folders ppo-lift_brick_features: not a folder of these tasks"),
+        (["trpo"], None, None, "does not exist"),
+        (["trpo"], None, ["vpg-reach_site_features"], "ppo-reach_site_features is not in"),
     ],
 )
-def test_refusals_name_the_problem(tmp_path: Path, chosen: list[str], folders: list[str] | None, message: str) -> None:
+def test_refusals_name_the_problem(
+    tmp_path: Path, chosen: list[str] | None, only: list[str] | None, folders: list[str] | None, message: str
+) -> None:
     if folders is not None:
         _index(tmp_path, folders)
     with pytest.raises(SystemExit, match=message):
-        benchmark("publish_best")._kept_entries(tmp_path, ALGOS, chosen, TASKS)
+        _kept(tmp_path, chosen, only)
