@@ -147,7 +147,8 @@ def test_protocol_files_load_for_every_paper_task_and_build_models(protocol: str
                     m.out_features for m in model.policy.modules() if isinstance(m, __import__("torch").nn.Linear)
                 ]
                 assert widths[:3] == [512, 256, 128], "the paper's MLP on the flattened frame"
-    assert set(built) <= {"default", "default_features", *PAPER_TASKS}
+    # Entries are the two defaults or a task's own (pixel or _features), nothing else.
+    assert set(built) <= {"default", "default_features", *PAPER_TASKS, *(f"{t}_features" for t in PAPER_TASKS)}
 
 
 def test_paper_protocol_settings() -> None:

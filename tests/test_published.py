@@ -19,10 +19,10 @@ replay within rounding count as zero). That catches a wrong or broken model, not
 (stochastic SAC actions pass it), so the strict check is the same-CPU one; a correct agent
 fails it about once in 10,000 folders, less often when few episodes diverge (with k of n apart,
 Cauchy-Schwarz bounds the t statistic by sqrt(k (n - 1) / (n - k))). Episode lengths and env
-settings must match on any CPU (a wrong action repeat doubles the length). The claims in ``index.yml`` (which
-baselines each agent beats, by non-overlapping 95% Student-t intervals, the report's rule) are
-checked against baselines played again here, and the agents the README names (:data:`MUST_BEAT`)
-must beat both.
+settings must match on any CPU (a wrong action repeat doubles the length). The claims in
+``index.yml`` (which baselines each agent beats, by non-overlapping 95% Student-t intervals, the
+report's rule) are checked against the baselines' returns it records, whose first episodes are
+played again here, and the agents the README names (:data:`MUST_BEAT`) must beat both.
 """
 
 from __future__ import annotations
@@ -46,6 +46,8 @@ FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
 #: Episodes replayed per folder (the first ones of its recorded evaluation).
 REPLAYED = 20
+#: Baseline episodes played again per task and policy (the first ones of the recorded 50).
+REPLAYED_BASELINE = 10
 #: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
 AGREEMENT_LEVEL = 0.9999
 #: The CPU table's algorithms: the paper's that take state vectors (DrQ-v2 learns from pixels only).
@@ -100,13 +102,20 @@ def test_folder_loads_offline_and_replays_its_evaluation(name: str, offline_hub:
 
 @pytest.mark.parametrize("task", TASKS)
 def test_index_claims_match_baselines_played_again(task: str) -> None:
+    # index.yml keeps the baselines' per-episode returns; the claims are checked against them and
+    # the first REPLAYED_BASELINE episodes are played again (episode i is seeded eval_seed + i and
+    # the random policy draws its actions in episode order, so a prefix replays alone). The
+    # baselines' actions do not depend on the state: they replay within 1e-6 on any CPU.
     n, seed = INDEX["episodes"], INDEX["eval_seed"]
     env_kwargs = json.loads((HUB / f"td3-{task}" / "results.json").read_text())["env_kwargs"]
     played = {a: json.loads((HUB / f"{a}-{task}" / "results.json").read_text())["returns"] for a in ALGOS}
     for policy in ("random", "zero"):
-        returns = run_baseline(policy, task, n, seed, env_kwargs).returns
-        _, high = mean_interval(returns)
-        assert INDEX["baselines"][task][policy]["ci_high"] == pytest.approx(high, rel=1e-6, abs=1e-9)
+        stored = INDEX["baselines"][task][policy]
+        assert len(stored["returns"]) == n
+        again = run_baseline(policy, task, REPLAYED_BASELINE, seed, env_kwargs).returns
+        np.testing.assert_allclose(again, stored["returns"][:REPLAYED_BASELINE], rtol=1e-6, atol=1e-6)
+        low, high = mean_interval(stored["returns"])
+        assert (stored["ci_low"], stored["ci_high"]) == pytest.approx((low, high), rel=1e-9, abs=1e-12)
         for algo in ALGOS:
             entry = FOLDERS[f"{algo}-{task}"]
             assert entry[f"beats_{policy}"] == beats_interval(played[algo], high), (algo, policy)
