@@ -14,7 +14,8 @@ non-overlapping 95% Student-t intervals over the episodes (the report's rule, on
 ``tests/test_published.py`` replays every folder and checks these claims.
 
 ``--algos`` publishes only some algorithms again (their rows were trained again, say), and
-``--folders`` only some folders (``<algo>-<task>``); the other folders and their ``index.yml``
+``--folders`` only some folders (``<algo>-<task>``; ``--folders`` alone publishes none and only
+plays the baselines again); the other folders and their ``index.yml``
 entries stay as they are. Every entry records the commit that published it, and every claim is
 checked again against the baselines played this time, whose per-episode returns ``index.yml``
 keeps (the test replays a prefix of them instead of all).
@@ -78,8 +79,9 @@ def main() -> None:
     )
     p.add_argument(
         "--folders",
-        nargs="+",
-        help="publish only these folders (<algo>-<task>); keep the others' folders and index entries",
+        nargs="*",
+        help="publish only these folders (<algo>-<task>); keep the others' folders and index entries "
+        "(with no names: publish none, play the baselines again and check every claim against them)",
     )
     p.add_argument(
         "--cards-only",

@@ -47,6 +47,12 @@ def test_folders_publish_single_folders_and_add_to_algos(tmp_path: Path) -> None
     assert not {"vpg-reach_site_features", "vpg-reach_duplo_features"} & set(kept)
 
 
+def test_folders_without_names_keep_every_folder(tmp_path: Path) -> None:
+    # `--folders` alone: nothing is published again, only the baselines and the claims.
+    _index(tmp_path, [f"{a}-{t}" for t in TASKS for a in ALGOS])
+    assert set(_kept(tmp_path, None, [])) == {f"{a}-{t}" for t in TASKS for a in ALGOS}
+
+
 @pytest.mark.parametrize(
     ("chosen", "only", "folders", "message"),
     [
