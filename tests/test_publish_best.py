@@ -22,7 +22,10 @@ def _index(out: Path, folders: list[str]) -> None:
 
 def _kept(out: Path, algos: list[str] | None, folders: list[str] | None = None) -> dict[str, dict[str, object]]:
     module = benchmark("publish_best")
-    return module._kept_entries(out, module._chosen_folders(ALGOS, TASKS, algos, folders), ALGOS, TASKS)
+    kept: dict[str, dict[str, object]] = module._kept_entries(
+        out, module._chosen_folders(ALGOS, TASKS, algos, folders), ALGOS, TASKS
+    )
+    return kept
 
 
 def test_without_algos_or_folders_nothing_is_kept(tmp_path: Path) -> None:
