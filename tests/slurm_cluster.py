@@ -71,6 +71,10 @@ def _write_conf(folder: Path) -> Path:
                 "ClusterName=rmbenchtest",
                 f"SlurmctldHost={host}",
                 "AuthType=auth/munge",
+                # A requeued job waits out its old credential's lifetime before it may start
+                # again (default 120 s): 10 s is enough for a one-node cluster and keeps the
+                # preemption test short without bypassing the hold.
+                "AuthInfo=cred_expire=10",
                 "ProctrackType=proctrack/linuxproc",
                 "TaskPlugin=task/none",
                 "SelectType=select/cons_tres",
@@ -83,6 +87,9 @@ def _write_conf(folder: Path) -> Path:
                 "SlurmdUser=root",
                 "ReturnToService=2",
                 "SchedulerType=sched/backfill",
+                # The tests wait on scheduling passes: run the main loop and backfill every
+                # second (defaults 60 s and 30 s).
+                "SchedulerParameters=sched_interval=1,bf_interval=1",
                 "JobAcctGatherType=jobacct_gather/none",
                 "AccountingStorageType=accounting_storage/none",
                 "KillWait=30",

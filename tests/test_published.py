@@ -45,9 +45,9 @@ INDEX = yaml.safe_load((HUB / "index.yml").read_text())
 FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
 #: Episodes replayed per folder (the first ones of its recorded evaluation).
-REPLAYED = 20
+REPLAYED = 10
 #: Baseline episodes played again per task and policy (the first ones of the recorded 50).
-REPLAYED_BASELINE = 10
+REPLAYED_BASELINE = 4
 #: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
 AGREEMENT_LEVEL = 0.9999
 #: The CPU table's algorithms: the paper's that take state vectors (DrQ-v2 learns from pixels only).

@@ -115,7 +115,10 @@ def test_preempted_job_checkpoints_requeues_itself_and_resumes(cluster: Path, tm
     # USR2 is what Slurm sends (through submitit's --signal) before a time limit or preemption.
     from tests.sweep_helpers import write_sweep
 
-    sweep = write_sweep(tmp_path, algos=["sac"], seeds=[0], n_timesteps=3000, checkpoint_freq=200)
+    sweep = write_sweep(
+        tmp_path, algos=["sac"], seeds=[0], n_timesteps=1500, checkpoint_freq=200,
+        eval={"freq": 500, "episodes": 1, "n_envs": 1},
+    )  # fmt: skip
     logs, local = tmp_path / "slurm-logs", tmp_path / "local"
     run_sweep("run", str(sweep), "-f", str(local))
     run_sweep("run", str(sweep), "-f", str(logs), "--backend", "slurm", "--partition", "debug", "--time", "10")
@@ -127,16 +130,14 @@ def test_preempted_job_checkpoints_requeues_itself_and_resumes(cluster: Path, tm
         assert time.time() < deadline and not (folder / "done.yml").is_file()
         time.sleep(0.05)
     subprocess.run(["scancel", "--signal=USR2", job], check=True)
-    released = False
+    requeued = False
     while not (folder / "done.yml").is_file():
         assert time.time() < deadline + 300, "the requeued job did not finish the run"
-        # Slurm holds a requeued job for about two minutes (pending, reason BeginTime) before it
-        # may start again; what is tested is that it requeues and resumes, not that hold, so the
-        # test moves its start time to now, as an administrator can.
-        if not released and _pending_reason(job) == "BeginTime":
-            subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"], check=True)
-            released = True
-        time.sleep(0.5)
+        # Slurm holds a requeued job (pending, reason BeginTime) for the credential lifetime,
+        # 10 s on the test cluster, then starts it again on its own.
+        requeued = requeued or _pending_reason(job) == "BeginTime"
+        time.sleep(0.2)
+    assert requeued, "the job was never seen pending after its USR2"
     segments = yaml.safe_load((folder / "segments.yml").read_text())["segments"]
     assert len(segments) == 2 and segments[1]["from_step"] > 0
     logs_text = "".join(p.read_text() for p in (root / "slurm").glob("*/*_log.*"))

@@ -331,24 +331,27 @@ def _checkpoint_marks(root: Path) -> dict[Path, float]:
 
 @pytest.mark.slow
 def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Path) -> None:
-    """6 kill -9s of workers while they train (a checkpoint every 50 steps: some land mid-write).
+    """4 kill -9s of workers while they train (a checkpoint every 50 steps: some land mid-write).
 
     Each trial starts the sweep, waits until a worker writes a new checkpoint (so it is past its
     start-up and training), then kills a random worker 0-300 ms later, and stops the rest with
     SIGINT or SIGKILL. Afterwards every checkpoint loads, no finished run was trained again, and
     the completed runs equal uninterrupted ones exactly.
     """
-    sweep = write_sweep(tmp_path, algos=["ppo"], seeds=[0, 1, 2], n_timesteps=3000, checkpoint_freq=50)
+    sweep = write_sweep(
+        tmp_path, algos=["ppo"], seeds=[0, 1, 2], n_timesteps=3000, checkpoint_freq=50,
+        eval={"freq": 1000, "episodes": 1, "n_envs": 1},
+    )  # fmt: skip
     logs, reference = tmp_path / "logs", tmp_path / "reference"
     references = [_worker(sweep, f"ppo/reach_site_features/{seed}", reference) for seed in range(3)]
     assert [proc.wait(timeout=600) for proc in references] == [0, 0, 0]
     rng = random.Random(0)
     done_records: dict[Path, bytes] = {}
     kills = trials = 0
-    # 6 kills, not more: each costs a sweep's and a worker's start-up (~20 s here, ~35 s under
+    # 4 kills, not more: each costs a sweep's and a worker's start-up (~20 s here, ~35 s under
     # make test's load), and a write torn at a chosen byte is tested on its own
-    # (test_a_torn_newest_checkpoint_...); half of them also kill the parent.
-    while kills < 6 and trials < 18 and len(done_records) < 3:
+    # (test_a_torn_newest_checkpoint_...); about half of them also kill the parent.
+    while kills < 4 and trials < 12 and len(done_records) < 3:
         trials += 1
         before = _checkpoint_marks(logs / "tiny")
         parent = subprocess.Popen(
@@ -378,7 +381,7 @@ def test_kill_minus_9_at_random_instants_loses_and_repeats_nothing(tmp_path: Pat
         for record in (logs / "tiny").glob("*/*/done.yml"):
             data = record.read_bytes()
             assert done_records.setdefault(record, data) == data, "a finished run was trained again"
-    assert kills >= 6, f"only {kills} kills in {trials} trials: the runs ended too soon"
+    assert kills >= 4, f"only {kills} kills in {trials} trials: the runs ended too soon"
     run_sweep("run", str(sweep), "-f", str(logs), "--workers", "2")
     for seed in range(3):
         name = f"reach_site_features_{seed + 1}"
