@@ -1,5 +1,6 @@
 segments:
-- started_at: '2026-12-15T20:24:28+00:00'
+- started_at: '2026-12-22T10:54:02+00:00'
   from_step: 0
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   host: vm
-  pid: 29818
+  pid: 8546

@@ -1,9 +1,6 @@
 segments:
-- started_at: '2026-12-15T11:50:02+00:00'
+- started_at: '2026-12-22T10:43:23+00:00'
   from_step: 0
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   host: vm
-  pid: 16581
-- started_at: '2026-12-15T13:16:45+00:00'
-  from_step: 20000
-  host: vm
-  pid: 2936
+  pid: 5731

@@ -1,7 +1,7 @@
 run: vpg/reach_duplo_features/2
 num_timesteps: 100000
-wall_time_s: 353.4
+wall_time_s: 543.8
 segments: 1
-finished_at: '2026-12-15T18:42:56+00:00'
-commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
+finished_at: '2026-12-22T12:11:23+00:00'
+commit: 38f739af7e19a56b8789494ae71e04e977f95e63
 host: vm

@@ -13,9 +13,9 @@ fingerprint:
     gae_lambda: 0.95
     gamma: 0.99
     learning_rate: 0.0003
-    max_grad_norm: 10000000000.0
     n_steps: 2000
     n_timesteps: 100000
+    n_vf_steps: 80
     normalize_advantage: true
     policy: MlpPolicy
     policy_kwargs:
@@ -27,13 +27,12 @@ fingerprint:
         vf:
         - 256
         - 256
-    use_rms_prop: false
-    vf_coef: 0.5
+    vf_learning_rate: 0.001
   eval:
     freq: 10000
     episodes: 10
     n_envs: 1
   device: auto
-train_command: python -m harness.train --algo vpg --env reach_site_features --protocol
-  default --seed 0 -n 100000 --eval-freq 10000 --eval-episodes 10 --n-eval-envs 1
-  --device auto -params n_timesteps:100000 -f results/cpu_features/runs
+train_command: python -m harness.train --algo vpg --env reach_site_features -n 100000
+  --eval-freq 10000 --eval-episodes 10 -f results/cpu_features/runs --seed 0 -params
+  n_timesteps:100000

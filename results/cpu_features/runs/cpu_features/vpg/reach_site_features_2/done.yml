@@ -1,7 +1,7 @@
 run: vpg/reach_site_features/1
 num_timesteps: 100000
-wall_time_s: 437.0
+wall_time_s: 543.8
 segments: 1
-finished_at: '2026-12-15T15:06:56+00:00'
-commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
+finished_at: '2026-12-22T11:16:51+00:00'
+commit: 38f739af7e19a56b8789494ae71e04e977f95e63
 host: vm

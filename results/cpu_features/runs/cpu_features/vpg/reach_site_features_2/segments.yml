@@ -1,5 +1,6 @@
 segments:
-- started_at: '2026-12-15T14:59:36+00:00'
+- started_at: '2026-12-22T11:07:43+00:00'
   from_step: 0
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   host: vm
-  pid: 788
+  pid: 12590

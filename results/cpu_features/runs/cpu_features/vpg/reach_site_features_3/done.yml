@@ -1,7 +1,7 @@
 run: vpg/reach_site_features/2
 num_timesteps: 100000
-wall_time_s: 209.9
+wall_time_s: 494.0
 segments: 1
-finished_at: '2026-12-15T18:00:42+00:00'
-commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
+finished_at: '2026-12-22T12:02:11+00:00'
+commit: 38f739af7e19a56b8789494ae71e04e977f95e63
 host: vm

@@ -21,11 +21,13 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
-  dirty: false
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+  dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
+  cpu: AMD EPYC
+  cpu_capability: AVX2
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -42,7 +44,7 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-15T21:14:05+00:00'
+started_at: '2026-12-22T11:43:00+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
@@ -50,5 +52,5 @@ sweep:
 resumed_from_step: null
 segments: 1
 num_timesteps: 100000
-finished_at: '2026-12-15T21:19:03+00:00'
-wall_time_s: 297.0
+finished_at: '2026-12-22T11:53:50+00:00'
+wall_time_s: 647.6

@@ -21,11 +21,13 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 93768cd36c92ffcaaac1f15c07e9ead5459351dc
-  dirty: false
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+  dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
+  cpu: AMD EPYC
+  cpu_capability: AVX2
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -42,13 +44,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-15T10:45:52+00:00'
+started_at: '2026-12-22T10:32:43+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
   run: vpg/reach_site_features/0
 resumed_from_step: null
-segments: 1
+segments: 3
 num_timesteps: 100000
-finished_at: '2026-12-15T10:52:31+00:00'
-wall_time_s: 396.6
+finished_at: '2026-12-22T10:43:19+00:00'
+wall_time_s: 631.7

@@ -1,7 +1,0 @@
-run: vpg/lift_brick_features/2
-num_timesteps: 100000
-wall_time_s: 289.4
-segments: 1
-finished_at: '2026-12-15T22:02:24+00:00'
-commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
-host: vm

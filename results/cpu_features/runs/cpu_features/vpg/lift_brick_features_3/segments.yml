@@ -1,5 +1,0 @@
-segments:
-- started_at: '2026-12-15T21:57:32+00:00'
-  from_step: 0
-  host: vm
-  pid: 17127
