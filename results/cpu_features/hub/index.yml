@@ -1,7 +1,7 @@
 command: python benchmarks/publish_best.py benchmarks/sweeps/cpu_features.yml -f results/cpu_features/runs
   --tasks reach_site_features reach_duplo_features --out results/cpu_features/hub
-  --folders
-commit: f37e411556c794f38f382647c6be52d220d87bd1
+  --folders vpg-reach_site_features vpg-reach_duplo_features
+commit: c6a20eb70583a5ef415ea000b064b24e3d547306
 machine:
   hostname: vm
   cpu: AMD EPYC
@@ -239,17 +239,17 @@ folders:
 - folder: vpg-reach_site_features
   algo: vpg
   task: reach_site_features
-  seed: 1
+  seed: 0
   chosen_by: highest final evaluation return of seeds [0, 1, 2]
   final_eval_return_by_seed:
-    0: 0.579
-    1: 7.148
-    2: 1.312
+    0: 5.33
+    1: 0.017
+    2: 0.263
   published_eval:
-    mean: 6.596934502212323
-    ci_low: 0.5977584419466524
-    ci_high: 12.596110562477994
-  published_at_commit: e9e55d2145faf41592f8ef9ad86a083fe31a7a08
+    mean: 2.2166208911540832
+    ci_low: 0.07361595657584497
+    ci_high: 4.359625825732321
+  published_at_commit: c6a20eb70583a5ef415ea000b064b24e3d547306
   beats_random: false
   beats_zero: false
 - folder: trpo-reach_site_features
@@ -335,17 +335,17 @@ folders:
 - folder: vpg-reach_duplo_features
   algo: vpg
   task: reach_duplo_features
-  seed: 1
+  seed: 0
   chosen_by: highest final evaluation return of seeds [0, 1, 2]
   final_eval_return_by_seed:
-    0: 30.226
-    1: 42.726
-    2: 29.955
+    0: 96.259
+    1: 48.22
+    2: 22.046
   published_eval:
-    mean: 29.00770826030019
-    ci_low: 16.24603756078907
-    ci_high: 41.76937895981131
-  published_at_commit: e9e55d2145faf41592f8ef9ad86a083fe31a7a08
+    mean: 46.667136797752654
+    ci_low: 28.093193129544098
+    ci_high: 65.2410804659612
+  published_at_commit: c6a20eb70583a5ef415ea000b064b24e3d547306
   beats_random: true
   beats_zero: true
 - folder: trpo-reach_duplo_features

@@ -4,9 +4,9 @@ env_kwargs:
 gae_lambda: 0.95
 gamma: 0.99
 learning_rate: 0.0003
-max_grad_norm: 10000000000.0
 n_steps: 2000
 n_timesteps: 100000
+n_vf_steps: 80
 normalize_advantage: true
 policy: MlpPolicy
 policy_kwargs:
@@ -18,5 +18,4 @@ policy_kwargs:
     - 256
     - 256
   log_std_init: -0.5
-use_rms_prop: false
-vf_coef: 0.5
+vf_learning_rate: 0.001
