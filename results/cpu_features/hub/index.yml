@@ -1,7 +1,7 @@
 command: python benchmarks/publish_best.py benchmarks/sweeps/cpu_features.yml -f results/cpu_features/runs
   --tasks reach_site_features reach_duplo_features --out results/cpu_features/hub
-  --folders vpg-reach_site_features vpg-reach_duplo_features
-commit: c6a20eb70583a5ef415ea000b064b24e3d547306
+  --folders ppo-reach_site_features trpo-reach_site_features
+commit: 05c192a3f4c14ccb95d6610ba28b19bbba312827
 machine:
   hostname: vm
   cpu: AMD EPYC
@@ -255,33 +255,33 @@ folders:
 - folder: trpo-reach_site_features
   algo: trpo
   task: reach_site_features
-  seed: 1
+  seed: 0
   chosen_by: highest final evaluation return of seeds [0, 1, 2]
   final_eval_return_by_seed:
-    0: 5.232
-    1: 6.029
-    2: 1.111
+    0: 10.408
+    1: 0.206
+    2: 0.058
   published_eval:
-    mean: 2.618624380516897
-    ci_low: 0.00957093808944176
-    ci_high: 5.227677822944353
-  published_at_commit: e9e55d2145faf41592f8ef9ad86a083fe31a7a08
+    mean: 2.4355488260417695
+    ci_low: -0.3291042468881247
+    ci_high: 5.200201898971663
+  published_at_commit: 05c192a3f4c14ccb95d6610ba28b19bbba312827
   beats_random: false
   beats_zero: false
 - folder: ppo-reach_site_features
   algo: ppo
   task: reach_site_features
-  seed: 0
+  seed: 1
   chosen_by: highest final evaluation return of seeds [0, 1, 2]
   final_eval_return_by_seed:
-    0: 1.108
-    1: 0.344
-    2: 1.105
+    0: 0.134
+    1: 4.067
+    2: 0.004
   published_eval:
-    mean: 3.6123194612233624
-    ci_low: 0.6121007089105204
-    ci_high: 6.6125382135362045
-  published_at_commit: e9e55d2145faf41592f8ef9ad86a083fe31a7a08
+    mean: 8.181948853685602
+    ci_low: -3.345444017280178
+    ci_high: 19.70934172465138
+  published_at_commit: 05c192a3f4c14ccb95d6610ba28b19bbba312827
   beats_random: false
   beats_zero: false
 - folder: ddpg-reach_site_features

@@ -2,8 +2,10 @@ algo: ppo
 conf_file: null
 device: auto
 env: reach_site_features
-env_kwargs: null
-eval_env_kwargs: null
+env_kwargs:
+  action_repeat: 2
+eval_env_kwargs:
+  action_repeat: 2
 eval_episodes: 10
 eval_freq: 10000
 export_best: null
@@ -27,12 +29,17 @@ pruner: median
 sampler: tpe
 save_freq: -1
 save_replay_buffer: false
-seed: 0
+seed: 1
 storage: null
 study_name: null
 tensorboard_log: ''
+track: false
 trained_agent: ''
 trial_id: null
 uuid: false
 vec_env: dummy
 verbose: 1
+wandb_entity: null
+wandb_group: null
+wandb_project_name: rmbench
+wandb_tags: []

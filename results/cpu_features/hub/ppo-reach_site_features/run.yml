@@ -4,9 +4,9 @@ task: reach_site_features
 gym_id: rmbench/reach_site_features-v0
 protocol: default
 hyperparams_file: hyperparams/default/ppo.yml
-hyperparams_entry: default_features
-seed: 0
-eval_seed: 1000000
+hyperparams_entry: reach_site_features
+seed: 1
+eval_seed: 1000001
 n_timesteps: 100000
 continued_from: null
 env:
@@ -21,11 +21,13 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 93768cd36c92ffcaaac1f15c07e9ead5459351dc
-  dirty: false
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+  dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
+  cpu: AMD EPYC
+  cpu_capability: AVX2
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -42,13 +44,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-15T10:52:36+00:00'
+started_at: '2026-12-22T12:34:24+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
-  run: ppo/reach_site_features/0
+  run: ppo/reach_site_features/1
 resumed_from_step: null
 segments: 1
-num_timesteps: 100352
-finished_at: '2026-12-15T11:01:49+00:00'
-wall_time_s: 548.7
+num_timesteps: 106496
+finished_at: '2026-12-22T12:40:08+00:00'
+wall_time_s: 340.4

@@ -1,20 +1,26 @@
-batch_size: 128
+batch_size: 64
+cg_max_steps: 15
 env_kwargs:
   action_repeat: 2
-gae_lambda: 0.95
-gamma: 0.99
-learning_rate: 0.001
-n_critic_updates: 20
+gae_lambda: 0.998105
+gamma: 0.979324
+learning_rate: 0.000200019
+n_critic_updates: 5
+n_envs: 4
 n_steps: 2048
 n_timesteps: 100000
+normalize:
+  norm_obs: true
+  norm_reward: false
 policy: MlpPolicy
 policy_kwargs:
   net_arch:
     pi:
-    - 256
-    - 256
+    - 64
+    - 64
     vf:
-    - 256
-    - 256
-  log_std_init: -0.5
-target_kl: 0.01
+    - 64
+    - 64
+  log_std_init: -1.91612
+  activation_fn: Tanh
+target_kl: 0.00255434

@@ -4,9 +4,9 @@ task: reach_site_features
 gym_id: rmbench/reach_site_features-v0
 protocol: default
 hyperparams_file: hyperparams/default/trpo.yml
-hyperparams_entry: default_features
-seed: 1
-eval_seed: 1000001
+hyperparams_entry: reach_site_features
+seed: 0
+eval_seed: 1000000
 n_timesteps: 100000
 continued_from: null
 env:
@@ -21,11 +21,13 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 7890689fdca3a5ff0bb6a62cc6c00741baa2fafd
-  dirty: false
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+  dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
+  cpu: AMD EPYC
+  cpu_capability: AVX2
   cpus: 2
   python: 3.11.7
   torch_threads: 1
@@ -42,13 +44,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-15T15:07:03+00:00'
+started_at: '2026-12-22T12:34:25+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
-  run: trpo/reach_site_features/1
+  run: trpo/reach_site_features/0
 resumed_from_step: null
 segments: 1
-num_timesteps: 100352
-finished_at: '2026-12-15T15:16:11+00:00'
-wall_time_s: 544.6
+num_timesteps: 106496
+finished_at: '2026-12-22T12:40:02+00:00'
+wall_time_s: 334.3

@@ -1,6 +1,6 @@
 segments:
-- started_at: '2026-12-22T07:34:33+00:00'
+- started_at: '2026-12-22T12:34:24+00:00'
   from_step: 0
-  commit: 1dbf146a15f61531c6c3bf68cc104eee8a614d8a
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   host: vm
-  pid: 6964
+  pid: 7597

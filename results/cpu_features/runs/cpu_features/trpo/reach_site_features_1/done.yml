@@ -1,7 +1,7 @@
 run: trpo/reach_site_features/0
 num_timesteps: 106496
-wall_time_s: 2705.1
+wall_time_s: 334.3
 segments: 1
-finished_at: '2026-12-22T05:03:36+00:00'
-commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
+finished_at: '2026-12-22T12:40:02+00:00'
+commit: 38f739af7e19a56b8789494ae71e04e977f95e63
 host: vm

@@ -1,6 +1,6 @@
 segments:
-- started_at: '2026-12-22T04:18:26+00:00'
+- started_at: '2026-12-22T12:34:24+00:00'
   from_step: 0
-  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   host: vm
-  pid: 11095
+  pid: 7596

@@ -21,11 +21,11 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 1dbf146a15f61531c6c3bf68cc104eee8a614d8a
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v4990-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
   cpu: AMD EPYC
   cpu_capability: AVX2
   cpus: 2
@@ -44,7 +44,7 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-22T07:34:34+00:00'
+started_at: '2026-12-22T12:34:24+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
@@ -52,5 +52,5 @@ sweep:
 resumed_from_step: null
 segments: 1
 num_timesteps: 106496
-finished_at: '2026-12-22T07:44:14+00:00'
-wall_time_s: 574.0
+finished_at: '2026-12-22T12:40:08+00:00'
+wall_time_s: 340.4

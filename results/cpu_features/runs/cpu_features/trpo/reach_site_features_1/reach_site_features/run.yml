@@ -4,7 +4,7 @@ task: reach_site_features
 gym_id: rmbench/reach_site_features-v0
 protocol: default
 hyperparams_file: hyperparams/default/trpo.yml
-hyperparams_entry: default_features
+hyperparams_entry: reach_site_features
 seed: 0
 eval_seed: 1000000
 n_timesteps: 100000
@@ -21,11 +21,11 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 7cc6f28eeb93c3c7864167b3017788a26c694a60
+  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
   dirty: true
 machine:
   hostname: vm
-  platform: Linux-6.18.44-fc-v4990-x86_64-with-glibc2.36
+  platform: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
   cpu: AMD EPYC
   cpu_capability: AVX2
   cpus: 2
@@ -44,7 +44,7 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-22T04:18:28+00:00'
+started_at: '2026-12-22T12:34:25+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
@@ -52,5 +52,5 @@ sweep:
 resumed_from_step: null
 segments: 1
 num_timesteps: 106496
-finished_at: '2026-12-22T05:03:36+00:00'
-wall_time_s: 2705.1
+finished_at: '2026-12-22T12:40:02+00:00'
+wall_time_s: 334.3
