@@ -582,3 +582,27 @@ def test_a_checkpoint_half_written_when_killed_is_ignored_and_cleaned(tmp_path: 
     assert latest_checkpoint(folder) == complete
     clean_stale_checkpoints(folder)
     assert sorted(p.name for p in (folder / "resume").iterdir()) == ["ckpt-000000000100", "latest.yml"]
+
+
+NICE_PROBE = """
+import os, sys, types
+from pathlib import Path
+from harness.sweeps import backends
+os.nice(7)
+backends.worker_command = lambda *args, **kwargs: ["sh", "-c", "sleep 1; cat /proc/self/autogroup"]
+folder = Path(sys.argv[1])
+run = types.SimpleNamespace(run_id="probe", folder=lambda root: folder)
+code = backends.Launcher(Path("sweep.yml"), folder, threads=1).run(run)
+sys.exit(code)
+"""
+
+
+@pytest.mark.skipif(not Path("/proc/self/autogroup").exists(), reason="no autogroup scheduling in this kernel")
+def test_a_niced_sweep_lowers_its_workers_sessions_too(tmp_path: Path) -> None:
+    # Each worker starts its own session; under autogroup its inherited nice value alone would not count.
+    done = subprocess.run([sys.executable, "-c", NICE_PROBE, str(tmp_path)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    mine = Path("/proc/self/autogroup").read_text().split()[0]
+    group, _, nice = (tmp_path / "console.log").read_text().split()
+    assert group != mine  # the worker ran in a session of its own
+    assert nice == "7"

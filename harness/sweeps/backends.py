@@ -42,6 +42,29 @@ def thread_env(threads: int, extra: dict[str, str] | None = None) -> dict[str, s
     return env
 
 
+def carry_niceness(pid: int) -> bool:
+    """Give worker ``pid``'s new session the niceness of this process; return whether it was set.
+
+    Linux's autogroup scheduling gives every session an equal share of the CPU whatever its
+    processes' nice values, and each worker starts its own session (so a terminal's Ctrl-C
+    reaches only the parent): ``nice python -m harness.sweep run ...`` would then not lower the
+    runs against foreground work at all. Writing the inherited nice value into the session's
+    ``/proc/<pid>/autogroup`` makes it count again. Nothing to do at nice 0, or where the kernel
+    has no autogroup (no such file: nice values already count there).
+    """
+    nice = os.getpriority(os.PRIO_PROCESS, 0)
+    if nice <= 0:
+        return False
+    try:
+        Path(f"/proc/{pid}/autogroup").write_text(f"{nice}\n")
+    except FileNotFoundError:
+        return False  # no autogroup scheduling in this kernel, or the worker has exited already
+    except PermissionError as exc:
+        print(f"sweep: could not lower worker {pid}'s session to nice {nice}: {exc}", file=sys.stderr)
+        return False
+    return True
+
+
 def worker_command(sweep_file: Path, run: RunSpec, sweep_root: Path, threads: int, track: bool = False) -> list[str]:
     """The command line of one run's worker process (``track``: ``sweep run --track``)."""
     return [
@@ -109,6 +132,7 @@ class Launcher:
                     start_new_session=True,
                 )
             self._procs[run.run_id] = proc
+        carry_niceness(proc.pid)
         code = proc.wait()
         with self._lock:
             self._procs.pop(run.run_id, None)
