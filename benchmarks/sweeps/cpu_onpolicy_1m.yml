@@ -1,5 +1,5 @@
 # Issue 21: do VPG, TRPO and PPO learn the reach tasks within 1M agent steps with their
-# entries (PPO, TRPO: reach_site_features the point tuned there, results/onpolicy_tuning/;
+# entries (PPO, TRPO, VPG: reach_site_features the point tuned there, results/onpolicy_tuning/;
 # reach_duplo_features the untuned default_features entry)? 3 seeds,
 # both reach tasks, the table's evaluation (10 deterministic episodes) every 50k steps.
 #   python -m harness.sweep plan benchmarks/sweeps/cpu_onpolicy_1m.yml

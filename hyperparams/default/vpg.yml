@@ -18,6 +18,33 @@ default:
     log_std_init: -0.5
   env_kwargs: {frame_stack: 3, action_repeat: 2}
 
+# Tuned on reach_site_features (issue 21): the VPG study's best point (results/onpolicy_tuning/vpg,
+# trial 2), which beat the entry below on 3 fresh seeds at 300k agent steps by the check's rule:
+# mean of the last 3 evaluations 4.1 against 2.3 (results/onpolicy_check/check_vpg.md), the
+# intervals overlapping and neither above the random or zero-action baseline. Normalised
+# observations and rewards, 8 envs x 256-step rollouts, 400x300 tanh nets, a lower initial
+# log-std, a smaller policy step and 40 value steps per rollout.
+reach_site_features:
+  n_timesteps: 1000000
+  policy: MlpPolicy
+  n_envs: 8
+  n_steps: 256
+  learning_rate: 7.96078e-05
+  vf_learning_rate: 6.95424e-04
+  n_vf_steps: 40
+  gamma: 0.992517
+  gae_lambda: 0.975154
+  normalize_advantage: true
+  ent_coef: 0.001
+  normalize: true
+  policy_kwargs:
+    net_arch: {pi: [400, 300], vf: [400, 300]}
+    log_std_init: -1.21143
+    activation_fn: Tanh
+  env_kwargs: {action_repeat: 2}
+
+# Every other _features task: the paper's VPG at its settings (the reach_site point above is not
+# checked on the other tasks).
 default_features:
   n_timesteps: 1000000
   policy: MlpPolicy
