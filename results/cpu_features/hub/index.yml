@@ -1,7 +1,7 @@
 command: python benchmarks/publish_best.py benchmarks/sweeps/cpu_features.yml -f results/cpu_features/runs
   --tasks reach_site_features reach_duplo_features --out results/cpu_features/hub
-  --folders ppo-reach_site_features trpo-reach_site_features
-commit: 05c192a3f4c14ccb95d6610ba28b19bbba312827
+  --folders vpg-reach_site_features
+commit: f08f3a334db2aa7a96582220febc6c726bcce5de
 machine:
   hostname: vm
   cpu: AMD EPYC
@@ -239,17 +239,17 @@ folders:
 - folder: vpg-reach_site_features
   algo: vpg
   task: reach_site_features
-  seed: 0
+  seed: 1
   chosen_by: highest final evaluation return of seeds [0, 1, 2]
   final_eval_return_by_seed:
-    0: 5.33
-    1: 0.017
-    2: 0.263
+    0: 0.022
+    1: 0.17
+    2: 0.021
   published_eval:
-    mean: 2.2166208911540832
-    ci_low: 0.07361595657584497
-    ci_high: 4.359625825732321
-  published_at_commit: c6a20eb70583a5ef415ea000b064b24e3d547306
+    mean: 4.8440209654964725
+    ci_low: -1.6787796858498147
+    ci_high: 11.36682161684276
+  published_at_commit: f08f3a334db2aa7a96582220febc6c726bcce5de
   beats_random: false
   beats_zero: false
 - folder: trpo-reach_site_features

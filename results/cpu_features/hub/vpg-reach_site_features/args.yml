@@ -29,7 +29,7 @@ pruner: median
 sampler: tpe
 save_freq: -1
 save_replay_buffer: false
-seed: 0
+seed: 1
 storage: null
 study_name: null
 tensorboard_log: ''

@@ -1,7 +1,7 @@
 run: vpg/reach_site_features/1
-num_timesteps: 100000
-wall_time_s: 543.8
+num_timesteps: 100352
+wall_time_s: 366.7
 segments: 1
-finished_at: '2026-12-22T11:16:51+00:00'
-commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+finished_at: '2026-12-22T15:17:22+00:00'
+commit: f08f3a334db2aa7a96582220febc6c726bcce5de
 host: vm

@@ -1,6 +1,6 @@
 segments:
-- started_at: '2026-12-22T11:53:54+00:00'
+- started_at: '2026-12-22T15:17:26+00:00'
   from_step: 0
-  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+  commit: f08f3a334db2aa7a96582220febc6c726bcce5de
   host: vm
-  pid: 24882
+  pid: 23548

@@ -7,27 +7,30 @@ fingerprint:
   protocol: default
   n_timesteps: 100000
   hyperparams:
-    ent_coef: 0.0
+    ent_coef: 0.001
     env_kwargs:
       action_repeat: 2
-    gae_lambda: 0.95
-    gamma: 0.99
-    learning_rate: 0.0003
-    n_steps: 2000
+    gae_lambda: 0.975154
+    gamma: 0.992517
+    learning_rate: 7.96078e-05
+    n_envs: 8
+    n_steps: 256
     n_timesteps: 100000
-    n_vf_steps: 80
+    n_vf_steps: 40
+    normalize: true
     normalize_advantage: true
     policy: MlpPolicy
     policy_kwargs:
-      log_std_init: -0.5
+      activation_fn: Tanh
+      log_std_init: -1.21143
       net_arch:
         pi:
-        - 256
-        - 256
+        - 400
+        - 300
         vf:
-        - 256
-        - 256
-    vf_learning_rate: 0.001
+        - 400
+        - 300
+    vf_learning_rate: 0.000695424
   eval:
     freq: 10000
     episodes: 10

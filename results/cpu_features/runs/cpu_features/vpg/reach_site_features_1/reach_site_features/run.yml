@@ -4,7 +4,7 @@ task: reach_site_features
 gym_id: rmbench/reach_site_features-v0
 protocol: default
 hyperparams_file: hyperparams/default/vpg.yml
-hyperparams_entry: default_features
+hyperparams_entry: reach_site_features
 seed: 0
 eval_seed: 1000000
 n_timesteps: 100000
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 38f739af7e19a56b8789494ae71e04e977f95e63
+  commit: f08f3a334db2aa7a96582220febc6c726bcce5de
   dirty: true
 machine:
   hostname: vm
@@ -44,13 +44,13 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-22T10:32:43+00:00'
+started_at: '2026-12-22T15:05:17+00:00'
 sweep:
   name: cpu_features
   file: benchmarks/sweeps/cpu_features.yml
   run: vpg/reach_site_features/0
 resumed_from_step: null
-segments: 3
-num_timesteps: 100000
-finished_at: '2026-12-22T10:43:19+00:00'
-wall_time_s: 631.7
+segments: 1
+num_timesteps: 100352
+finished_at: '2026-12-22T15:11:08+00:00'
+wall_time_s: 347.0
