@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: Tiny settings per algorithm: seconds per run on a CPU.
 TINY_PARAMS: dict[str, dict[str, Any]] = {
     "ppo": {"n_envs": 1, "n_steps": 50, "batch_size": 25, "n_epochs": 2, "policy_kwargs": {"net_arch": [8]}},
-    "vpg": {"n_steps": 50, "policy_kwargs": {"net_arch": [8]}},
+    "vpg": {"n_envs": 1, "n_steps": 50, "policy_kwargs": {"net_arch": [8]}},
     "sac": {"learning_starts": 50, "batch_size": 16, "buffer_size": 1000, "policy_kwargs": {"net_arch": [8]}},
     "td3": {"learning_starts": 50, "batch_size": 16, "buffer_size": 1000, "policy_kwargs": {"net_arch": [8]}},
     "drqv2": {
