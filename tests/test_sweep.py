@@ -597,7 +597,17 @@ sys.exit(code)
 """
 
 
-@pytest.mark.skipif(not Path("/proc/self/autogroup").exists(), reason="no autogroup scheduling in this kernel")
+def _in_an_autogroup() -> bool:
+    """Whether this process is scheduled by autogroup.
+
+    The file is absent without autogroup in the kernel, and empty where the process sits in a
+    cgroup of its own (containers), where nice values count anyway.
+    """
+    path = Path("/proc/self/autogroup")
+    return path.exists() and bool(path.read_text().split())
+
+
+@pytest.mark.skipif(not _in_an_autogroup(), reason="this process is not scheduled by autogroup")
 def test_a_niced_sweep_lowers_its_workers_sessions_too(tmp_path: Path) -> None:
     # Each worker starts its own session; under autogroup its inherited nice value alone would not count.
     done = subprocess.run([sys.executable, "-c", NICE_PROBE, str(tmp_path)], capture_output=True, text=True, timeout=60)

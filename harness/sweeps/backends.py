@@ -50,17 +50,20 @@ def carry_niceness(pid: int) -> bool:
     reaches only the parent): ``nice python -m harness.sweep run ...`` would then not lower the
     runs against foreground work at all. Writing the inherited nice value into the session's
     ``/proc/<pid>/autogroup`` makes it count again. Nothing to do at nice 0, or where the kernel
-    has no autogroup (no such file: nice values already count there).
+    has no autogroup (no such file) or the worker sits in a cgroup of its own, as in containers (an
+    empty file; the write is refused or ignored): nice values already count there.
     """
     nice = os.getpriority(os.PRIO_PROCESS, 0)
     if nice <= 0:
         return False
     try:
         Path(f"/proc/{pid}/autogroup").write_text(f"{nice}\n")
-    except FileNotFoundError:
-        return False  # no autogroup scheduling in this kernel, or the worker has exited already
     except PermissionError as exc:
         print(f"sweep: could not lower worker {pid}'s session to nice {nice}: {exc}", file=sys.stderr)
+        return False
+    except OSError:
+        # No such file: no autogroup in this kernel, or the worker has exited already. EINVAL: the
+        # worker is in no autogroup (the root group's weight cannot be set); nice counts there.
         return False
     return True
 
