@@ -3,8 +3,8 @@
     python benchmarks/reach_geometry.py [--episodes 50] [--action-repeat 2]
 
 For reach_site_features and reach_duplo_features it plays ``--episodes`` episodes of the
-uniform random policy and of the zero action (episode ``i`` from ``reset(seed=3_000_000 + i)``,
-the random actions from ``numpy.random.default_rng(0)``), at the entries' action repeat, and
+project's random and zero-action baselines (``harness.baselines.baseline_policy``, seeded 0;
+episode ``i`` from ``reset(seed=3_000_000 + i)``), at the entries' action repeat, and
 reads the hand's tool centre point and the target from the physics after every control step.
 Per task and policy it prints:
 
@@ -30,14 +30,15 @@ import os
 import platform
 import subprocess
 from dataclasses import dataclass
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 import wrappers
+from harness.baselines import BASELINES, baseline_policy
 
 TASKS = ("reach_site_features", "reach_duplo_features")
-POLICIES = ("random", "zero")
 #: Episode seeds apart from the evaluation seeds (2_000_000 + i) and the training seeds.
 SEED_BASE = 3_000_000
 
@@ -55,11 +56,11 @@ class Episode:
     episode_return: float
 
 
-def _positions(env: object) -> tuple[np.ndarray, np.ndarray]:
+def _positions(env: gym.Env[Any, Any]) -> tuple[np.ndarray, np.ndarray]:
     # The task's hand and target are private attributes of dm_control's reach task; its reward
     # reads the same two positions (Reach.get_reward).
-    dm_env = env.unwrapped.inner_env  # type: ignore[attr-defined]
-    task, physics = dm_env.task, dm_env.physics
+    inner = env.unwrapped.inner_env  # type: ignore[attr-defined]
+    task, physics = inner.task, inner.physics
     hand = np.array(physics.bind(task._hand.tool_center_point).xpos)
     target = np.array(physics.bind(task._target).xpos)
     return hand, target
@@ -68,14 +69,10 @@ def _positions(env: object) -> tuple[np.ndarray, np.ndarray]:
 def play(task: str, policy: str, episodes: int, action_repeat: int) -> list[Episode]:
     """Play ``episodes`` episodes of ``policy`` on ``task`` and measure each one."""
     env = wrappers.make_env(task, action_repeat=1)
-    rng = np.random.default_rng(0)
-    space = env.action_space
-    if not isinstance(space, gym.spaces.Box):
-        raise TypeError(f"{task}: expected a Box action space, got {space!r}")
-    shape, low, high = space.shape, space.low, space.high
+    act = baseline_policy(policy, env, seed=0)
     out = []
     for i in range(episodes):
-        env.reset(seed=SEED_BASE + i)
+        observation, _ = env.reset(seed=SEED_BASE + i)
         hand, target = _positions(env)
         offset = target - hand
         distance = float(np.linalg.norm(offset))
@@ -83,12 +80,9 @@ def play(task: str, policy: str, episodes: int, action_repeat: int) -> list[Epis
         closest, within_10, within_5, steps, total = distance, 0, 0, 0, 0.0
         done = False
         while not done:
-            if policy == "random":
-                action = rng.uniform(low, high).astype(np.float32)
-            else:
-                action = np.zeros(shape, dtype=np.float32)
+            action = act(observation)
             for _ in range(action_repeat):  # what ActionRepeat does, with the positions read in between
-                _, reward, terminated, truncated, _ = env.step(action)
+                observation, reward, terminated, truncated, _ = env.step(action)
                 hand, target = _positions(env)
                 d = float(np.linalg.norm(target - hand))
                 closest = min(closest, d)
@@ -119,7 +113,7 @@ def main() -> None:
     )
     print(header)
     for task in TASKS:
-        for policy in POLICIES:
+        for policy in BASELINES:
             eps = play(task, policy, args.episodes, args.action_repeat)
             start = np.array([e.start_distance for e in eps])
             angle = np.array([e.start_angle_from_down for e in eps])
