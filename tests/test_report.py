@@ -132,6 +132,38 @@ def test_final_performance_uses_the_matched_budget(tmp_path: Path) -> None:
     assert scores == {"sac": [2.0], "td3": [5.0]}
 
 
+def test_a_final_window_averages_the_last_evaluations_at_the_matched_budget(tmp_path: Path) -> None:
+    evals = [(1000, [0.0, 2.0]), (2000, [4.0, 4.0]), (3000, [10.0, 20.0]), (4000, [99.0, 99.0])]
+    make_run(tmp_path, "sac", "reach_site_features", 0, [(1.0, 10)], evals=evals)
+    make_run(tmp_path, "td3", "reach_site_features", 0, [(1.0, 10)], evals=evals[:3])
+    grouped = group(load_runs(tmp_path)[0])
+    # The budget is td3's last evaluation (3000), so sac's 4000 is outside every window.
+    assert final_scores(grouped, 2)["reach_site_features"] == (3000, {"sac": [9.5], "td3": [9.5]})
+    three = final_scores(grouped, 3)["reach_site_features"][1]
+    assert three == {"sac": [pytest.approx(20 / 3)], "td3": [pytest.approx(20 / 3)]}  # (1 + 4 + 15) / 3
+    assert final_scores(grouped)["reach_site_features"][1] == {"sac": [15.0], "td3": [15.0]}
+    # A seed with fewer evaluations than the window is left out, not averaged over fewer.
+    assert final_scores(grouped, 4)["reach_site_features"][1] == {"sac": [], "td3": []}
+
+
+def test_the_final_window_is_named_in_final_md_and_checked_by_the_cli(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    evals = [(10, [1.0]), (20, [3.0])]
+    make_run(tmp_path / "logs", "vpg", "reach_site_features", 0, [(1.0, 10)], evals=evals)
+    out = tmp_path / "o"
+    argv = ["-f", str(tmp_path / "logs"), "-o", str(out), "--baseline-episodes", "0"]
+    assert report.main([*argv, "--final-window", "2"]) == 0
+    assert "mean of its last 2 evaluations" in (out / "final.md").read_text()
+    assert "| 20 | vpg | 2.000 ± 0.000 |" in (out / "final.md").read_text()
+    assert report.main(argv) == 0
+    assert "last 1 evaluations" not in (out / "final.md").read_text()
+    assert "| 20 | vpg | 3.000 ± 0.000 |" in (out / "final.md").read_text()
+    capsys.readouterr()
+    assert report.main([*argv, "--final-window", "0"]) == 2
+    assert "--final-window must be an integer >= 1, got 0" in capsys.readouterr().err
+
+
 def test_iqm_matches_the_hand_computed_trimmed_mean_and_a_naive_stratified_bootstrap() -> None:
     scores = np.array([[1.0, 5.0], [2.0, 6.0], [3.0, 7.0], [4.0, 8.0]])  # 4 runs x 2 tasks
     assert iqm_with_ci(scores, reps=100)[0] == pytest.approx(4.5)  # 1..8 less 2 at each end: mean(3,4,5,6)

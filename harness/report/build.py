@@ -44,11 +44,14 @@ def build_report(
     refuse_mixed: bool = False,
     curve_style: str = "default",
     duplicates: str = "error",
+    final_window: int = 1,
 ) -> Path:
     """Write every file of the report for the runs under ``log_folder`` (one or several) into ``out``.
 
     Runs of several folders are grouped as those of one (never pooled unless alike); one seed
     found twice is an error, or with ``duplicates="newest"`` the newer run (:func:`unique_runs`).
+    ``final_window``: a seed's final return is the mean of its last that many evaluations at or
+    before the matched budget (1: the last evaluation).
 
     :return: the path of ``report.md``.
     """
@@ -67,15 +70,15 @@ def build_report(
     mer = mer_cells(grouped)
     paper = load_paper(paper_csv)
     baselines, notes = baseline_cells(grouped, baseline_episodes, baseline_seed)
-    finals = final_scores(grouped)
+    finals = final_scores(grouped, final_window)
     aggs = aggregates(finals, iqm_tasks)
     mer_md = mer_markdown(mer, baselines, paper)
-    final_md = final_markdown(finals, aggs, baselines)
+    final_md = final_markdown(finals, aggs, baselines, final_window)
     (out / "mer.md").write_text(mer_md)
     write_csv(out / "mer.csv", mer_rows(mer, baselines, paper))
     (out / "final.md").write_text(final_md)
     final_rows = [
-        {"task": t, "matched_budget": b, "algo": a, "seed": r.seed, "final_return": r.final_eval(b)}
+        {"task": t, "matched_budget": b, "algo": a, "seed": r.seed, "final_return": r.final_eval(b, final_window)}
         for t, (b, _) in finals.items()
         if b is not None
         for a, seeds in grouped[t].items()

@@ -62,6 +62,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="curves.png: default (every episode, control steps) or paper (Fig. 2: 2000-step blocks)",
     )
     p.add_argument(
+        "--final-window",
+        type=int,
+        default=1,
+        help="a seed's final return: the mean of its last K evaluations at or before the matched budget",
+    )
+    p.add_argument(
         "--refuse-mixed",
         action="store_true",
         help="fail when the runs of a cell differ in protocol, env settings or budget (default: split the row)",
@@ -89,6 +95,7 @@ class Args:
     iqm_tasks: list[str] | None
     paper_csv: str | None
     curve_style: str
+    final_window: int
     refuse_mixed: bool
     duplicates: str
 
@@ -96,6 +103,7 @@ class Args:
         """Check every flag before any run folder is read or anything written."""
         check_int("--baseline-episodes", self.baseline_episodes, 0)
         check_int("--baseline-seed", self.baseline_seed, 0)
+        check_int("--final-window", self.final_window, 1)
         for task in self.iqm_tasks or []:
             canonical = resolve_task(task).name  # an unknown task: one line with a "did you mean"
             if canonical != task:
@@ -124,6 +132,7 @@ def main(argv: list[str] | None = None) -> int:
             refuse_mixed=args.refuse_mixed,
             duplicates=args.duplicates,
             curve_style=args.curve_style,
+            final_window=args.final_window,
         )
         print(f"wrote {path}")
 

@@ -68,15 +68,21 @@ def matched_budget(by_algo: dict[str, list[Run]]) -> int | None:
     return None if any(v is None for v in lasts) else min(v for v in lasts if v is not None)
 
 
-def final_scores(grouped: dict[str, dict[str, list[Run]]]) -> dict[str, tuple[int | None, dict[str, list[float]]]]:
-    """Per task: the matched budget and, per algorithm, each seed's evaluation return at it."""
+def final_scores(
+    grouped: dict[str, dict[str, list[Run]]], window: int = 1
+) -> dict[str, tuple[int | None, dict[str, list[float]]]]:
+    """Per task: the matched budget and, per algorithm, each seed's final return there.
+
+    :param window: a seed's final return is the mean of its last ``window`` evaluations at or
+        before the budget (1: the last one); a seed with fewer evaluations there is left out.
+    """
     out: dict[str, tuple[int | None, dict[str, list[float]]]] = {}
     for task, by_algo in grouped.items():
         budget = matched_budget(by_algo)
         scores: dict[str, list[float]] = {}
         if budget is not None:
             for algo, seeds in by_algo.items():
-                values = [r.final_eval(budget) for r in seeds]
+                values = [r.final_eval(budget, window) for r in seeds]
                 scores[algo] = [v for v in values if v is not None]
         out[task] = (budget, scores)
     return out

@@ -96,14 +96,26 @@ def final_markdown(
     finals: dict[str, tuple[int | None, dict[str, list[float]]]],
     aggs: list[Aggregate],
     baselines: dict[str, dict[str, Cell]] | None = None,
+    window: int = 1,
 ) -> str:
-    """Final evaluation returns at matched budgets (with "beats random/zero"), and the across-task IQM table."""
+    """Final evaluation returns at matched budgets (with "beats random/zero"), and the across-task IQM table.
+
+    :param window: how many evaluations each seed's final return averages (see :func:`final_scores`).
+    """
     baselines = baselines or {}
     lines = [
         "Final performance: mean evaluation return at the matched budget of each task (the last evaluation",
         "every run of the task reached); mean ± population std over seeds, and the 95% t-interval of the",
         "seed mean. *beats random / zero*: that interval lies above the baseline's 95% t-interval",
         "(over its episodes); n/a with one seed.",
+        *(
+            [
+                f"A seed's final return is the mean of its last {window} evaluations at or before the matched",
+                "budget (`--final-window`), not of the last one alone.",
+            ]
+            if window > 1
+            else []
+        ),
         "",
         "| task | matched budget (agent steps) | algo | final return | 95% CI | seeds | beats random | beats zero |",
         "|---|---|---|---|---|---|---|---|",
