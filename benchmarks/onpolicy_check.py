@@ -37,10 +37,12 @@ from harness.report.tables import provenance
 
 
 def _measures(run: Run, last: int) -> tuple[float, float]:
-    """The run's final evaluation and the mean of its last ``last`` evaluations."""
-    if len(run.eval_returns) < last:
+    """The run's final evaluation and the mean of its last ``last`` evaluations (the report's rule)."""
+    end = int(run.eval_steps[-1]) if len(run.eval_steps) else 0
+    final, mean_last = run.final_eval(end), run.final_eval(end, last)
+    if final is None or mean_last is None:
         raise ConfigError(f"{run.folder}: {len(run.eval_returns)} evaluations, --last {last} needs at least {last}")
-    return float(run.eval_returns[-1]), float(np.mean(run.eval_returns[-last:]))
+    return final, mean_last
 
 
 def _interval(values: list[float]) -> str:
