@@ -1,0 +1,26 @@
+batch_size: 64
+cg_max_steps: 15
+env_kwargs:
+  action_repeat: 2
+gae_lambda: 0.998105
+gamma: 0.979324
+learning_rate: 0.000200019
+n_critic_updates: 5
+n_envs: 4
+n_steps: 2048
+n_timesteps: 1000000
+normalize:
+  norm_obs: true
+  norm_reward: false
+policy: MlpPolicy
+policy_kwargs:
+  net_arch:
+    pi:
+    - 64
+    - 64
+    vf:
+    - 64
+    - 64
+  log_std_init: -1.91612
+  activation_fn: Tanh
+target_kl: 0.00255434
