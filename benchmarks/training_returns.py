@@ -1,0 +1,89 @@
+r"""How far each run's training episodes moved: their returns early and late, beside its evaluations.
+
+An evaluation is ten deterministic episodes at one moment; the training episodes are thousands,
+played by the stochastic policy the algorithm actually updates. This script puts the two side by
+side for every finished run under a sweep folder: the mean and median return of the first and
+the last ``--episodes`` training episodes (in order of completion, over all envs), the share of
+those episodes above ``--above``, and the run's best, last and last-three evaluations. Rewards
+are raw (the monitor files sit inside any VecNormalize). Pure arithmetic on committed files:
+the same folder gives the same bytes.
+
+Usage::
+
+    python benchmarks/training_returns.py -f results/onpolicy_1m/runs/cpu_onpolicy_1m --task \
+        reach_site_features --out results/onpolicy_1m/training_returns_reach_site.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from harness.errors import ConfigError
+from harness.report.runs import Run, algo_key, display_name, load_runs
+
+
+def run_row(run: Run, episodes: int, above: float) -> str:
+    """One markdown row: the run's early and late training returns and its evaluations.
+
+    :param run: a finished run.
+    :param episodes: how many training episodes make "first" and "last".
+    :param above: the return a training episode is counted above.
+    """
+    if len(run.returns) < 2 * episodes:
+        raise ConfigError(f"{run.folder}: {len(run.returns)} training episodes, fewer than 2 x --episodes {episodes}")
+    first, last = run.returns[:episodes], run.returns[-episodes:]
+    evals = run.eval_returns
+    return (
+        f"| {display_name(run.algo)} | {run.seed} | {len(run.returns)} "
+        f"| {first.mean():.1f} / {last.mean():.1f} | {np.median(first):.1f} / {np.median(last):.1f} "
+        f"| {100 * (first > above).mean():.0f}% / {100 * (last > above).mean():.0f}% "
+        f"| {evals.max():.1f} | {evals[-3:].mean():.1f} | {evals[-1]:.1f} |"
+    )
+
+
+def table(folder: Path, task: str, episodes: int, above: float) -> str:
+    """The markdown table for every finished run of ``task`` under ``folder``, by algorithm and seed."""
+    found, _ = load_runs(folder)
+    runs = sorted((r for r in found if r.task == task), key=lambda r: (algo_key(r.algo), r.seed))
+    if not runs:
+        tasks = ", ".join(sorted({r.task for r in found})) or "none"
+        raise ConfigError(f"no finished runs of task {task!r} under {folder} (tasks there: {tasks})")
+    head = (
+        f"Training episodes of every finished {task} run under `{folder.name}`: first / last {episodes} "
+        f"(raw rewards), share above {above:g}; evaluations: 10 deterministic episodes each.\n\n"
+        f"| algo | seed | training episodes | mean return, first / last | median, first / last "
+        f"| share above {above:g}, first / last | best evaluation | mean of last 3 evaluations | last evaluation |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
+    )
+    return head + "\n".join(run_row(r, episodes, above) for r in runs) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print (or write) the table; a bad folder or task is a one-line error."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("-f", "--folder", type=Path, required=True, help="a sweep's folder of run folders")
+    parser.add_argument("--task", required=True, help="the task whose runs to list")
+    parser.add_argument("--episodes", type=int, default=800, help="training episodes in 'first' and 'last'")
+    parser.add_argument("--above", type=float, default=50.0, help="count training episodes above this return")
+    parser.add_argument("--out", type=Path, help="write the table here instead of printing it")
+    args = parser.parse_args(argv)
+    try:
+        if args.episodes < 1:
+            raise ConfigError(f"--episodes must be at least 1, got {args.episodes}")
+        text = table(args.folder, args.task, args.episodes, args.above)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    if args.out:
+        args.out.write_text(text)
+    else:
+        print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
