@@ -38,8 +38,7 @@ from harness.report.tables import provenance
 
 def _measures(run: Run, last: int) -> tuple[float, float]:
     """The run's final evaluation and the mean of its last ``last`` evaluations (the report's rule)."""
-    end = int(run.eval_steps[-1]) if len(run.eval_steps) else 0
-    final, mean_last = run.final_eval(end), run.final_eval(end, last)
+    final, mean_last = run.final_eval(), run.final_eval(window=last)
     if final is None or mean_last is None:
         raise ConfigError(f"{run.folder}: {len(run.eval_returns)} evaluations, --last {last} needs at least {last}")
     return final, mean_last

@@ -4,9 +4,9 @@ An evaluation is ten deterministic episodes at one moment; the training episodes
 played by the stochastic policy the algorithm actually updates. This script puts the two side by
 side for every finished run under a sweep folder: the mean and median return of the first and
 the last ``--episodes`` training episodes (in order of completion, over all envs), the share of
-those episodes above ``--above``, and the run's best, last and last-three evaluations. Rewards
-are raw (the monitor files sit inside any VecNormalize). Pure arithmetic on committed files:
-the same folder gives the same bytes.
+those episodes above ``--above``, and the run's best and last evaluations and the mean of its
+last three (``Run.final_eval``, the report's rule). Rewards are raw (the monitor files sit inside
+any VecNormalize). Pure arithmetic on committed files: the same folder gives the same bytes.
 
 Usage::
 
@@ -25,6 +25,13 @@ import numpy as np
 from harness.errors import ConfigError
 from harness.report.runs import Run, algo_key, display_name, load_runs
 
+#: The evaluations averaged in the "mean of the last evaluations" column (the 1M table's rule).
+WINDOW = 3
+
+
+def _eval(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.1f}"
+
 
 def run_row(run: Run, episodes: int, above: float) -> str:
     """One markdown row: the run's early and late training returns and its evaluations.
@@ -36,12 +43,12 @@ def run_row(run: Run, episodes: int, above: float) -> str:
     if len(run.returns) < 2 * episodes:
         raise ConfigError(f"{run.folder}: {len(run.returns)} training episodes, fewer than 2 x --episodes {episodes}")
     first, last = run.returns[:episodes], run.returns[-episodes:]
-    evals = run.eval_returns
+    best = float(run.eval_returns.max()) if len(run.eval_returns) else None
     return (
         f"| {display_name(run.algo)} | {run.seed} | {len(run.returns)} "
         f"| {first.mean():.1f} / {last.mean():.1f} | {np.median(first):.1f} / {np.median(last):.1f} "
         f"| {100 * (first > above).mean():.0f}% / {100 * (last > above).mean():.0f}% "
-        f"| {evals.max():.1f} | {evals[-3:].mean():.1f} | {evals[-1]:.1f} |"
+        f"| {_eval(best)} | {_eval(run.final_eval(window=WINDOW))} | {_eval(run.final_eval())} |"
     )
 
 
@@ -56,7 +63,8 @@ def table(folder: Path, task: str, episodes: int, above: float) -> str:
         f"Training episodes of every finished {task} run under `{folder.name}`: first / last {episodes} "
         f"(raw rewards), share above {above:g}; evaluations: 10 deterministic episodes each.\n\n"
         f"| algo | seed | training episodes | mean return, first / last | median, first / last "
-        f"| share above {above:g}, first / last | best evaluation | mean of last 3 evaluations | last evaluation |\n"
+        f"| share above {above:g}, first / last | best evaluation "
+        f"| mean of last {WINDOW} evaluations | last evaluation |\n"
         "|---|---|---|---|---|---|---|---|---|\n"
     )
     return head + "\n".join(run_row(r, episodes, above) for r in runs) + "\n"

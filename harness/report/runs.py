@@ -76,14 +76,15 @@ class Run:
         """Mean training-episode return over the whole run (the paper's per-seed MER)."""
         return float(np.mean(self.returns))
 
-    def final_eval(self, budget: int, window: int = 1) -> float | None:
+    def final_eval(self, budget: int | None = None, window: int = 1) -> float | None:
         """Mean evaluation return of the last ``window`` evaluations at or before ``budget`` steps.
 
         Each evaluation's return is already a mean over its episodes; a window of several averages
         those means, which smooths the episode-to-episode noise of one short evaluation.
-        ``None`` when fewer than ``window`` evaluations reached the budget.
+        ``budget=None``: the run's own last evaluations. ``None`` when fewer than ``window``
+        evaluations reached the budget.
         """
-        done = self.eval_returns[self.eval_steps <= budget]
+        done = self.eval_returns if budget is None else self.eval_returns[self.eval_steps <= budget]
         return float(done[-window:].mean()) if len(done) >= window else None
 
 
