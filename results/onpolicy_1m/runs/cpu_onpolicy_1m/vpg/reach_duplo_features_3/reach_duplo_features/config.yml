@@ -1,0 +1,21 @@
+ent_coef: 0.0
+env_kwargs:
+  action_repeat: 2
+gae_lambda: 0.95
+gamma: 0.99
+learning_rate: 0.0003
+n_steps: 2000
+n_timesteps: 1000000
+n_vf_steps: 80
+normalize_advantage: true
+policy: MlpPolicy
+policy_kwargs:
+  net_arch:
+    pi:
+    - 256
+    - 256
+    vf:
+    - 256
+    - 256
+  log_std_init: -0.5
+vf_learning_rate: 0.001
