@@ -5,13 +5,17 @@ played by the stochastic policy the algorithm actually updates. This script puts
 side for every finished run under a sweep folder: the mean and median return of the first and
 the last ``--episodes`` training episodes (in order of completion, over all envs), the share of
 those episodes above ``--above``, and the run's best and last evaluations and the mean of its
-last three (``Run.final_eval``, the report's rule). Rewards are raw (the monitor files sit inside
+last three (``Run.final_eval``, the report's rule). ``--per-steps N`` adds a second table: each
+run's mean training return over the episodes that ended in each block of N agent steps, which
+shows when a run learned and whether it fell back. Rewards are raw (the monitor files sit inside
 any VecNormalize). Pure arithmetic on committed files: the same folder gives the same bytes.
 
 Usage::
 
     python benchmarks/training_returns.py -f results/onpolicy_1m/runs/cpu_onpolicy_1m --task \
         reach_site_features --out results/onpolicy_1m/training_returns_reach_site.md
+    python benchmarks/training_returns.py -f results/ppo_duplo_kl_1m/runs/cpu_ppo_duplo_kl_1m --task \
+        reach_duplo_features --per-steps 100000 --out results/ppo_duplo_kl_1m/training_returns.md
 """
 
 from __future__ import annotations
@@ -52,8 +56,51 @@ def run_row(run: Run, episodes: int, above: float) -> str:
     )
 
 
-def table(folder: Path, task: str, episodes: int, above: float) -> str:
-    """The markdown table for every finished run of ``task`` under ``folder``, by algorithm and seed."""
+def _steps(value: int) -> str:
+    """``100000`` as ``100k``, ``1500000`` as ``1.5M``: the block edges of the per-steps table."""
+    if value % 1_000_000 == 0 or (value >= 1_000_000 and value % 100_000 == 0):
+        return f"{value / 1_000_000:g}M"
+    return f"{value / 1000:g}k" if value % 1000 == 0 else str(value)
+
+
+def block_means(run: Run, per_steps: int, blocks: int) -> list[float | None]:
+    """Mean training return of the run's episodes that ended in each block of ``per_steps`` agent steps.
+
+    Block ``i`` holds the episodes whose last agent step lies in ``(i * per_steps, (i + 1) * per_steps]``
+    (an episode ending exactly on an edge belongs to the block it completes). ``None`` for a block
+    in which none ended and for one the run did not train to its end: a run stops a rollout past
+    its budget, and the few episodes of that partial block would read as a trend.
+    """
+    index = (run.episode_end - 1) // per_steps
+    return [
+        float(run.returns[index == i].mean()) if (i + 1) * per_steps <= run.steps and (index == i).any() else None
+        for i in range(blocks)
+    ]
+
+
+def per_steps_table(runs: list[Run], per_steps: int) -> str:
+    """The markdown table of every run's block means, one column per block the longest run completed."""
+    blocks = max(r.steps // per_steps for r in runs)
+    if blocks == 0:
+        raise ConfigError(f"--per-steps {per_steps} is longer than every run (longest: {max(r.steps for r in runs)})")
+    edges = [_steps((i + 1) * per_steps) for i in range(blocks)]
+    head = (
+        f"Mean training return of the episodes that ended in each block of {_steps(per_steps)} agent steps "
+        "(raw rewards; the column names the block's last step; a block the run did not complete is n/a).\n\n"
+        "| algo | seed | " + " | ".join(edges) + " |\n|---|---|" + "---|" * blocks + "\n"
+    )
+    rows = []
+    for run in runs:
+        means = " | ".join(_eval(m) for m in block_means(run, per_steps, blocks))
+        rows.append(f"| {display_name(run.algo)} | {run.seed} | {means} |")
+    return head + "\n".join(rows) + "\n"
+
+
+def table(folder: Path, task: str, episodes: int, above: float, per_steps: int | None = None) -> str:
+    """The markdown table for every finished run of ``task`` under ``folder``, by algorithm and seed.
+
+    :param per_steps: when given, the per-block table of :func:`per_steps_table` follows.
+    """
     found, _ = load_runs(folder)
     runs = sorted((r for r in found if r.task == task), key=lambda r: (algo_key(r.algo), r.seed))
     if not runs:
@@ -67,7 +114,8 @@ def table(folder: Path, task: str, episodes: int, above: float) -> str:
         f"| mean of last {WINDOW} evaluations | last evaluation |\n"
         "|---|---|---|---|---|---|---|---|---|\n"
     )
-    return head + "\n".join(run_row(r, episodes, above) for r in runs) + "\n"
+    text = head + "\n".join(run_row(r, episodes, above) for r in runs) + "\n"
+    return text if per_steps is None else text + "\n" + per_steps_table(runs, per_steps)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -77,12 +125,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--task", required=True, help="the task whose runs to list")
     parser.add_argument("--episodes", type=int, default=800, help="training episodes in 'first' and 'last'")
     parser.add_argument("--above", type=float, default=50.0, help="count training episodes above this return")
+    parser.add_argument(
+        "--per-steps", type=int, help="also tabulate the mean training return per block of this many agent steps"
+    )
     parser.add_argument("--out", type=Path, help="write the table here instead of printing it")
     args = parser.parse_args(argv)
     try:
         if args.episodes < 1:
             raise ConfigError(f"--episodes must be at least 1, got {args.episodes}")
-        text = table(args.folder, args.task, args.episodes, args.above)
+        if args.per_steps is not None and args.per_steps < 1:
+            raise ConfigError(f"--per-steps must be at least 1, got {args.per_steps}")
+        text = table(args.folder, args.task, args.episodes, args.above, args.per_steps)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
