@@ -1,14 +1,17 @@
 """Measure training speed (agent steps/s) per protocol, observation kind and algorithm for ``sweep plan``.
 
 Each measurement trains the protocol's real entry (networks, batch sizes, update cadence, env
-settings) on reach_site(_features) and times the steady state: off-policy algorithms after
+settings) on reach_site(_features), or on a named task, and times the steady state: off-policy algorithms after
 their warm-up (``learning_starts`` shortened to 200 steps), on-policy ones over whole
 collect-and-update cycles with the rollout shortened to about 256 steps (collection and
 update both scale with the rollout, so the rate does not). Writes the rows into
-``harness/data/speeds.yml`` and a text report; prints the table.
+``harness/data/speeds.yml``, each with the task it trained and its entry's ``speed_digest`` (so
+``sweep plan`` can say when an estimate comes from another task or entry), and a text report;
+prints the table.
 
     python benchmarks/sweep_speeds.py --jobs 2                       # all rows, 2 side by side
-    python benchmarks/sweep_speeds.py --only default/features/td3    # one row
+    python benchmarks/sweep_speeds.py --only default/features/td3    # one row, on reach_site_features
+    python benchmarks/sweep_speeds.py --only default/reach_duplo_features/ppo   # a task's own row
 
 Run it on an otherwise idle machine: with ``--jobs 2`` and one thread each it measures what a
 two-worker sweep gets on a 2-core machine.
@@ -35,8 +38,37 @@ SPEEDS = ROOT / "harness" / "data" / "speeds.yml"
 TASK = {"features": "reach_site_features", "pixels": "reach_site"}
 
 
+def _task_of(where: str) -> str:
+    """The task a row trains: reach_site(_features) for a kind row, else the named task."""
+    import wrappers
+
+    return TASK[where] if where in TASK else wrappers.resolve_task(where).name
+
+
+def _parse_key(key: str) -> tuple[str, str, str]:
+    """``protocol/kind-or-task/algo``, checked, with a task given by any of its names made canonical."""
+    import wrappers
+    from harness.errors import ConfigError, choice_error
+
+    parts = key.split("/")
+    if len(parts) != 3:
+        raise ConfigError(f"--only takes protocol/kind-or-task/algo keys, got {key!r}")
+    protocol, where, algo = parts
+    if protocol not in ("default", "paper"):
+        raise choice_error(f"the protocol of --only {key}", protocol, ("default", "paper"))
+    registry.get(algo)  # an unknown algorithm is a one-line error with a "did you mean"
+    if where not in TASK:
+        where = wrappers.resolve_task(where).name
+    from harness.config import resolve_hyperparams
+
+    resolve_hyperparams(algo, wrappers.resolve_task(_task_of(where)), protocol)  # e.g. drqv2 on features
+    return protocol, where, algo
+
+
 def rows(only: list[str] | None) -> list[tuple[str, str, str]]:
-    """(protocol, kind, algo) to measure."""
+    """(protocol, kind or task, algo) to measure: ``only``'s keys, else every kind row."""
+    if only:
+        return [_parse_key(key) for key in only]
     out = []
     for protocol in ("default", "paper"):
         for kind in ("features", "pixels"):
@@ -48,22 +80,28 @@ def rows(only: list[str] | None) -> list[tuple[str, str, str]]:
                     continue
                 if protocol == "paper" and not spec.in_paper:
                     continue
-                key = f"{protocol}/{kind}/{algo}"
-                if not only or key in only:
-                    out.append((protocol, kind, algo))
+                out.append((protocol, kind, algo))
     return out
 
 
-def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, Any]:
-    """Train one entry briefly in this process; return its steady-state speed."""
+def measure(protocol: str, where: str, algo: str, window_s: float) -> dict[str, Any]:
+    """Train one entry briefly in this process; return its steady-state speed, task and entry digest.
+
+    :param where: ``features`` or ``pixels`` (measured on reach_site), or a task name.
+    """
     from stable_baselines3.common.callbacks import BaseCallback
 
     import wrappers
+    from harness.config import resolve_hyperparams
     from harness.resolved import resolve
+    from harness.sweeps.spec import speed_digest
     from harness.train import build_experiment, parse_args
 
+    task = _task_of(where)
+    entry = resolve_hyperparams(algo, wrappers.resolve_task(task), protocol).hyperparams
+
     params = ["learning_starts:200"] if registry.get(algo).off_policy else []
-    argv = ["--algo", algo, "--env", TASK[kind], "--protocol", protocol, "-n", "1000000", "--seed", "0"]
+    argv = ["--algo", algo, "--env", task, "--protocol", protocol, "-n", "1000000", "--seed", "0"]
     argv += [
         "--eval-freq",
         "-1",
@@ -75,9 +113,6 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
         str(Path("/tmp") / f"speeds-{os.getpid()}"),
     ]
     if not registry.get(algo).off_policy:
-        from harness.config import resolve_hyperparams
-
-        entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK[kind]), protocol).hyperparams
         n_envs = int(entry.get("n_envs", 1))
         steps = max(256 // n_envs, 16)
         params.append(f"n_steps:{steps}")
@@ -110,13 +145,16 @@ def measure(protocol: str, kind: str, algo: str, window_s: float) -> dict[str, A
     timer = Timer()
     experiment.callbacks.append(timer)
     experiment.learn(model)
-    assert timer.start is not None and timer.end is not None
+    if timer.start is None or timer.end is None:
+        raise RuntimeError(f"{protocol}/{where}/{algo}: training ended before a {window_s:g} s steady-state window")
     seconds = timer.end[0] - timer.start[0]
     steps = timer.end[1] - timer.start[1]
     return {
         "protocol": protocol,
-        "kind": kind,
+        "where": where,
         "algo": algo,
+        "task": task,
+        "digest": speed_digest(entry),
         "steps": steps,
         "seconds": round(seconds, 1),
         "steps_per_s": round(steps / seconds, 2),
@@ -139,13 +177,13 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--jobs", type=int, default=2, help="measurements side by side (one thread each)")
     p.add_argument("--window", type=float, default=40.0, help="seconds of steady state per measurement")
-    p.add_argument("--only", nargs="+", help="protocol/kind/algo keys")
+    p.add_argument("--only", nargs="+", help="protocol/kind/algo or protocol/task/algo keys")
     p.add_argument("--device", default="cpu")
     p.add_argument("--child", help=argparse.SUPPRESS)
     args = p.parse_args()
     if args.child:
-        protocol, kind, algo = args.child.split("/")
-        print(json.dumps(measure(protocol, kind, algo, args.window)))
+        protocol, where, algo = args.child.split("/")
+        print(json.dumps(measure(protocol, where, algo, args.window)))
         return
     from harness import run_record
 
@@ -159,8 +197,8 @@ def main() -> None:
     label = f"{machine['hostname']}: {machine['cpus']} CPUs, {machine['platform']}"
     label += f", {args.jobs} runs side by side x 1 thread"
     for r in results:
-        table["speeds"].setdefault(args.device, {}).setdefault(r["protocol"], {}).setdefault(r["kind"], {})
-        table["speeds"][args.device][r["protocol"]][r["kind"]][r["algo"]] = r["steps_per_s"]
+        table["speeds"].setdefault(args.device, {}).setdefault(r["protocol"], {}).setdefault(r["where"], {})
+        table["speeds"][args.device][r["protocol"]][r["where"]][r["algo"]] = r["steps_per_s"]
     table.setdefault("sources", []).append(
         {
             "command": f"python benchmarks/sweep_speeds.py --jobs {args.jobs} --window {args.window}",
@@ -170,6 +208,9 @@ def main() -> None:
             "machine": label,
             "wall_time_s": round(time.time() - started),
             "rows": keys,
+            "entries": {
+                f"{r['protocol']}/{r['where']}/{r['algo']}": {"task": r["task"], "digest": r["digest"]} for r in results
+            },
         }
     )
     table["machine"] = machine_summary(table, args.device)
@@ -202,11 +243,12 @@ def machine_summary(table: dict[str, Any], device: str) -> str:
 def speeds_report(table: dict[str, Any], device: str) -> str:
     """Every row of the speeds table that ``sweep plan`` uses for ``device``, with the run that measured it."""
     sources = _row_sources(table, device)
+    width = max([12] + [len(kind) for kinds in table["speeds"].get(device, {}).values() for kind in kinds])
     lines = [
         "# Agent steps/s per protocol, observation kind and algorithm: every row of harness/data/speeds.yml",
         "# that `python -m harness.sweep plan` uses, and the measurement behind it (benchmarks/sweep_speeds.py).",
         "",
-        f"{'protocol':<8} {'kind':<9} {'algo':<6} {'steps/s':>8}  measured by",
+        f"{'protocol':<8} {'kind or task':<{width}} {'algo':<6} {'steps/s':>8}  measured by",
     ]
     for protocol, kinds in table["speeds"].get(device, {}).items():
         for kind, algos in kinds.items():
@@ -216,9 +258,11 @@ def speeds_report(table: dict[str, Any], device: str) -> str:
                     f"{source.get('command', '?')} at {str(source.get('commit', '?'))[:10]}, {source.get('date', '?')}"
                 )
                 where += f", {source.get('machine', '?')}"
-                lines.append(f"{protocol:<8} {kind:<9} {algo:<6} {speed:>8}  {where}")
+                lines.append(f"{protocol:<8} {kind:<{width}} {algo:<6} {speed:>8}  {where}")
     return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":
-    main()
+    from harness.errors import run_cli
+
+    sys.exit(run_cli(main))

@@ -32,7 +32,7 @@ from typing import Any
 
 from harness.cli_args import from_namespace
 from harness.errors import check_int, choice_error, run_cli
-from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select
+from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select, speed_digest
 from harness.sweeps.state import RunState, check_fingerprints, new_sweep_root, require_folder_free, run_state
 from harness.values import load_yaml
 
@@ -365,42 +365,92 @@ def load_speeds(path: Path) -> dict[str, Any]:
     return data
 
 
+def _speed_row(rows: dict[str, Any], protocol: str, task: str, kind: str, algo: str) -> tuple[float | None, str]:
+    """The speed measured for ``task`` itself, else for its observation kind, and that row's key."""
+    by_protocol = rows.get(protocol) or {}
+    for where in (task, kind):
+        speed = (by_protocol.get(where) or {}).get(algo)
+        if speed:
+            return float(speed), f"{protocol}/{where}/{algo}"
+    return None, ""
+
+
+def _row_entries(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]]:
+    """What each measured row of ``device`` trained (``task``, ``digest``); the last measurement wins."""
+    found: dict[str, dict[str, Any]] = {}
+    for source in table.get("sources", []):
+        if source.get("device") == device:
+            for key in source.get("rows", []):
+                found[key] = (source.get("entries") or {}).get(key) or {}
+    return found
+
+
+def _measured_on(row: dict[str, Any], task: str, digests: set[str]) -> str:
+    """How far the measured row is from these runs: the same task and entry, or what differs."""
+    measured_task = row.get("task")
+    if "digest" not in row:
+        return f"{measured_task or 'a reach_site task'}, entry not recorded"
+    same_entry = digests == {row["digest"]}
+    if measured_task == task and same_entry:
+        return "this task and entry"
+    return f"{measured_task}, {'same' if same_entry else 'other'} entry"
+
+
 def command_plan(args: PlanArgs) -> int:
-    """``plan``: the sweep's size and its cost at measured speeds."""
+    """``plan``: the sweep's size and its cost at measured speeds.
+
+    Each (algorithm, task) uses the speed measured for that task, else the one measured for its
+    observation kind (on reach_site); the last column says whether that measurement trained the
+    same task and the same entry (``speed_digest``), since either can change the speed several-fold.
+    """
     sweep = load_sweep(args.sweep)
     table = load_speeds(Path(args.speeds))
     rows = table["speeds"].get(args.device, {})
+    entries = _row_entries(table, args.device)
     print(f"sweep {sweep.name}: {len(sweep.runs)} runs; speeds: {Path(args.speeds).name}, {table.get('machine', '?')}")
-    header = ("algo", "obs", "runs", "agent steps", "control steps", "steps/s", "machine-hours")
+    header = ("algo", "task", "runs", "agent steps", "control steps", "steps/s", "machine-hours", "measured on")
+    width = max([len(header[1])] + [len(r.task) for r in sweep.runs])
     print(
-        f"{header[0]:<7} {header[1]:<9} {header[2]:>5} {header[3]:>13} {header[4]:>14} {header[5]:>9} {header[6]:>14}"
+        f"{header[0]:<7} {header[1]:<{width}} {header[2]:>5} {header[3]:>13} {header[4]:>14} {header[5]:>9} "
+        f"{header[6]:>14}  {header[7]}"
     )
     groups: dict[tuple[str, str, str], list[Any]] = {}
     for run in sweep.runs:
-        kind = "features" if run.observation == "features" else "pixels"
-        groups.setdefault((run.protocol, run.algo, kind), []).append(run)
-    total_hours, unmeasured = 0.0, []
-    for (protocol, algo, kind), runs in groups.items():
+        groups.setdefault((run.protocol, run.algo, run.task), []).append(run)
+    total_hours, unmeasured, to_measure = 0.0, [], []
+    for (protocol, algo, task), runs in groups.items():
+        kind = "features" if runs[0].observation == "features" else "pixels"
         agent = sum(r.n_timesteps for r in runs)
         control = sum(r.n_timesteps * r.action_repeat for r in runs)
-        speed = ((rows.get(protocol) or {}).get(kind) or {}).get(algo)
+        speed, key = _speed_row(rows, protocol, task, kind, algo)
         if speed:
-            hours = agent / float(speed) / 3600
+            hours = agent / speed / 3600
             total_hours += hours
             cost = f"{hours:.1f}"
+            measured = _measured_on(entries.get(key, {}), task, {speed_digest(r.hyperparams) for r in runs})
+            if measured != "this task and entry":
+                to_measure.append(f"{protocol}/{task}/{algo}")
         else:
-            cost = "not measured"
+            cost, measured = "not measured", "-"
             unmeasured.append(f"{algo}/{kind}")
-        print(f"{algo:<7} {kind:<9} {len(runs):>5} {agent:>13} {control:>14} {speed or '-':>9} {cost:>14}")
+            to_measure.append(f"{protocol}/{task}/{algo}")
+        shown = f"{speed:g}" if speed else "-"
+        print(f"{algo:<7} {task:<{width}} {len(runs):>5} {agent:>13} {control:>14} {shown:>9} {cost:>14}  {measured}")
     if len(unmeasured) == len(groups):
         print(f"total: not measured: no {args.device} speed for these runs in {Path(args.speeds).name} yet")
-        return 0
-    slots = max(int(table.get("slots", 1)), 1)
-    line = f"total: {total_hours:.1f} run-hours at these speeds"
-    line += f" = {total_hours / slots:.1f} hours on {slots} slots like the measured ones"
-    if unmeasured:
-        line += f" (plus {', '.join(unmeasured)}: not measured on {args.device})"
-    print(line)
+    else:
+        slots = max(int(table.get("slots", 1)), 1)
+        line = f"total: {total_hours:.1f} run-hours at these speeds"
+        line += f" = {total_hours / slots:.1f} hours on {slots} slots like the measured ones"
+        if unmeasured:
+            line += f" (plus {', '.join(sorted(set(unmeasured)))}: not measured on {args.device})"
+        print(line)
+    if to_measure:
+        # The bundled entry is what sweep_speeds.py trains; a sweep's own params are not measured.
+        print(
+            "measured for another task or entry, or not at all: the estimate can be off several-fold; "
+            "measure the bundled entries with: python benchmarks/sweep_speeds.py --only " + " ".join(to_measure)
+        )
     return 0
 
 

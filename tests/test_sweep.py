@@ -21,7 +21,7 @@ import yaml
 
 from harness.resume import latest_checkpoint, load_state
 from harness.sweep import main
-from harness.sweeps.spec import load_sweep
+from harness.sweeps.spec import load_sweep, speed_digest
 from tests.sweep_helpers import (
     ROOT,
     TINY_PARAMS,
@@ -75,6 +75,50 @@ def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path,
     ppo = next(line for line in out.splitlines() if line.startswith("ppo"))
     assert "72000" in ppo and "144000" in ppo and "0.2" in ppo  # 2 runs x 36000 steps at 100/s = 0.2 h
     assert "sac/features: not measured on cpu" in out and "0.2 run-hours" in out
+
+
+def test_plan_prefers_the_task_s_own_speed_and_says_which_task_and_entry_each_estimate_measured(
+    tmp_path: Path, capsys: Any
+) -> None:
+    tasks = ["reach_site_features", "reach_duplo_features"]
+    sweep_file = write_sweep(tmp_path, algos=["ppo", "sac"], tasks=tasks, n_timesteps=36000)
+    runs = {(r.algo, r.task): r for r in load_sweep(sweep_file).runs}
+    site_digest = speed_digest(runs["ppo", "reach_site_features"].hyperparams)
+    table = {
+        "machine": "test box",
+        "speeds": {"cpu": {"default": {"features": {"ppo": 100, "sac": 50}, "reach_duplo_features": {"ppo": 25}}}},
+        "sources": [
+            {"device": "cpu", "rows": ["default/features/sac"]},  # measured before entries were recorded
+            {
+                "device": "cpu",
+                "rows": ["default/features/ppo", "default/reach_duplo_features/ppo"],
+                "entries": {
+                    "default/features/ppo": {"task": "reach_site_features", "digest": site_digest},
+                    "default/reach_duplo_features/ppo": {"task": "reach_duplo_features", "digest": "0123456789ab"},
+                },
+            },
+        ],
+    }
+    speeds = tmp_path / "speeds.yml"
+    speeds.write_text(yaml.safe_dump(table))
+    assert main(["plan", str(sweep_file), "--speeds", str(speeds)]) == 0
+    lines = {tuple(line.split()[:2]): line for line in capsys.readouterr().out.splitlines()}
+    # 2 runs x 36000 agent steps: 0.2 h at 100/s, 0.8 h at the task's own 25/s, 0.4 h at 50/s
+    assert " 100 " in lines["ppo", "reach_site_features"] and lines["ppo", "reach_site_features"].endswith(
+        "0.2  this task and entry"
+    )
+    assert lines["ppo", "reach_duplo_features"].endswith("25            0.8  reach_duplo_features, other entry")
+    for task in tasks:
+        assert lines["sac", task].endswith("50            0.4  a reach_site task, entry not recorded")
+    hint = next(line for key, line in lines.items() if key[0] == "measured")
+    assert hint.endswith(
+        "--only default/reach_site_features/sac default/reach_duplo_features/ppo default/reach_duplo_features/sac"
+    )
+    assert next(line for key, line in lines.items() if key[0] == "total:").startswith("total: 1.8 run-hours")
+    # The budget does not change the speed; any other setting may.
+    hyperparams = runs["ppo", "reach_site_features"].hyperparams
+    assert speed_digest({**hyperparams, "n_timesteps": 1}) == site_digest
+    assert speed_digest({**hyperparams, "target_kl": 0.015}) != site_digest
 
 
 BAD_SWEEPS: list[tuple[dict[str, Any], str | tuple[str, ...]]] = [
@@ -616,3 +660,23 @@ def test_a_niced_sweep_lowers_its_workers_sessions_too(tmp_path: Path) -> None:
     group, _, nice = (tmp_path / "console.log").read_text().split()
     assert group != mine  # the worker ran in a session of its own
     assert nice == "7"
+
+
+def test_sweep_speeds_keys_name_a_kind_or_a_task_and_a_bad_key_is_a_one_line_error() -> None:
+    from harness.errors import ConfigError
+    from tests.test_device_tools import benchmark
+
+    tool = benchmark("sweep_speeds")
+    assert tool.rows(["default/features/ppo", "paper/reach_duplo_vision/ppo"]) == [
+        ("default", "features", "ppo"),
+        ("paper", "reach_duplo", "ppo"),  # any of a task's names, made canonical
+    ]
+    assert tool._task_of("features") == "reach_site_features" and tool._task_of("reach_duplo") == "reach_duplo"
+    with pytest.raises(ConfigError, match="protocol/kind-or-task/algo keys, got 'default/ppo'"):
+        tool.rows(["default/ppo"])
+    with pytest.raises(ConfigError, match=r"got 'defalt'\. Did you mean: 'default'"):
+        tool.rows(["defalt/features/ppo"])
+    with pytest.raises(ConfigError, match="drqv2 learns from pixels only"):
+        tool.rows(["default/reach_duplo_features/drqv2"])
+    with pytest.raises(ValueError, match="Did you mean: 'reach_duplo_features'"):
+        tool.rows(["default/reach_dupl_features/ppo"])

@@ -25,6 +25,7 @@ layout, so ``--exp-id`` of seed ``s`` is ``s + 1``.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 from dataclasses import dataclass, field
@@ -234,6 +235,17 @@ class RunSpec:
 def _plain(value: Any) -> Any:
     # YAML round trip of the resolved entry: tuples become lists, so fingerprints compare equal.
     return json.loads(json.dumps(value, sort_keys=True, default=str))
+
+
+def speed_digest(hyperparams: dict[str, Any]) -> str:
+    """A short digest of everything in a resolved entry that can change its training speed.
+
+    The budget (``n_timesteps``) does not, so it is left out: a 100k and a 1M run of one entry
+    share a digest. ``sweep plan`` compares a run's digest with the one recorded beside each
+    measured speed (``benchmarks/sweep_speeds.py``), so an estimate made for another entry says so.
+    """
+    settings = {k: v for k, v in _plain(hyperparams).items() if k != "n_timesteps"}
+    return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
 
 
 @dataclass(frozen=True)
