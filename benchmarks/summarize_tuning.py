@@ -8,6 +8,8 @@ comes from those files.
     python benchmarks/summarize_tuning.py --study-dir logs/tune_sac --results results/tuning
     python benchmarks/summarize_tuning.py --algo ppo --recipe "bash benchmarks/tune_onpolicy.sh ppo" \
         --study-dir logs/tune_onpolicy --results results/onpolicy_tuning/ppo
+    python benchmarks/summarize_tuning.py --algo ppo --task reach_duplo_features \
+        --recipe "TASK=reach_duplo_features bash benchmarks/tune_onpolicy.sh ppo" ...
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from harness.config import resolve_hyperparams
 from harness.tuning import trials_table
 from harness.values import load_yaml
 
+#: The task of the project's studies; ``--task`` names another (the study ``<algo>-<task>``).
 TASK = "reach_site_features"
 ARMS = {
     "best": "best trial's exported YAML (`-conf best.yml`)",
@@ -36,10 +39,10 @@ ARMS = {
 }
 
 
-def _fresh_runs(folder: Path, algo: str) -> list[dict[str, Any]]:
+def _fresh_runs(folder: Path, algo: str, task: str = TASK) -> list[dict[str, Any]]:
     runs = []
-    for run in sorted((folder / algo).glob(f"{TASK}_*")):
-        record = run_record.read_mapping(run / TASK / "run.yml")
+    for run in sorted((folder / algo).glob(f"{task}_*")):
+        record = run_record.read_mapping(run / task / "run.yml")
         evaluations = np.load(run / "evaluations.npz")
         last = evaluations["results"][-1]
         runs.append(
@@ -83,9 +86,15 @@ def _first(*paths: Path) -> Path:
     raise FileNotFoundError(f"none of {[str(p) for p in paths]} exists")
 
 
-def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "bash benchmarks/tune_sac.sh") -> str:
-    """Build the Markdown summary (and copy the best YAML into ``results``)."""
-    name = f"{algo}-{TASK}"
+def summarize(
+    study_dir: Path,
+    results: Path,
+    algo: str = "sac",
+    recipe: str = "bash benchmarks/tune_sac.sh",
+    task: str = TASK,
+) -> str:
+    """Build the Markdown summary of the study ``<algo>-<task>`` (and copy the best YAML into ``results``)."""
+    name = f"{algo}-{task}"
     storage = f"sqlite:///{study_dir / algo / name}.db"
     study = optuna.load_study(study_name=name, storage=storage)
     setup = study.user_attrs["setup"]
@@ -105,13 +114,13 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
     if complete:
         best = study.best_trial
         best_file = exported[0]
-        best_entry = load_yaml(best_file)[TASK]
-        default_entry = resolve_hyperparams(algo, wrappers.resolve_task(TASK)).hyperparams
-        shutil.copyfile(best_file, results / f"{algo}_{TASK}_best.yml")
+        best_entry = load_yaml(best_file)[task]
+        default_entry = resolve_hyperparams(algo, wrappers.resolve_task(task)).hyperparams
+        shutil.copyfile(best_file, results / f"{algo}_{task}_best.yml")
     other = ", ".join(f"{n} {k.lower()}" for k, n in states.items() if n and k not in ("COMPLETE", "PRUNED"))
 
     out = [
-        f"# Tuning {algo.upper()} on {TASK}: a {len(study.trials)}-trial Optuna study"
+        f"# Tuning {algo.upper()} on {task}: a {len(study.trials)}-trial Optuna study"
         + (" and a fresh-seed check" if (study_dir / "fresh").is_dir() else ""),
         "",
         f"Recipe: `{recipe}` (exact commands below, from its `meta.txt`).",
@@ -137,10 +146,14 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
             else "no trial has finished yet"
         )
         + (f" (trial-measured: {sum(w for w in walls if w) / 60:.1f} min for completed trials)." if walls else "."),
-        "- For scale: TD3 (128x128 nets, batch 128) needs ~60k steps to learn reach_site clearly. What a "
-        f"study can find is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is "
-        "large (reach_site pays only within ~10 cm of the target; a random policy averages ~4-5 per "
-        "episode, mostly from episodes that start near it).",
+        (
+            "- For scale: TD3 (128x128 nets, batch 128) needs ~60k steps to learn reach_site clearly. What a "
+            f"study can find is what learns fastest in {setup['n_timesteps']} steps, and the evaluation noise is "
+            "large (reach_site pays only within ~10 cm of the target; a random policy averages ~4-5 per "
+            "episode, mostly from episodes that start near it)."
+            if task == TASK
+            else f"- What a study can find is what learns fastest in {setup['n_timesteps']} steps."
+        ),
         "",
         "## Trials",
         "",
@@ -190,7 +203,7 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
     provenance: set[tuple[str, bool]] = set()
     machines: set[str] = set()
     for arm, label in ARMS.items():
-        runs = _fresh_runs(study_dir / "fresh" / arm, algo)
+        runs = _fresh_runs(study_dir / "fresh" / arm, algo, task)
         if not runs:
             out.append(f"| {label} | - | not run | | | |")
             continue
@@ -220,7 +233,7 @@ def summarize(study_dir: Path, results: Path, algo: str = "sac", recipe: str = "
     return "\n".join(out)
 
 
-def copy_study(study_dir: Path, results: Path, algo: str) -> Path:
+def copy_study(study_dir: Path, results: Path, algo: str, task: str = TASK) -> Path:
     """Copy the study's SQLite file into ``results`` (SQLite's online backup: safe while workers write).
 
     A machine without the study's ``logs/`` folder continues it from this copy (copy it back
@@ -229,7 +242,7 @@ def copy_study(study_dir: Path, results: Path, algo: str) -> Path:
     """
     import sqlite3
 
-    name = f"{algo}-{TASK}"
+    name = f"{algo}-{task}"
     target = results / f"{name}.db"
     target.unlink(missing_ok=True)
     with sqlite3.connect(study_dir / algo / f"{name}.db") as source, sqlite3.connect(target) as copy:
@@ -246,13 +259,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--study-dir", type=Path, default=Path("logs/tune_sac"))
     parser.add_argument("--results", type=Path, default=Path("results/tuning"))
-    parser.add_argument("--algo", default="sac", help="the study <algo>-reach_site_features")
+    parser.add_argument("--algo", default="sac", help="the study <algo>-<task>")
+    parser.add_argument("--task", default=TASK, help="the study's task")
     parser.add_argument("--recipe", default="bash benchmarks/tune_sac.sh", help="the command that ran the study")
     parser.add_argument("--copy-study", action="store_true", help="also copy the study's SQLite file into --results")
     args = parser.parse_args()
-    text = summarize(args.study_dir, args.results, args.algo, args.recipe)
+    text = summarize(args.study_dir, args.results, args.algo, args.recipe, args.task)
     if args.copy_study:
-        copy_study(args.study_dir, args.results, args.algo)
+        copy_study(args.study_dir, args.results, args.algo, args.task)
     (args.results / "summary.md").write_text(text)
     print(text)
 

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Tuning study of one on-policy algorithm on reach_site_features (issue 21):
+# Tuning study of one on-policy algorithm on reach_site_features, or on $TASK (issue 21):
 #   TPE over the sampler's space (harness/samplers.py: rl-zoo's normalize, n_envs, rollout size,
 #   initial log-std, entropy bonus where the algorithm has one, batch size, learning rates,
 #   discounts, GAE lambda, network), median pruner; each trial trains 2 seeds x BUDGET agent
 #   steps, evaluated (10 deterministic episodes per seed) every BUDGET/6 steps; the objective is
 #   the seed mean of the final evaluation. Trial k uses seeds 2k and 2k+1.
-# The study lives in $OUT/<algo>/<algo>-reach_site_features.db (SQLite): run the same command
+# The study lives in $OUT/<algo>/<algo>-<task>.db (SQLite): run the same command
 # again to add trials until --max-total-trials; a worker stopped with SIGTERM marks its trial FAIL.
 #   bash benchmarks/tune_onpolicy.sh ppo      # one core; about an hour per trial that is not pruned (2 studies side by side)
+#   TASK=reach_duplo_features OUT=logs/tune_onpolicy_duplo bash benchmarks/tune_onpolicy.sh ppo
 #   python benchmarks/summarize_tuning.py --algo ppo --recipe "bash benchmarks/tune_onpolicy.sh ppo" \
 #       --study-dir logs/tune_onpolicy --results results/onpolicy_tuning/ppo --copy-study
 set -euo pipefail
@@ -18,7 +19,7 @@ OUT=${OUT:-logs/tune_onpolicy}
 TRIALS=${TRIALS:-8}
 BUDGET=${BUDGET:-300000}
 export OMP_NUM_THREADS=1
-TASK=reach_site_features
+TASK=${TASK:-reach_site_features}
 
 mkdir -p "$OUT/$ALGO"
 {

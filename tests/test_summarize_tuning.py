@@ -30,3 +30,18 @@ def test_a_study_without_a_completed_trial_is_summarized_and_copied(tmp_path: Pa
     assert not (results / "vpg_reach_site_features_best.yml").exists()
     copied = summarize.copy_study(tmp_path / "studies", results, "vpg")
     assert len(optuna.load_study(study_name="vpg-reach_site_features", storage=f"sqlite:///{copied}").trials) == 1
+
+
+def test_a_study_of_another_task_is_read_by_its_own_name(tmp_path: Path) -> None:
+    summarize = benchmark("summarize_tuning")
+    folder = tmp_path / "studies" / "ppo"
+    folder.mkdir(parents=True)
+    (folder / "meta.txt").write_text("commit: abc\n")
+    name = "ppo-reach_duplo_features"
+    optuna.create_study(study_name=name, storage=f"sqlite:///{folder}/{name}.db").set_user_attr("setup", SETUP)
+    results = tmp_path / "results"
+    text = summarize.summarize(tmp_path / "studies", results, "ppo", "recipe", task="reach_duplo_features")
+    assert text.startswith("# Tuning PPO on reach_duplo_features: a 0-trial Optuna study")
+    assert "reach_site pays" not in text  # the reach_site note belongs to reach_site studies only
+    copied = summarize.copy_study(tmp_path / "studies", results, "ppo", task="reach_duplo_features")
+    assert copied.name == f"{name}.db"
