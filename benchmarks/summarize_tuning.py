@@ -41,7 +41,7 @@ ARMS = {
 
 def _fresh_runs(folder: Path, algo: str, task: str = TASK) -> list[dict[str, Any]]:
     runs = []
-    for run in sorted((folder / algo).glob(f"{task}_*")):
+    for run in sorted((folder / algo).glob(f"{task}_[0-9]*")):  # reach_site_1, not reach_site_features_1
         record = run_record.read_mapping(run / task / "run.yml")
         evaluations = np.load(run / "evaluations.npz")
         last = evaluations["results"][-1]
@@ -264,9 +264,10 @@ def main() -> None:
     parser.add_argument("--recipe", default="bash benchmarks/tune_sac.sh", help="the command that ran the study")
     parser.add_argument("--copy-study", action="store_true", help="also copy the study's SQLite file into --results")
     args = parser.parse_args()
-    text = summarize(args.study_dir, args.results, args.algo, args.recipe, args.task)
+    task = wrappers.resolve_task(args.task).name  # the study and its files use the short name
+    text = summarize(args.study_dir, args.results, args.algo, args.recipe, task)
     if args.copy_study:
-        copy_study(args.study_dir, args.results, args.algo, args.task)
+        copy_study(args.study_dir, args.results, args.algo, task)
     (args.results / "summary.md").write_text(text)
     print(text)
 

@@ -1,4 +1,4 @@
-"""Measure training speed (agent steps/s) per protocol, observation kind and algorithm for ``sweep plan``.
+"""Measure training speed (agent steps/s) per protocol, observation kind (or task) and algorithm for ``sweep plan``.
 
 Each measurement trains the protocol's real entry (networks, batch sizes, update cadence, env
 settings) on reach_site(_features), or on a named task, and times the steady state: off-policy algorithms after
@@ -32,17 +32,17 @@ from typing import Any
 import yaml
 
 from harness import registry
+from harness.sweep import KIND_TASKS
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEEDS = ROOT / "harness" / "data" / "speeds.yml"
-TASK = {"features": "reach_site_features", "pixels": "reach_site"}
 
 
 def _task_of(where: str) -> str:
     """The task a row trains: reach_site(_features) for a kind row, else the named task."""
     import wrappers
 
-    return TASK[where] if where in TASK else wrappers.resolve_task(where).name
+    return KIND_TASKS[where] if where in KIND_TASKS else wrappers.resolve_task(where).name
 
 
 def _parse_key(key: str) -> tuple[str, str, str]:
@@ -57,7 +57,7 @@ def _parse_key(key: str) -> tuple[str, str, str]:
     if protocol not in ("default", "paper"):
         raise choice_error(f"the protocol of --only {key}", protocol, ("default", "paper"))
     registry.get(algo)  # an unknown algorithm is a one-line error with a "did you mean"
-    if where not in TASK:
+    if where not in KIND_TASKS:
         where = wrappers.resolve_task(where).name
     from harness.config import resolve_hyperparams
 
@@ -245,7 +245,7 @@ def speeds_report(table: dict[str, Any], device: str) -> str:
     sources = _row_sources(table, device)
     width = max([12] + [len(kind) for kinds in table["speeds"].get(device, {}).values() for kind in kinds])
     lines = [
-        "# Agent steps/s per protocol, observation kind and algorithm: every row of harness/data/speeds.yml",
+        "# Agent steps/s per protocol, observation kind (or task) and algorithm: every row of harness/data/speeds.yml",
         "# that `python -m harness.sweep plan` uses, and the measurement behind it (benchmarks/sweep_speeds.py).",
         "",
         f"{'protocol':<8} {'kind or task':<{width}} {'algo':<6} {'steps/s':>8}  measured by",

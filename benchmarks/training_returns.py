@@ -69,7 +69,10 @@ def block_means(run: Run, per_steps: int, blocks: int) -> list[float | None]:
     Block ``i`` holds the episodes whose last agent step lies in ``(i * per_steps, (i + 1) * per_steps]``
     (an episode ending exactly on an edge belongs to the block it completes). ``None`` for a block
     in which none ended and for one the run did not train to its end: a run stops a rollout past
-    its budget, and the few episodes of that partial block would read as a trend.
+    its budget, and the few episodes of that partial block would read as a trend. With several
+    envs an episode's end step is the sum of the lengths of all episodes finished by then (as in
+    :func:`harness.report.runs.read_monitor`), exact at the edges when ``n_envs`` x the episode
+    length divides ``per_steps`` (the reach tasks: 125-step episodes, 1-8 envs, 100k blocks).
     """
     index = (run.episode_end - 1) // per_steps
     return [

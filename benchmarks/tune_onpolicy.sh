@@ -8,18 +8,19 @@
 # The study lives in $OUT/<algo>/<algo>-<task>.db (SQLite): run the same command
 # again to add trials until --max-total-trials; a worker stopped with SIGTERM marks its trial FAIL.
 #   bash benchmarks/tune_onpolicy.sh ppo      # one core; about an hour per trial that is not pruned (2 studies side by side)
-#   TASK=reach_duplo_features OUT=logs/tune_onpolicy_duplo bash benchmarks/tune_onpolicy.sh ppo
+#   TASK=reach_duplo_features bash benchmarks/tune_onpolicy.sh ppo   # into logs/tune_onpolicy_reach_duplo_features
 #   python benchmarks/summarize_tuning.py --algo ppo --recipe "bash benchmarks/tune_onpolicy.sh ppo" \
 #       --study-dir logs/tune_onpolicy --results results/onpolicy_tuning/ppo --copy-study
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ALGO=${1:?usage: tune_onpolicy.sh vpg|trpo|ppo}
 PY=${PY:-.venv/bin/python}
-OUT=${OUT:-logs/tune_onpolicy}
+TASK=${TASK:-reach_site_features}
+# Each task's study in its own folder: best.yml and meta.txt are per study.
+if [ "$TASK" = reach_site_features ]; then OUT=${OUT:-logs/tune_onpolicy}; else OUT=${OUT:-logs/tune_onpolicy_$TASK}; fi
 TRIALS=${TRIALS:-8}
 BUDGET=${BUDGET:-300000}
 export OMP_NUM_THREADS=1
-TASK=${TASK:-reach_site_features}
 
 mkdir -p "$OUT/$ALGO"
 {

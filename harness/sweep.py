@@ -365,13 +365,17 @@ def load_speeds(path: Path) -> dict[str, Any]:
     return data
 
 
+#: The task each observation kind's speed row is measured on (``benchmarks/sweep_speeds.py``).
+KIND_TASKS = {"features": "reach_site_features", "pixels": "reach_site"}
+
+
 def _speed_row(rows: dict[str, Any], protocol: str, task: str, kind: str, algo: str) -> tuple[float | None, str]:
-    """The speed measured for ``task`` itself, else for its observation kind, and that row's key."""
+    """The speed measured for ``task`` itself, else for its observation kind, and that row's middle key."""
     by_protocol = rows.get(protocol) or {}
     for where in (task, kind):
         speed = (by_protocol.get(where) or {}).get(algo)
         if speed:
-            return float(speed), f"{protocol}/{where}/{algo}"
+            return float(speed), where
     return None, ""
 
 
@@ -385,15 +389,23 @@ def _row_entries(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]
     return found
 
 
-def _measured_on(row: dict[str, Any], task: str, digests: set[str]) -> str:
-    """How far the measured row is from these runs: the same task and entry, or what differs."""
-    measured_task = row.get("task")
+def _measured_on(row: dict[str, Any], where: str, task: str, digests: set[str], bundled: str) -> tuple[str, bool]:
+    """How far a measured row is from these runs, and whether measuring the bundled entry would help.
+
+    :param row: the row's recorded ``task`` and ``digest`` (empty for rows measured before they were).
+    :param where: the row's middle key: an observation kind or a task.
+    :param digests: the runs' ``speed_digest``.
+    :param bundled: the ``speed_digest`` of the protocol's bundled entry for ``task`` (what
+        ``sweep_speeds.py`` trains): a row that matches it is as close as a measurement gets.
+    """
+    measured_task = row.get("task") or KIND_TASKS.get(where, where)
     if "digest" not in row:
-        return f"{measured_task or 'a reach_site task'}, entry not recorded"
-    same_entry = digests == {row["digest"]}
-    if measured_task == task and same_entry:
-        return "this task and entry"
-    return f"{measured_task}, {'same' if same_entry else 'other'} entry"
+        return f"{measured_task}, entry not recorded", True
+    if measured_task == task and digests == {row["digest"]}:
+        return "this task and entry", False
+    if measured_task == task and row["digest"] == bundled:
+        return "this task, bundled entry (this sweep's params differ)", False
+    return f"{measured_task}, {'same' if digests == {row['digest']} else 'other'} entry", True
 
 
 def command_plan(args: PlanArgs) -> int:
@@ -403,6 +415,8 @@ def command_plan(args: PlanArgs) -> int:
     observation kind (on reach_site); the last column says whether that measurement trained the
     same task and the same entry (``speed_digest``), since either can change the speed several-fold.
     """
+    from harness.config import resolve_hyperparams
+
     sweep = load_sweep(args.sweep)
     table = load_speeds(Path(args.speeds))
     rows = table["speeds"].get(args.device, {})
@@ -420,20 +434,25 @@ def command_plan(args: PlanArgs) -> int:
     total_hours, unmeasured, to_measure = 0.0, [], []
     for (protocol, algo, task), runs in groups.items():
         kind = "features" if runs[0].observation == "features" else "pixels"
+        # A task that is its kind's measuring task is measured as the kind row, which serves every task.
+        key = f"{protocol}/{kind if KIND_TASKS[kind] == task else task}/{algo}"
         agent = sum(r.n_timesteps for r in runs)
         control = sum(r.n_timesteps * r.action_repeat for r in runs)
-        speed, key = _speed_row(rows, protocol, task, kind, algo)
+        speed, where = _speed_row(rows, protocol, task, kind, algo)
         if speed:
             hours = agent / speed / 3600
             total_hours += hours
             cost = f"{hours:.1f}"
-            measured = _measured_on(entries.get(key, {}), task, {speed_digest(r.hyperparams) for r in runs})
-            if measured != "this task and entry":
-                to_measure.append(f"{protocol}/{task}/{algo}")
+            bundled = speed_digest(resolve_hyperparams(algo, runs[0].resolved.task, protocol).hyperparams)
+            digests = {speed_digest(r.hyperparams) for r in runs}
+            row = entries.get(f"{protocol}/{where}/{algo}", {})
+            measured, measure_again = _measured_on(row, where, task, digests, bundled)
+            if measure_again:
+                to_measure.append(key)
         else:
             cost, measured = "not measured", "-"
             unmeasured.append(f"{algo}/{kind}")
-            to_measure.append(f"{protocol}/{task}/{algo}")
+            to_measure.append(key)
         shown = f"{speed:g}" if speed else "-"
         print(f"{algo:<7} {task:<{width}} {len(runs):>5} {agent:>13} {control:>14} {shown:>9} {cost:>14}  {measured}")
     if len(unmeasured) == len(groups):
@@ -446,10 +465,12 @@ def command_plan(args: PlanArgs) -> int:
             line += f" (plus {', '.join(sorted(set(unmeasured)))}: not measured on {args.device})"
         print(line)
     if to_measure:
-        # The bundled entry is what sweep_speeds.py trains; a sweep's own params are not measured.
+        # sweep_speeds.py trains the bundled entry; a sweep's own params are not measured.
+        device = "" if args.device == "cpu" else f" --device {args.device}"
         print(
             "measured for another task or entry, or not at all: the estimate can be off several-fold; "
-            "measure the bundled entries with: python benchmarks/sweep_speeds.py --only " + " ".join(to_measure)
+            f"measure the bundled entries with: python benchmarks/sweep_speeds.py{device} --only "
+            + " ".join(dict.fromkeys(to_measure))
         )
     return 0
 

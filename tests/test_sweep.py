@@ -77,13 +77,28 @@ def test_plan_uses_measured_speeds_and_says_what_is_not_measured(tmp_path: Path,
     assert "sac/features: not measured on cpu" in out and "0.2 run-hours" in out
 
 
+def _plan_lines(sweep_file: Path, table: dict[str, Any], tmp_path: Path, capsys: Any) -> dict[tuple[str, ...], str]:
+    # plan's output lines keyed by their first two words: (algo, task), ("total:", ...), ("measured", ...)
+    speeds = tmp_path / f"speeds-{sweep_file.stem}.yml"
+    speeds.write_text(yaml.safe_dump(table))
+    assert main(["plan", str(sweep_file), "--speeds", str(speeds)]) == 0
+    return {tuple(line.split()[:2]): line for line in capsys.readouterr().out.splitlines()}
+
+
 def test_plan_prefers_the_task_s_own_speed_and_says_which_task_and_entry_each_estimate_measured(
     tmp_path: Path, capsys: Any
 ) -> None:
+    from harness.config import resolve_hyperparams
+
     tasks = ["reach_site_features", "reach_duplo_features"]
     sweep_file = write_sweep(tmp_path, algos=["ppo", "sac"], tasks=tasks, n_timesteps=36000)
     runs = {(r.algo, r.task): r for r in load_sweep(sweep_file).runs}
-    site_digest = speed_digest(runs["ppo", "reach_site_features"].hyperparams)
+    # What sweep_speeds.py records for a row is the bundled entry's digest; with no params a
+    # sweep run's digest is the same (the invariant plan's "this task and entry" rests on).
+    plain = next(r for r in load_sweep(SWEEPS / "cpu_onpolicy_1m.yml").runs if r.task == "reach_duplo_features")
+    duplo_bundled = speed_digest(resolve_hyperparams(plain.algo, plain.resolved.task, "default").hyperparams)
+    assert speed_digest(plain.hyperparams) == duplo_bundled
+    ppo_bundled = speed_digest(resolve_hyperparams("ppo", runs["ppo", tasks[1]].resolved.task, "default").hyperparams)
     table = {
         "machine": "test box",
         "speeds": {"cpu": {"default": {"features": {"ppo": 100, "sac": 50}, "reach_duplo_features": {"ppo": 25}}}},
@@ -93,32 +108,54 @@ def test_plan_prefers_the_task_s_own_speed_and_says_which_task_and_entry_each_es
                 "device": "cpu",
                 "rows": ["default/features/ppo", "default/reach_duplo_features/ppo"],
                 "entries": {
-                    "default/features/ppo": {"task": "reach_site_features", "digest": site_digest},
-                    "default/reach_duplo_features/ppo": {"task": "reach_duplo_features", "digest": "0123456789ab"},
+                    "default/features/ppo": {"task": "reach_site_features", "digest": "0123456789ab"},
+                    "default/reach_duplo_features/ppo": {"task": "reach_duplo_features", "digest": ppo_bundled},
                 },
             },
         ],
     }
-    speeds = tmp_path / "speeds.yml"
-    speeds.write_text(yaml.safe_dump(table))
-    assert main(["plan", str(sweep_file), "--speeds", str(speeds)]) == 0
-    lines = {tuple(line.split()[:2]): line for line in capsys.readouterr().out.splitlines()}
+    lines = _plan_lines(sweep_file, table, tmp_path, capsys)
     # 2 runs x 36000 agent steps: 0.2 h at 100/s, 0.8 h at the task's own 25/s, 0.4 h at 50/s
-    assert " 100 " in lines["ppo", "reach_site_features"] and lines["ppo", "reach_site_features"].endswith(
-        "0.2  this task and entry"
+    assert lines["ppo", "reach_site_features"].endswith("100            0.2  reach_site_features, other entry")
+    assert lines["ppo", "reach_duplo_features"].endswith(
+        "25            0.8  this task, bundled entry (this sweep's params differ)"
     )
-    assert lines["ppo", "reach_duplo_features"].endswith("25            0.8  reach_duplo_features, other entry")
     for task in tasks:
-        assert lines["sac", task].endswith("50            0.4  a reach_site task, entry not recorded")
-    hint = next(line for key, line in lines.items() if key[0] == "measured")
-    assert hint.endswith(
-        "--only default/reach_site_features/sac default/reach_duplo_features/ppo default/reach_duplo_features/sac"
+        assert lines["sac", task].endswith("50            0.4  reach_site_features, entry not recorded")
+    assert lines["total:", "1.8"].startswith("total: 1.8 run-hours")
+    # reach_site_features is measured as the features row, which serves every features task; the
+    # bundled entry's own row cannot be measured closer, so it is not asked for.
+    assert lines["measured", "for"].endswith(
+        "sweep_speeds.py --only default/features/ppo default/features/sac default/reach_duplo_features/sac"
     )
-    assert next(line for key, line in lines.items() if key[0] == "total:").startswith("total: 1.8 run-hours")
-    # The budget does not change the speed; any other setting may.
+
+    # Rows that trained the same entry: on this task, then on another task.
+    sac_sweep = write_sweep(tmp_path, name="sac", file_name="sac", algos=["sac"], tasks=tasks, n_timesteps=36000)
+    sac_runs = {r.task: r for r in load_sweep(sac_sweep).runs}
+    digest = speed_digest(sac_runs["reach_site_features"].hyperparams)
+    assert speed_digest(sac_runs["reach_duplo_features"].hyperparams) == digest  # one entry for both tasks
+    table = {
+        "speeds": {"cuda": {"default": {"features": {"sac": 50}}}},
+        "sources": [
+            {
+                "device": "cuda",
+                "rows": ["default/features/sac"],
+                "entries": {"default/features/sac": {"task": "reach_site_features", "digest": digest}},
+            }
+        ],
+    }
+    speeds = tmp_path / "speeds-cuda.yml"
+    speeds.write_text(yaml.safe_dump(table))
+    assert main(["plan", str(sac_sweep), "--speeds", str(speeds), "--device", "cuda"]) == 0
+    out = capsys.readouterr().out
+    lines = {tuple(line.split()[:2]): line for line in out.splitlines()}
+    assert lines["sac", "reach_site_features"].endswith("this task and entry")
+    assert lines["sac", "reach_duplo_features"].endswith("reach_site_features, same entry")
+    assert lines["measured", "for"].endswith("sweep_speeds.py --device cuda --only default/reach_duplo_features/sac")
+    # The budget does not change the digest; any other setting does.
     hyperparams = runs["ppo", "reach_site_features"].hyperparams
-    assert speed_digest({**hyperparams, "n_timesteps": 1}) == site_digest
-    assert speed_digest({**hyperparams, "target_kl": 0.015}) != site_digest
+    assert speed_digest({**hyperparams, "n_timesteps": 1}) == speed_digest(hyperparams)
+    assert speed_digest({**hyperparams, "target_kl": 0.015}) != speed_digest(hyperparams)
 
 
 BAD_SWEEPS: list[tuple[dict[str, Any], str | tuple[str, ...]]] = [

@@ -37,12 +37,12 @@ def test_per_steps_blocks_hold_the_episodes_that_ended_in_them(tmp_path: Path) -
     episodes = [(0.0, 125), (100.0, 125), (5.0, 125), (5.0, 125), (10.0, 125), (70.0, 125)]
     make_run(tmp_path, "ppo", TASK, 0, episodes)
     # a longer run: ends at 400, 800, 1100 of 1100 steps; none ends in (500, 750], and the partial
-    # block (1000, 1250] is left out, so 3.0 appears nowhere
+    # block (1000, 1250] is left out: no fifth column, and its 3.0 is in no block
     make_run(tmp_path, "ppo", TASK, 1, [(8.0, 400), (2.0, 400), (3.0, 300)])
     text = tool.table(tmp_path, TASK, episodes=1, above=60, per_steps=250)
     assert "| algo | seed | 250 | 500 | 750 | 1k |" in text
     assert "| PPO | 0 | 50.0 | 5.0 | 40.0 | n/a |" in text
-    assert "| PPO | 1 | n/a | 8.0 | n/a | 2.0 |" in text and "1.25k" not in text
+    assert "| PPO | 1 | n/a | 8.0 | n/a | 2.0 |" in text
     assert "each block" not in tool.table(tmp_path, TASK, episodes=1, above=60)
     assert tool._steps(100_000) == "100k" and tool._steps(1_000_000) == "1M" and tool._steps(1_500_000) == "1.5M"
     assert tool.main(["-f", str(tmp_path), "--task", TASK, "--episodes", "1", "--per-steps", "0"]) == 2

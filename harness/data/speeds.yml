@@ -1,5 +1,6 @@
-# Agent steps per second of one run, by device, protocol, observation kind and algorithm, used by
-# `python -m harness.sweep plan`. Every row comes from real runs, described under `sources`.
+# Agent steps per second of one run, by device, protocol, observation kind (measured on
+# reach_site) or task, and algorithm, used by `python -m harness.sweep plan`.
+# Every row comes from real runs, described under `sources`.
 machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36, 1 runs side
   by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   2 runs side by side x 1 thread (18 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,

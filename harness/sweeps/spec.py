@@ -238,11 +238,13 @@ def _plain(value: Any) -> Any:
 
 
 def speed_digest(hyperparams: dict[str, Any]) -> str:
-    """A short digest of everything in a resolved entry that can change its training speed.
+    """A short digest of every setting of a resolved entry except its budget.
 
-    The budget (``n_timesteps``) does not, so it is left out: a 100k and a 1M run of one entry
-    share a digest. ``sweep plan`` compares a run's digest with the one recorded beside each
-    measured speed (``benchmarks/sweep_speeds.py``), so an estimate made for another entry says so.
+    Conservative: any setting may change the training speed (nets, rollout, epochs, ``target_kl``),
+    so all count, even those that do not (a learning rate); the budget (``n_timesteps``) does
+    not, so a 100k and a 1M run of one entry share a digest. ``sweep plan`` compares a run's
+    digest with the one recorded beside each measured speed (``benchmarks/sweep_speeds.py``), so
+    an estimate made for another entry says so.
     """
     settings = {k: v for k, v in _plain(hyperparams).items() if k != "n_timesteps"}
     return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
