@@ -258,3 +258,22 @@ def test_features_adapter_matches_shimmy_on_the_same_dm_env() -> None:
     assert steps > 1
     ours.close()
     reference.close()
+
+
+def test_a_diverged_simulation_ends_the_episode_instead_of_the_run() -> None:
+    # A long PPO run on reach_duplo_features died at 946k agent steps on mjWARN_BADQACC; a
+    # huge velocity reproduces dm_control's PhysicsError on the next step.
+    from wrappers.errors import PhysicsDivergenceWarning
+
+    env = wrappers.make_env("reach_site_features", action_repeat=2)
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape or (), dtype=env.action_space.dtype)
+    env.step(zero)
+    env.unwrapped.inner_env.physics.data.qvel[:] = 1e30
+    with pytest.warns(PhysicsDivergenceWarning, match="Physics state is invalid"):
+        _, reward, terminated, truncated, info = env.step(zero)
+    assert (reward, terminated, truncated) == (0.0, True, False) and "mjWARN" in info["physics_error"]
+    assert env.unwrapped.divergences == 1
+    env.reset()
+    assert env.step(zero)[2:4] == (False, False)
+    env.close()

@@ -222,3 +222,42 @@ def test_bad_counts_are_rejected(wrapper: Any, name: str, bad: Any) -> None:
     env = PixelObservation(DmEnvAdapter(Factory()), "camera")
     with pytest.raises(EnvConfigError, match=f"{name} must be an integer >= 1, got {bad!r}"):
         wrapper(env, bad)
+
+
+class DivergedError(Exception):
+    """Stands in for dm_control's PhysicsError."""
+
+
+class DivergingEnv(FakeDmEnv):
+    """A fake env whose simulation 'diverges' on its second step."""
+
+    def step(self, action: Any) -> Any:
+        if self.step_count == 1:
+            raise DivergedError("Physics state is invalid. Warning(s) raised: mjWARN_BADQACC")
+        return super().step(action)
+
+
+def test_a_diverged_step_ends_the_episode_as_a_termination_and_the_env_goes_on() -> None:
+    from wrappers.errors import PhysicsDivergenceWarning
+
+    env = DmEnvAdapter(lambda seed: DivergingEnv(seed, length=5), divergence_errors=(DivergedError,))
+    env.reset(seed=0)
+    before = env.step(np.zeros(2))[0]
+    with pytest.warns(PhysicsDivergenceWarning, match="mjWARN_BADQACC"):
+        obs, reward, terminated, truncated, info = env.step(np.ones(2))
+    assert (reward, terminated, truncated) == (0.0, True, False)
+    assert info == {"discount": 0.0, "physics_error": "Physics state is invalid. Warning(s) raised: mjWARN_BADQACC"}
+    assert env.divergences == 1
+    for key in before:  # the last valid observation, as a copy
+        np.testing.assert_array_equal(obs[key], before[key])
+        assert not np.shares_memory(obs[key], before[key])
+    with pytest.raises(ResetNeeded):
+        env.step(np.zeros(2))
+    env.reset()
+    assert env.step(np.zeros(2))[2:4] == (False, False)
+    # An env not told which errors mean divergence lets them through.
+    plain = DmEnvAdapter(lambda seed: DivergingEnv(seed, length=5))
+    plain.reset(seed=0)
+    plain.step(np.zeros(2))
+    with pytest.raises(DivergedError):
+        plain.step(np.zeros(2))

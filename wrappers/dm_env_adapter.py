@@ -9,6 +9,7 @@ renders it with the observable's own callable only when the frame will be used.
 
 from __future__ import annotations
 
+import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -20,6 +21,8 @@ import numpy as np
 from dm_env import specs
 from gymnasium import spaces
 from gymnasium.error import ResetNeeded
+
+from wrappers.errors import PhysicsDivergenceWarning
 
 #: A ``Dict`` observation: arrays by key.
 DictObs = dict[str, Any]
@@ -69,6 +72,12 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
     - A ``LAST`` step with discount 0 is a termination; any other ``LAST`` (the time limit,
       discount 1) is a truncation, so learners bootstrap through it.
     - Observations are fresh arrays that share no memory with the dm_env's buffers.
+    - A step that raises one of ``divergence_errors`` (dm_control's ``PhysicsError``: the
+      simulation diverged) ends the episode as a termination with reward 0, as composer does
+      with ``raise_exception_on_physics_error=False``, and returns the last observation; its
+      info has ``physics_error`` (the message), :attr:`divergences` counts such steps, and a
+      :class:`PhysicsDivergenceWarning` is issued. The episode shows as a short one in a
+      monitor file. Without this a run of a million steps dies on one rare diverged step.
 
     :param make_dm_env: builds the dm_env for a seed (``None``: unseeded).
     :param lazy_observations: observations the adapter computes itself, by key.
@@ -76,6 +85,7 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
     :param render_mode: ``None`` or ``"rgb_array"``.
     :param settings: what built this env (e.g. ``EnvSettings``), readable from any wrapper as
         ``env.get_wrapper_attr("settings")`` so run records can state it.
+    :param divergence_errors: exceptions of ``dm_env.step`` that mean the simulation diverged.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
@@ -87,6 +97,7 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         render_frame: Callable[[dm_env.Environment], np.ndarray] | None = None,
         render_mode: str | None = None,
         settings: Any = None,
+        divergence_errors: tuple[type[Exception], ...] = (),
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
@@ -102,6 +113,10 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         self._last_lazy: DictObs = {}
         self._needs_reset = True
         self._closed = False
+        self._divergence_errors = divergence_errors
+        self._last_obs: DictObs = {}
+        #: Steps whose simulation diverged (each ended its episode), since this env was built.
+        self.divergences = 0
         entries: OrderedDict[str, spaces.Space[Any]] = OrderedDict()
         for key, value in self._lazy.items():
             entries[key] = value.space
@@ -169,18 +184,31 @@ class DmEnvAdapter(gym.Env[DictObs, np.ndarray]):
         timestep = self._env.reset()
         self._needs_reset = False
         self._last_lazy = {}
-        return self._observation(timestep, compute_lazy=True), {}
+        self._last_obs = self._observation(timestep, compute_lazy=True)
+        return self._last_obs, {}
 
     def step(self, action: np.ndarray) -> tuple[DictObs, float, bool, bool, dict[str, Any]]:
         """Advance one control step."""
         if self._needs_reset:
             raise ResetNeeded("the episode has ended (or never started): call reset() before step()")
-        timestep = self._env.step(np.asarray(action, dtype=self.action_space.dtype))
+        try:
+            timestep = self._env.step(np.asarray(action, dtype=self.action_space.dtype))
+        except self._divergence_errors as error:
+            self._needs_reset = True
+            self.divergences += 1
+            warnings.warn(
+                f"the simulation diverged ({error}); the episode ends here as a termination with reward 0",
+                PhysicsDivergenceWarning,
+                stacklevel=2,
+            )
+            obs = {k: v.copy() for k, v in self._last_obs.items()}
+            return obs, 0.0, True, False, {"discount": 0.0, "physics_error": str(error)}
         last = timestep.last()
         terminated = bool(last and timestep.discount == 0.0)
         truncated = bool(last and not terminated)
         self._needs_reset = last
         obs = self._observation(timestep, compute_lazy=last or not self._defer_lazy)
+        self._last_obs = obs  # a reference: copied only if a diverged step has to return it
         reward = 0.0 if timestep.reward is None else float(timestep.reward)
         return obs, reward, terminated, truncated, {"discount": float(timestep.discount)}
 

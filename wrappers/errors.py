@@ -51,3 +51,11 @@ class UnknownTaskError(WrappersError, ValueError, LookupError):
 
 class RenderingUnavailableError(WrappersError, RuntimeError):
     """No headless OpenGL backend works, so pixel observations cannot be rendered."""
+
+
+class PhysicsDivergenceWarning(UserWarning):
+    """The simulation diverged (dm_control's ``PhysicsError``) and the adapter ended the episode.
+
+    MuJoCo flags an invalid state (``mjWARN_BADQACC``: a non-finite acceleration) on rare
+    action sequences; a learner should see a failed episode, not a crashed run.
+    """

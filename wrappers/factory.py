@@ -233,12 +233,15 @@ def make_env(
     def render_frame(env: Any) -> np.ndarray:
         return np.asarray(env.physics.render(height, width, camera_id=CAMERA))
 
+    from dm_control.rl.control import PhysicsError
+
     env: gym.Env[Any, np.ndarray] = DmEnvAdapter(
         lambda seed: _load_dm_env(spec, seed, quality),
         lazy_observations=lazy,
         render_frame=render_frame,
         render_mode=render_mode,
         settings=settings,
+        divergence_errors=(PhysicsError,),
     )
     if mode is ObservationMode.PIXELS:
         env = PixelObservation(env, CAMERA)
