@@ -396,7 +396,8 @@ class Experiment(ExperimentManager):
             "seed": self.seed,
             "eval_seed": self.seed + EVAL_SEED_OFFSET,
             "n_timesteps": self.n_timesteps,
-            "continued_from": self.trained_agent or None,
+            # As the other paths of a record: never absolute (records are published).
+            "continued_from": run_record.project_path(self.trained_agent) if self.trained_agent else None,
             "env": env_settings,
             "render_quality": env_settings["render_quality"],
             "device": str(self.device),

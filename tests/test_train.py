@@ -140,6 +140,7 @@ def test_continue_training_keeps_counting_and_the_replay_buffer(tmp_path: Path) 
     assert model.replay_buffer is not None and model.replay_buffer.size() == 400
     record = yaml.safe_load((second / task / "run.yml").read_text())
     assert record["continued_from"].endswith(f"{task}_1/{task}.zip")
+    assert not Path(record["continued_from"]).is_absolute()  # -i took an absolute path
 
 
 def test_continuing_uses_the_runs_own_hyperparameters(tmp_path: Path, capsys: Any) -> None:
