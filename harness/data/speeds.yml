@@ -1,9 +1,9 @@
 # Agent steps per second of one run, by device, protocol, observation kind (measured on
 # reach_site) or task, and algorithm, used by `python -m harness.sweep plan`.
 # Every row comes from real runs, described under `sources`.
-machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36, 1 runs side
-  by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
-  2 runs side by side x 1 thread (18 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
+machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36, 2 runs side
+  by side x 1 thread (6 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
+  2 runs side by side x 1 thread (16 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   1 runs side by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36,
   2 runs side by side x 1 thread (2 rows)'
 slots: 2
@@ -11,9 +11,9 @@ speeds:
   cpu:
     default:
       features:
-        vpg: 212.1
-        trpo: 377.01
-        ppo: 395.46
+        vpg: 260.66
+        trpo: 276.11
+        ppo: 279.76
         ddpg: 99.68
         td3: 63.2
         sac: 61.1
@@ -27,6 +27,10 @@ speeds:
         td3: 1.93
         sac: 1.34
         drqv2: 1.64
+      reach_duplo_features:
+        vpg: 165.63
+        trpo: 174.04
+        ppo: 176.93
     paper:
       features: {}
       pixels:
@@ -99,3 +103,36 @@ sources:
   rows:
   - default/features/tqc
   - default/features/crossq
+- command: python benchmarks/sweep_speeds.py --jobs 2 --window 40.0
+  commit: af1ca9e914999cd28f22eb538138e30bda6566b0
+  date: '2026-12-24T05:24:33+00:00'
+  device: cpu
+  machine: 'vm: 2 CPUs, Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36, 2 runs side
+    by side x 1 thread'
+  wall_time_s: 151
+  rows:
+  - default/features/vpg
+  - default/features/trpo
+  - default/features/ppo
+  - default/reach_duplo_features/vpg
+  - default/reach_duplo_features/trpo
+  - default/reach_duplo_features/ppo
+  entries:
+    default/features/vpg:
+      task: reach_site_features
+      digest: 2371c2094faa
+    default/features/trpo:
+      task: reach_site_features
+      digest: c1000766596a
+    default/features/ppo:
+      task: reach_site_features
+      digest: a86312b9c400
+    default/reach_duplo_features/vpg:
+      task: reach_duplo_features
+      digest: 0061836b3317
+    default/reach_duplo_features/trpo:
+      task: reach_duplo_features
+      digest: e4c3f95a0e8a
+    default/reach_duplo_features/ppo:
+      task: reach_duplo_features
+      digest: 7bb486b3cc63
