@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from harness.errors import ConfigError
+from harness.report.plots import step_label
 from harness.report.runs import Run, algo_key, display_name, load_runs
 
 #: The evaluations averaged in the "mean of the last evaluations" column (the 1M table's rule).
@@ -56,13 +57,6 @@ def run_row(run: Run, episodes: int, above: float) -> str:
     )
 
 
-def _steps(value: int) -> str:
-    """``100000`` as ``100k``, ``1500000`` as ``1.5M``: the block edges of the per-steps table."""
-    if value % 1_000_000 == 0 or (value >= 1_000_000 and value % 100_000 == 0):
-        return f"{value / 1_000_000:g}M"
-    return f"{value / 1000:g}k" if value % 1000 == 0 else str(value)
-
-
 def block_means(run: Run, per_steps: int, blocks: int) -> list[float | None]:
     """Mean training return of the run's episodes that ended in each block of ``per_steps`` agent steps.
 
@@ -86,9 +80,9 @@ def per_steps_table(runs: list[Run], per_steps: int) -> str:
     blocks = max(r.steps // per_steps for r in runs)
     if blocks == 0:
         raise ConfigError(f"--per-steps {per_steps} is longer than every run (longest: {max(r.steps for r in runs)})")
-    edges = [_steps((i + 1) * per_steps) for i in range(blocks)]
+    edges = [step_label((i + 1) * per_steps) for i in range(blocks)]
     head = (
-        f"Mean training return of the episodes that ended in each block of {_steps(per_steps)} agent steps "
+        f"Mean training return of the episodes that ended in each block of {step_label(per_steps)} agent steps "
         "(raw rewards; the column names the block's last step; a block the run did not complete is n/a).\n\n"
         "| algo | seed | " + " | ".join(edges) + " |\n|---|---|" + "---|" * blocks + "\n"
     )

@@ -44,7 +44,8 @@ def test_per_steps_blocks_hold_the_episodes_that_ended_in_them(tmp_path: Path) -
     assert "| PPO | 0 | 50.0 | 5.0 | 40.0 | n/a |" in text
     assert "| PPO | 1 | n/a | 8.0 | n/a | 2.0 |" in text
     assert "each block" not in tool.table(tmp_path, TASK, episodes=1, above=60)
-    assert tool._steps(100_000) == "100k" and tool._steps(1_000_000) == "1M" and tool._steps(1_500_000) == "1.5M"
+    assert tool.step_label(100_000) == "100k" and tool.step_label(1_000_000) == "1M"
+    assert tool.step_label(1_500_000) == "1.5M"
     assert tool.main(["-f", str(tmp_path), "--task", TASK, "--episodes", "1", "--per-steps", "0"]) == 2
     with pytest.raises(ConfigError, match="--per-steps 2000 is longer than every run"):
         tool.table(tmp_path, TASK, episodes=1, above=60, per_steps=2000)
