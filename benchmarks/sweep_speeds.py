@@ -32,7 +32,7 @@ from typing import Any
 import yaml
 
 from harness import registry
-from harness.sweep import KIND_TASKS
+from harness.sweep import KIND_TASKS, row_sources
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEEDS = ROOT / "harness" / "data" / "speeds.yml"
@@ -221,20 +221,10 @@ def main() -> None:
     print(text, end="")
 
 
-def _row_sources(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]]:
-    # The last measurement of each row wins, as in the table.
-    found: dict[str, dict[str, Any]] = {}
-    for source in table.get("sources", []):
-        if source.get("device") == device:
-            for key in source.get("rows", []):
-                found[key] = source
-    return found
-
-
 def machine_summary(table: dict[str, Any], device: str) -> str:
     """The ``machine`` line of the speeds table: where its rows were measured, and how many per setting."""
     counts: dict[str, int] = {}
-    for source in _row_sources(table, device).values():
+    for source in row_sources(table, device).values():
         label = str(source.get("machine", "?"))
         counts[label] = counts.get(label, 0) + 1
     return f"{device}: " + "; ".join(f"{label} ({n} rows)" for label, n in counts.items())
@@ -242,7 +232,7 @@ def machine_summary(table: dict[str, Any], device: str) -> str:
 
 def speeds_report(table: dict[str, Any], device: str) -> str:
     """Every row of the speeds table that ``sweep plan`` uses for ``device``, with the run that measured it."""
-    sources = _row_sources(table, device)
+    sources = row_sources(table, device)
     width = max([12] + [len(kind) for kinds in table["speeds"].get(device, {}).values() for kind in kinds])
     lines = [
         "# Agent steps/s per protocol, observation kind (or task) and algorithm: every row of harness/data/speeds.yml",

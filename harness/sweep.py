@@ -379,13 +379,16 @@ def _speed_row(rows: dict[str, Any], protocol: str, task: str, kind: str, algo: 
     return None, ""
 
 
-def _row_entries(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]]:
-    """What each measured row of ``device`` trained (``task``, ``digest``); the last measurement wins."""
+def row_sources(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]]:
+    """The measurement (a ``sources`` item) behind each row of ``device``, by row key.
+
+    The last measurement of a row wins, as in the table's ``speeds``.
+    """
     found: dict[str, dict[str, Any]] = {}
     for source in table.get("sources", []):
         if source.get("device") == device:
             for key in source.get("rows", []):
-                found[key] = (source.get("entries") or {}).get(key) or {}
+                found[key] = source
     return found
 
 
@@ -420,7 +423,7 @@ def command_plan(args: PlanArgs) -> int:
     sweep = load_sweep(args.sweep)
     table = load_speeds(Path(args.speeds))
     rows = table["speeds"].get(args.device, {})
-    entries = _row_entries(table, args.device)
+    sources = row_sources(table, args.device)
     print(f"sweep {sweep.name}: {len(sweep.runs)} runs; speeds: {Path(args.speeds).name}, {table.get('machine', '?')}")
     header = ("algo", "task", "runs", "agent steps", "control steps", "steps/s", "machine-hours", "measured on")
     width = max([len(header[1])] + [len(r.task) for r in sweep.runs])
@@ -445,7 +448,9 @@ def command_plan(args: PlanArgs) -> int:
             cost = f"{hours:.1f}"
             bundled = speed_digest(resolve_hyperparams(algo, runs[0].resolved.task, protocol).hyperparams)
             digests = {speed_digest(r.hyperparams) for r in runs}
-            row = entries.get(f"{protocol}/{where}/{algo}", {})
+            row_key = f"{protocol}/{where}/{algo}"
+            # What the row trained (task, digest); rows measured before that was recorded have none.
+            row = (sources.get(row_key, {}).get("entries") or {}).get(row_key) or {}
             measured, measure_again = _measured_on(row, where, task, digests, bundled)
             if measure_again:
                 to_measure.append(key)
