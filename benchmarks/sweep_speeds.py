@@ -57,12 +57,11 @@ def _parse_key(key: str) -> tuple[str, str, str]:
     if protocol not in ("default", "paper"):
         raise choice_error(f"the protocol of --only {key}", protocol, ("default", "paper"))
     registry.get(algo)  # an unknown algorithm is a one-line error with a "did you mean"
-    if where not in KIND_TASKS:
-        where = wrappers.resolve_task(where).name
+    task = _task_of(where)
     from harness.config import resolve_hyperparams
 
-    resolve_hyperparams(algo, wrappers.resolve_task(_task_of(where)), protocol)  # e.g. drqv2 on features
-    return protocol, where, algo
+    resolve_hyperparams(algo, wrappers.resolve_task(task), protocol)  # e.g. drqv2 on features
+    return protocol, where if where in KIND_TASKS else task, algo
 
 
 def rows(only: list[str] | None) -> list[tuple[str, str, str]]:
