@@ -5,7 +5,8 @@ machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36, 2 runs 
   by side x 1 thread (6 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   2 runs side by side x 1 thread (16 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   1 runs side by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36,
-  2 runs side by side x 1 thread (2 rows)'
+  2 runs side by side x 1 thread (2 rows); vm: 2 CPUs, Linux-7.3.0-fc-v793-x86_64-with-glibc2.36,
+  1 runs side by side x 1 thread (1 rows)'
 slots: 2
 speeds:
   cpu:
@@ -31,6 +32,8 @@ speeds:
         vpg: 165.63
         trpo: 174.04
         ppo: 176.93
+      reach_duplo:
+        drqv2: 0.78
     paper:
       features: {}
       pixels:
@@ -136,3 +139,16 @@ sources:
     default/reach_duplo_features/ppo:
       task: reach_duplo_features
       digest: 7bb486b3cc63
+- command: python benchmarks/sweep_speeds.py --jobs 1 --window 60.0
+  commit: 51e2b339df4444debc4832f801204e619deb7539
+  date: '2026-12-24T12:16:10+00:00'
+  device: cpu
+  machine: 'vm: 2 CPUs, Linux-7.3.0-fc-v793-x86_64-with-glibc2.36, 1 runs side by
+    side x 1 thread'
+  wall_time_s: 238
+  rows:
+  - default/reach_duplo/drqv2
+  entries:
+    default/reach_duplo/drqv2:
+      task: reach_duplo
+      digest: 49850f948ec4
