@@ -30,6 +30,15 @@ the stacks into page-locked memory and copies them with ``non_blocking`` (CUDA o
 buffer's ``pin_memory``), ``pinned-prefetch`` both. With several
 entries the report ends with each one's training agent steps/s against the first's.
 
+``--limit`` adds, for each DrQ-v2 entry, the loop against this machine's own limit: one update
+cycle (``train_freq`` agent steps, ``gradient_steps`` updates) can go no faster than the
+encoder's convolutions alone (the floor of ``benchmarks/drqv2_update_profile.py``, timed here
+on the same model, batch and threads, median of ``--floor-rounds``) plus the cycle's agent steps
+at the seed phase's speed (simulation, rendering and wrappers with no update). It prints
+training frames/s (agent steps x action repeat) beside the limit's, their ratio, and what
+stands between them, block by block: each block's time per cycle in training over the limit's
+share of it.
+
 On CUDA every timed block synchronises the device first and last, so asynchronous kernels are
 charged to the block that launched them (it slows the loop a little; the split is what counts).
 The thread settings (torch threads, ``OMP_NUM_THREADS``, ``LP_NUM_THREADS`` for llvmpipe,
@@ -184,7 +193,7 @@ def profile(entry: str, args: argparse.Namespace) -> list[dict[str, Any]]:
         algo, args.task, args.seed_steps, args.device, folder, VARIANTS[variant] if variant else []
     )
     instrument(model, timers)
-    results = []
+    results: list[dict[str, Any]] = []
     phases = [("seed phase", args.seed_steps, True), ("warm-up", args.warmup_steps, False)]
     phases.append(("training", args.train_steps, True))
     first = True
@@ -209,9 +218,70 @@ def profile(entry: str, args: argparse.Namespace) -> list[dict[str, Any]]:
                 "rows": exclusive(diff(after, before), wall),
             }
         )
+    if args.limit and algo == "drqv2":
+        results[-1]["limit"] = cycle_limit(model, experiment, results[0], args.floor_rounds)
     if model.env is not None:
         model.env.close()
     return results
+
+
+def cycle_limit(model: Any, experiment: Any, seed_phase: dict[str, Any], rounds: int) -> dict[str, float]:
+    """The facts of the loop's limit for one DrQ-v2 model (see ``--limit`` in the module docstring)."""
+    import statistics
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from drqv2_update_profile import conv_floor
+
+    floor = conv_floor(model, model.batch_size)
+    floor()  # untimed: oneDNN picks and caches its kernels on the first call
+    times = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        floor()
+        times.append(time.perf_counter() - start)
+    return {
+        "floor_s": statistics.median(times),
+        "seed_step_s": seed_phase["wall_s"] / seed_phase["agent_steps"],
+        "train_freq": float(model.train_freq.frequency),
+        "gradient_steps": float(model.gradient_steps),
+        "action_repeat": float(experiment.run.env.action_repeat),
+    }
+
+
+def limit_report(result: dict[str, Any], seed_phase: dict[str, Any]) -> list[str]:
+    """Training frames/s against the limit, and the blocks between them, per update cycle."""
+    lim = result["limit"]
+    cycle_steps = lim["train_freq"]
+    frames_per_cycle = cycle_steps * lim["action_repeat"]
+    floor_cycle = lim["gradient_steps"] * lim["floor_s"]
+    limit_cycle = floor_cycle + cycle_steps * lim["seed_step_s"]
+    cycles = result["agent_steps"] / cycle_steps
+    train_cycle = result["wall_s"] / cycles
+    lines = [
+        f"## {result['algo']}: training against this machine's limit, per update cycle "
+        f"({cycle_steps:.0f} agent steps = {frames_per_cycle:.0f} frames, {lim['gradient_steps']:.0f} update)",
+        f"convolution floor (median of timed rounds)   {1000 * lim['floor_s']:>9.1f} ms",
+        f"seed-phase agent step (no update)            {1000 * lim['seed_step_s']:>9.1f} ms",
+        f"limit: one cycle                             {1000 * limit_cycle:>9.1f} ms = "
+        f"{frames_per_cycle / limit_cycle:.2f} frames/s",
+        f"training: one cycle                          {1000 * train_cycle:>9.1f} ms = "
+        f"{frames_per_cycle / train_cycle:.2f} frames/s",
+        f"training / limit                             {limit_cycle / train_cycle:>9.2f}x",
+        "",
+        "what stands between (ms per cycle: training, the limit's share, the difference)",
+    ]
+    seed_rows = seed_phase["rows"]
+    seed_steps = seed_phase["agent_steps"]
+    for label, key in ROWS:
+        spent = 1000 * result["rows"][key] / cycles
+        allowed = 1000 * cycle_steps * seed_rows[key] / seed_steps
+        if key == "update":
+            allowed += 1000 * floor_cycle
+            label = "update math (floor: convs)"
+        if spent or allowed:
+            lines.append(f"  {label:<28}{spent:>9.1f}{allowed:>9.1f}{spent - allowed:>+9.1f}")
+    lines.append("")
+    return lines
 
 
 def report(results: list[dict[str, Any]], header: list[str]) -> str:
@@ -228,6 +298,9 @@ def report(results: list[dict[str, Any]], header: list[str]) -> str:
             seconds = result["rows"][key]
             lines.append(f"{label:<22}{1000 * seconds / max(steps, 1):>15.2f}{100 * seconds / wall:>7.1f}%")
         lines.append("")
+        if "limit" in result:
+            seed_phase = next(r for r in results if r["algo"] == result["algo"] and r["phase"] == "seed phase")
+            lines += limit_report(result, seed_phase)
     training = [r for r in results if r["phase"] == "training"]
     if len(training) > 1:
         first = training[0]
@@ -252,6 +325,8 @@ def main() -> None:
     p.add_argument("--torch-threads", type=int, default=0, help="0: torch's default")
     p.add_argument("--folder", type=Path, default=Path("/tmp") / f"drqv2-profile-{os.getpid()}")
     p.add_argument("--out", type=Path, help="also write the report here")
+    p.add_argument("--limit", action="store_true", help="DrQ-v2 entries: training frames/s against the limit")
+    p.add_argument("--floor-rounds", type=int, default=5, help="timed rounds of the convolution floor (--limit)")
     args = p.parse_args()
     for entry in args.algos:
         variant = entry.partition(":")[2]
