@@ -22,7 +22,8 @@ def test_limit_is_the_floor_plus_the_cycles_agent_steps_at_seed_phase_speed() ->
     # 0.2 s rendering, 0.1 s physics.
     train = {"algo": "drqv2", "phase": "training", "agent_steps": 40, "wall_s": 40.0, "updates": 20}
     train["rows"] = _rows(tool, update=34.0, render=4.0, physics=2.0)
-    train["limit"] = {"floor_s": 1.0, "seed_step_s": 0.1, "train_freq": 2.0, "gradient_steps": 1.0, "action_repeat": 2.0}
+    limit = {"floor_s": 1.0, "seed_step_s": 0.1, "train_freq": 2.0, "gradient_steps": 1.0, "action_repeat": 2.0}
+    train["limit"] = limit
     lines = tool.limit_report(train, seed)
     text = "\n".join(lines)
     # limit: 1.0 + 2 x 0.1 = 1.2 s per 4 frames = 3.33 frames/s; training 2 s = 2.00 frames/s
