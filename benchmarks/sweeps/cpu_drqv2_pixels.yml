@@ -15,7 +15,7 @@
 #     to the reference's ten seeds the same way. Not the mean of the last three evaluations.
 #   (a) the three seeds' mean lies inside the reference's ten-seed range at 300k frames
 #       ([40.4, 134.7]), and its 95% Student-t interval over seeds overlaps the reference's
-#       (87.5 [64.5, 110.5]);
+#       (87.5 [64.6, 110.5]);
 #   (b) every seed beats both baselines: the 95% Student-t interval of that seed's 10 episode
 #       returns lies wholly above the upper end of the random and of the zero-action policy's
 #       95% interval on reach_duplo (harness.report's baselines).

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from harness import run_record
 from harness.errors import ConfigError
+from harness.report import reference_check
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
 from harness.report.reference import baseline_cells, load_paper
 from harness.report.reference_curves import reference_bands
@@ -73,7 +74,12 @@ def build_report(
     finals = final_scores(grouped, final_window)
     aggs = aggregates(finals, iqm_tasks)
     mer_md = mer_markdown(mer, baselines, paper)
+    references, reference_notes = reference_bands(grouped)
+    compared = reference_check.comparisons(grouped, references, finals, baselines, final_window)
     final_md = final_markdown(finals, aggs, baselines, final_window)
+    if compared:
+        final_md += "\n" + reference_check.markdown(compared)
+        reference_check.plot(compared, grouped, out / "reference.png")
     (out / "mer.md").write_text(mer_md)
     write_csv(out / "mer.csv", mer_rows(mer, baselines, paper))
     (out / "final.md").write_text(final_md)
@@ -90,7 +96,6 @@ def build_report(
         [{"algo": a.algo, "iqm": a.iqm, "ci_low": a.low, "ci_high": a.high, "tasks": " ".join(a.tasks),
           "runs_per_task": a.runs_per_task} for a in aggs],
     )  # fmt: skip
-    references, reference_notes = reference_bands(grouped)
     plot_curves(grouped, baselines, out / "curves.png", curve_style, references)
     plot_bars(mer, baselines, out / "bars.png")
     plot_algo_bars(mer, baselines, out / "algo_bars.png")
@@ -139,6 +144,7 @@ def build_report(
         *(f"- {row}: {c.label} from {c.source}, {c.licence}" for row, c in references.items()),
         *(f"- {note}" for note in reference_notes),
         *([""] if references or reference_notes else []),
+        *reference_check.report_lines(compared),
         "![MER per task and algorithm](bars.png)",
         "",
         "![MER per algorithm, averaged over tasks (the paper's Fig. 3)](algo_bars.png)",

@@ -47,6 +47,7 @@ class Run:
     :param episode_end: agent steps at the end of each training episode.
     :param eval_steps: agent steps of each evaluation.
     :param eval_returns: mean evaluation return at each evaluation.
+    :param eval_episodes: each evaluation's episode returns (evaluations x episodes).
     :param record: the run's ``run.yml``.
     """
 
@@ -60,6 +61,7 @@ class Run:
     eval_steps: np.ndarray
     eval_returns: np.ndarray
     record: dict[str, Any] = field(default_factory=dict)
+    eval_episodes: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
 
     @property
     def action_repeat(self) -> int:
@@ -119,10 +121,11 @@ def read_run(folder: Path, record: dict[str, Any] | None = None) -> Run | str:
     returns, ends = read_monitor(folder)
     if len(returns) == 0:
         return f"{folder}: no finished training episode"
-    eval_steps, eval_returns = np.empty(0, np.int64), np.empty(0)
+    eval_steps, eval_returns, eval_episodes = np.empty(0, np.int64), np.empty(0), np.empty((0, 0))
     if (folder / "evaluations.npz").is_file():
         data = np.load(folder / "evaluations.npz")
         eval_steps, eval_returns = data["timesteps"].astype(np.int64), data["results"].mean(axis=1)
+        eval_episodes = np.asarray(data["results"])
     return Run(
         folder=folder,
         algo=str(record["algo"]),
@@ -134,6 +137,7 @@ def read_run(folder: Path, record: dict[str, Any] | None = None) -> Run | str:
         eval_steps=eval_steps,
         eval_returns=eval_returns,
         record=record,
+        eval_episodes=eval_episodes,
     )
 
 
