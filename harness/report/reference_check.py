@@ -260,8 +260,8 @@ def plot(items: list[ReferenceComparison], grouped: dict[str, dict[str, list[Run
         for i, run in enumerate(runs):
             keep = run.eval_steps <= c.budget
             x, y = run.eval_steps[keep] * run.action_repeat, run.eval_returns[keep]
-            label = f"ours: each seed ({', '.join(str(r.seed) for r in runs)})" if i == 0 else None
-            ax.plot(x, y, color="tab:blue", alpha=0.45, linewidth=1, marker=".", label=label)
+            each = f"ours: each seed ({', '.join(str(r.seed) for r in runs)})" if i == 0 else None
+            ax.plot(x, y, color="tab:blue", alpha=0.45, linewidth=1, marker=".", label=each)
             curves.append((x, y))
         if curves and all(len(x) == len(curves[0][0]) and np.array_equal(x, curves[0][0]) for x, _ in curves):
             mean_y = np.mean([y for _, y in curves], axis=0)
