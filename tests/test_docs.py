@@ -6,6 +6,8 @@ import re
 import subprocess
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 #: Files that live outside a clone (the team's shared reference folder), and how they were cited.
 OUTSIDE = re.compile(r"PROTOCOL\.md|shared/reference|\.\./shared")
@@ -59,3 +61,56 @@ def test_the_readme_layout_table_matches_the_tree() -> None:
     modules = {p.name for p in (ROOT / "harness").glob("*.py") if p.name not in ("__init__.py", "__main__.py")}
     missing = sorted(m for m in modules if m.removesuffix(".py") not in harness_row)
     assert not missing, f"harness modules the Layout row does not name: {missing}"
+
+
+#: A new user's fresh shell: no activated environment, the system's PATH (a login shell adds
+#: what the user's profile adds, as a terminal would).
+FRESH_SHELL = {"HOME": str(Path.home()), "PATH": "/usr/local/bin:/usr/bin:/bin", "LANG": "C.UTF-8"}
+
+
+def _section(readme: str, title: str) -> str:
+    return readme.split(f"\n## {title}", 1)[1].split("\n## ", 1)[0]
+
+
+def _commands(markdown: str) -> list[str]:
+    # The shell commands of a section's bash blocks, continuation lines joined, comments dropped.
+    commands = []
+    for block in re.findall(r"```bash\n(.*?)```", markdown, flags=re.S):
+        for command in block.replace("\\\n", " ").splitlines():
+            command = command.split("  #", 1)[0].strip()
+            if command and not command.startswith("#"):
+                commands.append(command)
+    return commands
+
+
+def _fresh_shell(script: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        ["bash", "-lc", script], cwd=ROOT, env=FRESH_SHELL, capture_output=True, text=True, timeout=300
+    )
+
+
+def test_the_readme_commands_after_set_up_work_in_a_fresh_shell() -> None:
+    # Issue 41: after `make demo`, the README's next command failed (ModuleNotFoundError) because
+    # it never said to activate .venv. The set-up section's commands after `make` (which the
+    # test does not redo: it installs packages), then the Training section's first command with
+    # --help (parsed, not run), as written, in one fresh login shell from the repository root.
+    if not (ROOT / ".venv" / "bin" / "python").is_file():
+        pytest.skip("no .venv in this checkout (make setup creates it)")
+    readme = (ROOT / "README.md").read_text()
+    after_setup = [c for c in _commands(_section(readme, "Set-up")) if not c.startswith("make ")]
+    assert after_setup, "the Set-up section shows no command to run after set-up"
+    first_training = _commands(_section(readme, "Training"))[0]
+    assert first_training.startswith("python -m harness.train "), first_training
+    script = "\n".join(["set -e", *after_setup, f"{first_training} --help"])
+    result = _fresh_shell(script)
+    assert result.returncode == 0, f"{script}\n{result.stderr[-2000:]}"
+    assert result.stdout.count("usage: python -m harness.train") == 2, result.stdout[-2000:]
+
+
+def test_the_fresh_shell_check_can_fail() -> None:
+    # Without the activation line the same shell has no project environment: the README test
+    # above fails when the README loses that line.
+    probe = _fresh_shell("python -m harness.train --help")
+    if probe.returncode == 0:
+        pytest.skip("this machine's login shell has the project's packages outside .venv")
+    assert "ModuleNotFoundError" in probe.stderr or "not found" in probe.stderr, probe.stderr[-2000:]
