@@ -6,6 +6,11 @@ without them. Both run through the same env construction and episode loop as tra
 
 from __future__ import annotations
 
+import hashlib
+import json
+import os
+from importlib import metadata
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -14,10 +19,25 @@ import numpy as np
 import wrappers
 from harness.errors import choice_error
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, play_episodes
+from harness.run_record import atomic_write_bytes
 
 BASELINES = ("random", "zero")
+#: Where :func:`cached_baseline` keeps its files: ``$RMBENCH_CACHE_DIR/baselines``, else
+#: ``$XDG_CACHE_HOME/rmbench/baselines`` (``~/.cache`` by default).
+CACHE_ENV = "RMBENCH_CACHE_DIR"
+#: What a baseline's returns depend on besides its arguments: the env code and the simulator.
+_CODE_PACKAGES = ("dm_control", "mujoco", "numpy", "gymnasium")
 
-__all__ = ["BASELINES", "EpisodeStats", "baseline_policy", "check_baseline", "run_baseline"]
+__all__ = [
+    "BASELINES",
+    "EpisodeStats",
+    "baseline_policy",
+    "cache_dir",
+    "cached_baseline",
+    "check_baseline",
+    "code_digest",
+    "run_baseline",
+]
 
 
 def check_baseline(policy: str) -> None:
@@ -60,3 +80,65 @@ def run_baseline(
         return play_episodes(env, baseline_policy(policy, env, seed), n_episodes, seed, recorder)
     finally:
         env.close()
+
+
+def cache_dir() -> Path:
+    """The baseline cache's folder (see :data:`CACHE_ENV`)."""
+    root = os.environ.get(CACHE_ENV)
+    if root:
+        return Path(root) / "baselines"
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "rmbench" / "baselines"
+
+
+def code_digest() -> str:
+    """A digest of what a baseline's episodes depend on: the env wrappers, the episode loop and the simulator.
+
+    The source of ``wrappers/`` and of this module and ``harness.rollout``, and the installed
+    versions of :data:`_CODE_PACKAGES`; any change gives a new digest, so cached episodes are
+    never reused across a change that could alter them.
+    """
+    digest = hashlib.sha256()
+    here = Path(__file__).resolve()
+    sources = [here, here.parent / "rollout.py", *sorted(Path(wrappers.__file__).resolve().parent.glob("*.py"))]
+    for path in sources:
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    for package in _CODE_PACKAGES:
+        digest.update(f"{package}=={metadata.version(package)}\0".encode())
+    return digest.hexdigest()
+
+
+def cached_baseline(
+    policy: str, task: str, n_episodes: int, seed: int, env_kwargs: dict[str, Any] | None = None
+) -> EpisodeStats:
+    """:func:`run_baseline`, played once per (policy, task, episodes, seed, env settings, code).
+
+    The episodes are kept in :func:`cache_dir` under a key that digests every input and
+    :func:`code_digest`, so a report regenerated with the same inputs replays nothing, and a
+    changed episode count, env setting or env code plays again. An unreadable cache file is
+    played again and replaced.
+
+    :raises ConfigError: for an unknown policy.
+    """
+    check_baseline(policy)
+    task = wrappers.resolve_task(task).name
+    key = {
+        "policy": policy,
+        "task": task,
+        "n_episodes": n_episodes,
+        "seed": seed,
+        "env_kwargs": {k: (env_kwargs or {})[k] for k in sorted(env_kwargs or {})},
+        "code": code_digest(),
+    }
+    name = hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:32]
+    path = cache_dir() / f"{policy}-{task}-{name}.json"
+    try:
+        data = json.loads(path.read_text())
+        if data.get("key") == json.loads(json.dumps(key, default=str)):
+            return EpisodeStats(tuple(float(r) for r in data["returns"]), tuple(int(n) for n in data["lengths"]))
+    except (OSError, ValueError, KeyError, TypeError):
+        pass  # missing or unreadable: played again below, and the file replaced
+    stats = run_baseline(policy, task, n_episodes, seed, env_kwargs)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    record = {"key": key, "returns": list(stats.returns), "lengths": list(stats.lengths)}
+    atomic_write_bytes(path, json.dumps(record, default=str).encode())
+    return stats

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 import pytest
 
+from harness import baselines
 from harness.baselines import run_baseline
 from harness.errors import ConfigError
 
@@ -33,3 +37,42 @@ def test_demo_plays_an_episode(capsys: pytest.CaptureFixture[str]) -> None:
     assert "reach_site_features: random policy, seed 0: return" in capsys.readouterr().out
     assert main(["--skip-build-all", "--task", "reach_sit"]) == 2
     assert "Did you mean: 'reach_site'" in capsys.readouterr().err
+
+
+def test_cached_baselines_play_once_per_inputs_and_code(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(baselines.CACHE_ENV, str(tmp_path))
+    played: list[tuple[Any, ...]] = []
+    real = baselines.run_baseline
+
+    def counting(*args: Any) -> baselines.EpisodeStats:
+        played.append(args)
+        return real(*args)
+
+    monkeypatch.setattr(baselines, "run_baseline", counting)
+    kwargs = {"action_repeat": 5}
+    first = baselines.cached_baseline("random", "reach_site_features", 2, 5, kwargs)
+    assert first == real("random", "reach_site_features", 2, 5, kwargs) and len(played) == 1
+    # The same inputs again: read back, nothing played.
+    assert baselines.cached_baseline("random", "reach_site_features", 2, 5, dict(kwargs)) == first
+    assert len(played) == 1
+    # Another episode count, seed, env setting or policy plays again.
+    assert len(baselines.cached_baseline("random", "reach_site_features", 3, 5, kwargs).returns) == 3
+    baselines.cached_baseline("random", "reach_site_features", 2, 6, kwargs)
+    baselines.cached_baseline("random", "reach_site_features", 2, 5, {"action_repeat": 2})
+    baselines.cached_baseline("zero", "reach_site_features", 2, 5, kwargs)
+    assert len(played) == 5
+    # A change of the env code (its digest) plays again; so does an unreadable file.
+    monkeypatch.setattr(baselines, "code_digest", lambda: "another version")
+    baselines.cached_baseline("random", "reach_site_features", 2, 5, kwargs)
+    assert len(played) == 6
+    for path in (tmp_path / "baselines").glob("*.json"):
+        path.write_text("{torn")
+    assert baselines.cached_baseline("random", "reach_site_features", 2, 5, kwargs) == first
+    assert len(played) == 7
+    assert baselines.cached_baseline("random", "reach_site_features", 2, 5, kwargs) == first
+    assert len(played) == 7
+
+
+def test_the_code_digest_follows_the_env_code() -> None:
+    digest = baselines.code_digest()
+    assert digest == baselines.code_digest() and len(digest) == 64

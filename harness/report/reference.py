@@ -28,9 +28,13 @@ def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
 def baseline_cells(
     grouped: dict[str, dict[str, list[Run]]], n_episodes: int, seed: int
 ) -> tuple[dict[str, dict[str, Cell]], list[str]]:
-    """Random and zero-action returns per task, played with the env settings of its runs."""
+    """Random and zero-action returns per task, played with the env settings of its runs.
+
+    Played once per inputs and env code (:func:`harness.baselines.cached_baseline`): a report
+    regenerated from the same runs replays nothing.
+    """
     from harness.agents import wrapper_kwargs
-    from harness.baselines import run_baseline
+    from harness.baselines import cached_baseline
 
     out: dict[str, dict[str, Cell]] = {}
     notes: list[str] = []
@@ -47,6 +51,6 @@ def baseline_cells(
             notes.append(f"{task}: runs used {len(settings)} env settings; baselines use {dict(chosen)}")
         out[task] = {}
         for policy in BASELINE_ROWS:
-            stats = run_baseline(policy, row_task(task), n_episodes, seed, dict(chosen))
+            stats = cached_baseline(policy, row_task(task), n_episodes, seed, dict(chosen))
             out[task][policy] = cell(stats.returns, unit="episodes")
     return out, notes
