@@ -9,6 +9,10 @@ The folder holds ``<algo>-<task>.zip``, ``config.yml``, ``args.yml``, ``env_kwar
 ``train_eval_metrics.zip`` (monitor and evaluation logs), ``replay.mp4`` and ``README.md`` (the
 model card). ``python -m harness.evaluate --repo-id ORG/NAME --trust-pickles`` loads it back.
 With ``--offline`` (or ``HF_HUB_OFFLINE=1``) only the folder is written.
+
+``--output-dir`` must be missing, empty or a folder this command wrote (its ``.harness-hub-folder``
+lists the files it wrote, and only those are replaced): a run folder, or any folder with other
+files, is refused with one line, so no model, checkpoint or record of a run is ever deleted.
 """
 
 from __future__ import annotations
@@ -33,7 +37,8 @@ from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
 from harness.normalization import HUB_STATS_FILE
 
-#: The files this command writes; earlier copies are removed first so nothing stale remains.
+#: The files this command writes besides the model zip; earlier copies are removed first so
+#: nothing stale remains (only in a folder this command made: :func:`prepare_output_dir`).
 HUB_FILES = (
     "config.yml",
     "args.yml",
@@ -48,8 +53,20 @@ HUB_FILES = (
 )
 
 
+#: Written first into every folder this command writes; lists the files it wrote there. A
+#: folder without it is written into only when empty (or a hub folder from before the marker).
+MARKER = ".harness-hub-folder"
+#: Files that make a folder (not written by this command) a training run's: its records, monitor
+#: and evaluation logs, and ``<task>/config.yml`` (rl-zoo's layout); ``run.yml`` for ``<run>/<task>/``.
+RUN_FILES = ("run.yml", "done.yml", "sweep_run.yml", "evaluations.npz", "*.monitor.csv", "*/config.yml", "*/run.yml")
+
+
 class UploadError(HarnessError):
     """The folder was written but could not be uploaded."""
+
+
+class OutputFolderError(ConfigError):
+    """``--output-dir`` names a folder this command did not make: a run folder or one with other files."""
 
 
 def card_metadata(source: AgentSource, results: dict[str, Any]) -> dict[str, Any]:
@@ -162,6 +179,69 @@ def rewrite_card(folder: Path, repo_id: str) -> Path:
     return folder / "README.md"
 
 
+def _run_files(folder: Path) -> list[str]:
+    """The entries of ``folder`` that only a training run writes (:data:`RUN_FILES`), sorted."""
+    return sorted(str(p.relative_to(folder)) for pattern in RUN_FILES for p in folder.glob(pattern))
+
+
+def _written_files(folder: Path) -> list[str] | None:
+    """The files an earlier call of this command wrote into ``folder``, or ``None`` if it wrote none.
+
+    The marker lists them. A hub folder written before the marker existed (those committed under
+    ``results/*/hub/``) is recognised by its contents: nothing but :data:`HUB_FILES` and one model
+    zip, with ``results.json`` and ``README.md``, which no training run writes.
+    """
+    marker = folder / MARKER
+    if marker.is_file():
+        files = run_record.read_mapping(marker, missing_ok=True).get("files")
+        # Plain names only: the files are removed, and a path could name something outside the folder.
+        if not (isinstance(files, list) and all(isinstance(f, str) and f == Path(f).name != ".." for f in files)):
+            raise OutputFolderError(f"{marker} is damaged (no list of file names under 'files'); remove the folder")
+        return list(files)
+    entries = list(folder.iterdir())
+    models = [p for p in entries if p.suffix == ".zip" and p.name not in HUB_FILES]
+    others = [p for p in entries if p not in models]
+    legacy = (
+        len(models) == 1
+        and all(p.is_file() for p in entries)
+        and all(p.name in HUB_FILES for p in others)
+        and {"results.json", "README.md"} <= {p.name for p in others}
+    )
+    return [p.name for p in entries] if legacy else None
+
+
+def prepare_output_dir(out: Path, files: list[str]) -> Path:
+    """Make ``out`` ready for a hub folder of ``files``; return it.
+
+    Only an empty or missing folder, or one this command wrote (:func:`_written_files`), is
+    written into; the files the earlier call wrote are removed (a model zip of another name
+    would otherwise remain beside the new one), then the marker is written listing ``files``,
+    before any of them, so that an interrupted call leaves a folder the next call may use.
+
+    :raises OutputFolderError: naming ``out`` when it is a file, a run folder or a folder with
+        files this command did not write; nothing is changed then.
+    """
+    if out.exists() and not out.is_dir():
+        raise OutputFolderError(f"--output-dir {str(out)!r} is a file, not a folder")
+    if out.is_dir() and any(out.iterdir()):
+        earlier = _written_files(out)
+        if earlier is None and (run_files := _run_files(out)):
+            raise OutputFolderError(
+                f"--output-dir {str(out)!r} is a run folder (it holds {', '.join(run_files[:3])}): a hub folder "
+                "is written only into an empty folder or one push_to_hub wrote; choose another (default: <run>/hub)"
+            )
+        if earlier is None:
+            raise OutputFolderError(
+                f"--output-dir {str(out)!r} holds files push_to_hub did not write (no {MARKER}): a hub folder "
+                "is written only into an empty folder or one push_to_hub wrote; choose another"
+            )
+        for name in earlier:
+            (out / name).unlink(missing_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
+    run_record.write_yaml(out / MARKER, {"written_by": "harness.push_to_hub", "files": files})
+    return out
+
+
 def write_hub_folder(
     source: AgentSource,
     repo_id: str,
@@ -177,18 +257,17 @@ def write_hub_folder(
         raise ConfigError(f"{source.origin} is not a run with a model and a config folder")
     check_int("--n-eval-episodes", n_eval_episodes)
     check_int("--video-length", video_length, 0)
-    out = Path(output_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    for stale in [*HUB_FILES, *(p.name for p in out.glob("*.zip"))]:
-        (out / stale).unlink(missing_ok=True)
-    shutil.copy(source.model_path, out / f"{source.algo}-{source.task}.zip")
+    if source.stats is not None:
+        load_stats(source)  # refuses a missing or unreadable file before anything is written
+    model_name = f"{source.algo}-{source.task}.zip"
+    out = prepare_output_dir(Path(output_dir), [model_name, *HUB_FILES])
+    shutil.copy(source.model_path, out / model_name)
     for name in ("config.yml", "args.yml", "run.yml", "command.txt"):
         if (source.folder / name).is_file():
             shutil.copy(source.folder / name, out / name)
     run_record.write_yaml(out / "env_kwargs.yml", source.env_kwargs)
     if source.stats is not None:
         # rl-zoo's hub name; harness.evaluate and rl-zoo's loader read it back.
-        load_stats(source)  # refuses a missing or unreadable file before anything else is written
         shutil.copy(source.stats, out / HUB_STATS_FILE)
     run = source.model_path.parent
     with zipfile.ZipFile(out / "train_eval_metrics.zip", "w", zipfile.ZIP_DEFLATED) as metrics:
@@ -202,7 +281,7 @@ def write_hub_folder(
         video_max_frames=video_length or None,
         device=device,
     )
-    results = {**result.as_dict(), "model": f"{source.algo}-{source.task}.zip", "eval_datetime": run_record.now()}
+    results = {**result.as_dict(), "model": model_name, "eval_datetime": run_record.now()}
     # Where the evaluation ran, not where the model trained (run.yml): replays match bitwise only
     # on the same kind of CPU.
     results["eval_machine"] = run_record.machine()
@@ -221,7 +300,10 @@ def upload(folder: Path, repo_id: str, commit_message: str) -> str:
     api = HfApi()
     try:
         api.create_repo(repo_id, exist_ok=True)
-        api.upload_folder(folder_path=str(folder), repo_id=repo_id, commit_message=commit_message)
+        # The marker says which local files this command wrote; it is no part of the repository.
+        api.upload_folder(
+            folder_path=str(folder), repo_id=repo_id, commit_message=commit_message, ignore_patterns=[MARKER]
+        )
     except (HfHubHTTPError, OSError, ValueError) as exc:
         reason = " ".join(str(exc).split())[:300]
         raise UploadError(f"wrote {folder}, but the upload to {repo_id!r} failed: {reason}") from None

@@ -1,0 +1,134 @@
+"""No command deletes or overwrites a file it did not write (issue 42, point 1).
+
+Each case points a command at a folder holding someone else's files (a finished run, a run's
+settings folder, a folder of the user's) and compares
+every file's SHA-256 before and after: the command must refuse with one ``error:`` line and
+exit code 2, and change nothing. The folders are written by hand (no training), as the
+commands only read their names and records before they would write.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import zipfile
+from pathlib import Path
+
+import pytest
+import yaml
+
+from harness import push_to_hub
+
+TASK = "reach_site_features"
+ENV = {"observation": "features", "frame_stack": 1, "action_repeat": 2, "render_quality": "default"}
+
+
+def hashes(folder: Path) -> dict[str, str]:
+    """SHA-256 of every file under ``folder``, by path relative to it."""
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
+
+
+def fake_model(path: Path, tag: str) -> None:
+    """A zip that passes for a Stable-Baselines3 model by its entries (``data``), told apart by ``tag``."""
+    with zipfile.ZipFile(path, "w") as archive:
+        archive.writestr("data", "{}")
+        archive.writestr("tag", tag)
+
+
+def fake_train_run(logs: Path, algo: str = "td3") -> Path:
+    """A finished ``harness.train`` run in rl-zoo's layout: models, checkpoints, logs, records."""
+    run = logs / algo / f"{TASK}_1"
+    (run / TASK).mkdir(parents=True)
+    for name in (f"{TASK}.zip", "best_model.zip", "rl_model_100_steps.zip"):
+        fake_model(run / name, name)
+    (run / "0.monitor.csv").write_text('#{"t_start": 0}\nr,l,t\n1.5,125,0.1\n')
+    (run / "evaluations.npz").write_bytes(b"not read here")
+    record = {"algo": algo, "task": TASK, "env": ENV, "seed": 0, "status": "finished"}
+    (run / TASK / "run.yml").write_text(yaml.safe_dump(record))
+    (run / TASK / "config.yml").write_text("n_timesteps: 250\npolicy: MlpPolicy\n")
+    (run / TASK / "args.yml").write_text("seed: 0\n")
+    (run / TASK / "command.txt").write_text(f"python -m harness.train --algo {algo} --env {TASK}\n")
+    return run
+
+
+def one_error_line(capsys: pytest.CaptureFixture[str]) -> str:
+    """The single ``error:`` line the command printed on stderr."""
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: "), err
+    return err[0]
+
+
+# --------------------------------------------------------------------------- push_to_hub
+
+
+def _push(logs: Path, output_dir: Path) -> int:
+    argv = ["--algo", "td3", "--env", TASK, "-f", str(logs), "--repo-id", "me/td3", "--output-dir", str(output_dir)]
+    return push_to_hub.main([*argv, "--offline", "--n-eval-episodes", "1", "--video-length", "0"])
+
+
+@pytest.mark.parametrize("where", ["run", "settings"])
+def test_push_to_hub_refuses_a_run_folder_and_deletes_nothing(
+    where: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    run = fake_train_run(tmp_path / "logs")
+    before = hashes(tmp_path)
+    # The run folder itself (its models were deleted as "stale"), or its <task>/ folder (config.yml,
+    # args.yml, run.yml and command.txt were).
+    output = run if where == "run" else run / TASK
+    assert _push(tmp_path / "logs", output) == 2
+    line = one_error_line(capsys)
+    assert f"--output-dir {str(output)!r} is a run folder" in line
+    assert hashes(tmp_path) == before
+
+
+def test_push_to_hub_refuses_a_folder_with_other_files_or_a_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    fake_train_run(tmp_path / "logs")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    fake_model(mine / "my_agent.zip", "mine")
+    (mine / "README.md").write_text("my notes\n")
+    (tmp_path / "a_file").write_text("x")
+    before = hashes(tmp_path)
+    assert _push(tmp_path / "logs", mine) == 2
+    assert "holds files push_to_hub did not write (no .harness-hub-folder)" in one_error_line(capsys)
+    assert _push(tmp_path / "logs", tmp_path / "a_file") == 2
+    assert "is a file, not a folder" in one_error_line(capsys)
+    assert hashes(tmp_path) == before
+
+
+def test_a_folder_push_to_hub_wrote_is_rewritten_keeping_what_it_did_not_write(tmp_path: Path) -> None:
+    out = tmp_path / "hub"
+    files = ["sac-x.zip", *push_to_hub.HUB_FILES]
+    push_to_hub.prepare_output_dir(out, files)
+    for name in ("sac-x.zip", "results.json", "README.md"):
+        (out / name).write_text(name)
+    (out / "notes.txt").write_text("the user's")
+    # Written again for another algorithm: the earlier model zip goes (two models would be
+    # ambiguous), the user's file stays.
+    push_to_hub.prepare_output_dir(out, ["td3-x.zip", *push_to_hub.HUB_FILES])
+    assert sorted(p.name for p in out.iterdir()) == [push_to_hub.MARKER, "notes.txt"]
+    marker = yaml.safe_load((out / push_to_hub.MARKER).read_text())
+    assert marker["files"][0] == "td3-x.zip"
+
+
+def test_a_hub_folder_written_before_the_marker_is_recognised(tmp_path: Path) -> None:
+    # As committed under results/*/hub/: hub files and one model zip, no marker.
+    out = tmp_path / "hub"
+    out.mkdir()
+    for name in ("ddpg-x.zip", "README.md", "results.json", "config.yml", "run.yml", "env_kwargs.yml"):
+        (out / name).write_text(name)
+    push_to_hub.prepare_output_dir(out, ["ddpg-x.zip", *push_to_hub.HUB_FILES])
+    assert [p.name for p in out.iterdir()] == [push_to_hub.MARKER]
+    # With one file more it is not recognisably ours: refused, nothing removed.
+    for name in ("ddpg-x.zip", "README.md", "results.json", "0.monitor.csv"):
+        (out / name).write_text(name)
+    (out / push_to_hub.MARKER).unlink()
+    before = hashes(out)
+    with pytest.raises(push_to_hub.OutputFolderError, match="is a run folder"):
+        push_to_hub.prepare_output_dir(out, ["ddpg-x.zip"])
+    assert hashes(out) == before
