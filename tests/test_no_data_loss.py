@@ -1,7 +1,7 @@
 """No command deletes or overwrites a file it did not write (issue 42, point 1).
 
 Each case points a command at a folder holding someone else's files (a finished run, a run's
-settings folder, a folder of the user's) and compares
+settings folder, a folder of the user's, a plain rl-zoo log folder) and compares
 every file's SHA-256 before and after: the command must refuse with one ``error:`` line and
 exit code 2, and change nothing. The folders are written by hand (no training), as the
 commands only read their names and records before they would write.
@@ -16,7 +16,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from harness import push_to_hub
+from harness import push_to_hub, sweep
+from harness.sweeps.spec import load_sweep
+from tests.sweep_helpers import write_sweep
 
 TASK = "reach_site_features"
 ENV = {"observation": "features", "frame_stack": 1, "action_repeat": 2, "render_quality": "default"}
@@ -132,3 +134,41 @@ def test_a_hub_folder_written_before_the_marker_is_recognised(tmp_path: Path) ->
     with pytest.raises(push_to_hub.OutputFolderError, match="is a run folder"):
         push_to_hub.prepare_output_dir(out, ["ddpg-x.zip"])
     assert hashes(out) == before
+
+
+# --------------------------------------------------------------------------- sweep run
+
+
+@pytest.mark.parametrize("dry_run", [True, False])
+def test_sweep_run_refuses_a_run_folder_it_did_not_make(
+    dry_run: bool, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # A plain log folder named like the sweep: its ppo run 1 is finished, with no sweep_run.yml.
+    logs = tmp_path / "logs"
+    run = fake_train_run(logs / "tiny", "ppo")
+    before = hashes(logs)
+    argv = ["run", str(write_sweep(tmp_path, seeds=[0])), "-f", str(logs), *(["--dry-run"] if dry_run else [])]
+    assert sweep.main(argv) == 2
+    line = one_error_line(capsys)
+    assert f"{run} holds a run this sweep did not make (no sweep_run.yml" in line
+    assert hashes(logs) == before
+    # What a sweep itself leaves before the fingerprint (its console log, the worker's lock) is no
+    # foreign run: such a folder is pending.
+    other = tmp_path / "other"
+    folder = other / "tiny" / "ppo" / f"{TASK}_1"
+    folder.mkdir(parents=True)
+    (folder / "console.log").write_text("")
+    (folder / "lock").write_text("")
+    assert sweep.main(["run", str(write_sweep(tmp_path, seeds=[0])), "-f", str(other), "--dry-run"]) == 0
+    assert "would train ppo/reach_site_features/0" in capsys.readouterr().out
+
+
+def test_the_worker_also_refuses_a_run_folder_it_did_not_make(tmp_path: Path) -> None:
+    from harness.sweeps.spec import SweepError
+    from harness.sweeps.state import check_fingerprints
+
+    spec = load_sweep(write_sweep(tmp_path, seeds=[0])).runs[0]
+    root = tmp_path / "logs" / "tiny"
+    fake_train_run(root, "ppo")
+    with pytest.raises(SweepError, match="did not make"):
+        check_fingerprints([spec], root)

@@ -149,13 +149,37 @@ def run_state(spec: RunSpec, sweep_root: Path) -> RunState:
     return RunState(spec, folder, "pending")
 
 
-def check_fingerprints(runs: list[RunSpec], sweep_root: Path) -> None:
-    """Refuse a sweep folder whose existing runs were made with other settings.
+#: What the sweep writes into a run folder before its fingerprint: the supervisor's console log
+#: (opened before the worker starts) and the worker's lock (taken before it checks the folder).
+BEFORE_FINGERPRINT = (CONSOLE, LOCK)
 
-    :raises SweepError: naming the first run and the keys that differ.
+
+def foreign_files(folder: Path) -> list[str]:
+    """The entries of a run folder without ``sweep_run.yml`` that no sweep wrote, sorted.
+
+    A sweep writes its fingerprint before anything of a run, so any other file in a folder
+    without one (a finished ``harness.train`` or rl-zoo run of the same name, say) is someone
+    else's: training there would replace its model and records and delete its checkpoints.
+    """
+    if not folder.is_dir() or (folder / FINGERPRINT).is_file():
+        return []
+    return sorted(p.name for p in folder.iterdir() if p.name not in BEFORE_FINGERPRINT)
+
+
+def check_fingerprints(runs: list[RunSpec], sweep_root: Path) -> None:
+    """Refuse a sweep folder whose existing runs were made with other settings, or not by a sweep.
+
+    :raises SweepError: naming the first run and the keys that differ, or the first run folder
+        that holds files but no ``sweep_run.yml`` (and some of those files).
     """
     for spec in runs:
         path = spec.folder(sweep_root) / FINGERPRINT
+        if foreign := foreign_files(path.parent):
+            shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+            raise SweepError(
+                f"{path.parent} holds a run this sweep did not make (no {FINGERPRINT}; it holds {shown}); "
+                "use another -f or --force-new for a new sweep folder, or move that run folder away"
+            )
         if not path.is_file():
             continue
         made = run_record.read_mapping(path, missing_ok=True).get("fingerprint", {})
