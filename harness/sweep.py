@@ -30,10 +30,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from harness import run_record
 from harness.cli_args import from_namespace
 from harness.errors import check_int, choice_error, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select, speed_digest
-from harness.sweeps.state import RunState, check_fingerprints, new_sweep_root, require_folder_free, run_state
+from harness.sweeps.state import (
+    DONE,
+    FINGERPRINT,
+    RunState,
+    check_fingerprints,
+    new_sweep_root,
+    require_folder_free,
+    run_state,
+)
 from harness.values import load_yaml
 
 SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
@@ -497,14 +506,19 @@ def command_collect(args: CollectArgs) -> int:
         # A copy inside the sweep folder would be read as more runs of it (a seed counted twice).
         raise SweepError(f"--to {args.to}: {target} is inside the sweep folder {root}; collect to a folder outside it")
     ignore = [p for p in LARGE_OR_LIVE if not (args.keep_models and p == "*.zip")]
-    copied = 0
+    pending: list[tuple[Path, Path]] = []
     for state in (run_state(r, root) for r in sweep.runs):
         if state.status != "done":
             continue
         destination = state.spec.folder(target)
         if _collected(state.folder, destination, args.keep_models):
             continue
-        shutil.copytree(state.folder, destination, ignore=shutil.ignore_patterns(*ignore), dirs_exist_ok=True)
+        # Every destination is checked before anything is copied: a refusal changes nothing.
+        _require_same_run(state.folder, destination, args.to)
+        pending.append((state.folder, destination))
+    copied = 0
+    for source, destination in pending:
+        shutil.copytree(source, destination, ignore=shutil.ignore_patterns(*ignore), dirs_exist_ok=True)
         for command in destination.glob("*/command.txt"):
             # Runs started before commands were recorded as "python ..." name the interpreter's path.
             words = command.read_text().split(" ")
@@ -513,6 +527,42 @@ def command_collect(args: CollectArgs) -> int:
         copied += 1
     print(f"copied {copied} finished runs to {target}")
     return 0
+
+
+def _run_identity(folder: Path) -> dict[str, Any]:
+    """What names a sweep's run: the sweep, the run and its fingerprint (``sweep_run.yml``), or ``{}``.
+
+    Not the whole file: its ``train_command`` names the log folder, which a moved sweep changes.
+    """
+    record = run_record.read_mapping(folder / FINGERPRINT, missing_ok=True)
+    return {key: record[key] for key in ("sweep", "run", "fingerprint") if key in record}
+
+
+def _require_same_run(source: Path, destination: Path, to: str) -> None:
+    """Refuse to collect ``source`` into a ``destination`` folder that holds another run.
+
+    Copying over it would replace that run's records and keep its models (``collect`` copies
+    none without ``--keep-models``): a folder whose files disagree. Missing, empty, or a copy of
+    this same run (same ``sweep_run.yml`` identity; same ``done.yml`` once it has one) is fine.
+
+    :raises SweepError: naming ``destination`` and what differs.
+    """
+    if not destination.exists():
+        return
+    if not destination.is_dir():
+        raise SweepError(f"--to {to}: {destination} exists and is not a folder")
+    if not any(destination.iterdir()):
+        return
+    theirs = _run_identity(destination)
+    if not theirs:
+        why = f"no {FINGERPRINT}: not a run collected from a sweep"
+    elif theirs != _run_identity(source):
+        why = f"its {FINGERPRINT} names another run or other settings than {source / FINGERPRINT}"
+    elif (destination / DONE).is_file() and (destination / DONE).read_bytes() != (source / DONE).read_bytes():
+        why = f"its {DONE} differs from {source / DONE}: another training of this run"
+    else:
+        return
+    raise SweepError(f"--to {to}: {destination} holds another run ({why}); move it away or collect to another folder")
 
 
 def _collected(source: Path, destination: Path, keep_models: bool) -> bool:

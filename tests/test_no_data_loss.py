@@ -1,7 +1,7 @@
 """No command deletes or overwrites a file it did not write (issue 42, point 1).
 
 Each case points a command at a folder holding someone else's files (a finished run, a run's
-settings folder, a folder of the user's, a plain rl-zoo log folder) and compares
+settings folder, a plain rl-zoo log folder, a destination holding another run) and compares
 every file's SHA-256 before and after: the command must refuse with one ``error:`` line and
 exit code 2, and change nothing. The folders are written by hand (no training), as the
 commands only read their names and records before they would write.
@@ -172,3 +172,56 @@ def test_the_worker_also_refuses_a_run_folder_it_did_not_make(tmp_path: Path) ->
     fake_train_run(root, "ppo")
     with pytest.raises(SweepError, match="did not make"):
         check_fingerprints([spec], root)
+
+
+# --------------------------------------------------------------------------- sweep collect
+
+
+def fake_sweep_run(root: Path, tag: str, fingerprint: dict[str, object]) -> Path:
+    """A finished run of sweep ``tiny`` (seed 0) as a sweep leaves it, told apart by ``tag``."""
+    run = fake_train_run(root, "ppo")
+    (run / "sweep_run.yml").write_text(
+        yaml.safe_dump({"sweep": "tiny", "run": f"ppo/{TASK}/0", "fingerprint": fingerprint, "train_command": tag})
+    )
+    (run / "done.yml").write_text(yaml.safe_dump({"run": f"ppo/{TASK}/0", "finished_at": tag}))
+    return run
+
+
+def test_collect_refuses_a_destination_holding_another_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sweep_file = write_sweep(tmp_path, seeds=[0])
+    logs, results = tmp_path / "logs", tmp_path / "results"
+    fake_sweep_run(logs / "tiny", "this one", {"seed": 0, "n_timesteps": 300})
+    collect = ["collect", str(sweep_file), "-f", str(logs), "--to", str(results)]
+    cases = {
+        # Another setting, collected earlier with its model (--keep-models).
+        "other settings": lambda root: fake_sweep_run(root, "other", {"seed": 0, "n_timesteps": 999}),
+        # The same settings, trained again after the first copy was collected.
+        "another training": lambda root: fake_sweep_run(root, "earlier", {"seed": 0, "n_timesteps": 300}),
+        # A plain run, not a sweep's.
+        "no sweep_run.yml": lambda root: fake_train_run(root, "ppo"),
+    }
+    for case, make in cases.items():
+        destination = make(results / "tiny")
+        before = hashes(results)
+        assert sweep.main(collect) == 2, case
+        line = one_error_line(capsys)
+        assert f"{destination} holds another run" in line, (case, line)
+        assert hashes(results) == before, case
+        for path in sorted(results.rglob("*"), reverse=True):
+            path.unlink() if path.is_file() else path.rmdir()
+
+
+def test_collect_adds_to_a_copy_of_the_same_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sweep_file = write_sweep(tmp_path, seeds=[0])
+    logs, results = tmp_path / "logs", tmp_path / "results"
+    run = fake_sweep_run(logs / "tiny", "this one", {"seed": 0, "n_timesteps": 300})
+    collect = ["collect", str(sweep_file), "-f", str(logs), "--to", str(results)]
+    assert sweep.main(collect) == 0
+    copy = results / "tiny" / "ppo" / f"{TASK}_1"
+    assert (copy / "done.yml").is_file() and not list(copy.glob("*.zip"))
+    # Moved log folders change train_command, not what the run is.
+    record = yaml.safe_load((copy / "sweep_run.yml").read_text())
+    (copy / "sweep_run.yml").write_text(yaml.safe_dump({**record, "train_command": "elsewhere"}))
+    assert sweep.main([*collect, "--keep-models"]) == 0
+    assert "copied 1 finished runs" in capsys.readouterr().out
+    assert hashes(copy)[f"{TASK}.zip"] == hashes(run)[f"{TASK}.zip"]
