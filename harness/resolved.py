@@ -16,6 +16,7 @@ import dataclasses
 import json
 import sys
 import uuid
+import warnings
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import wrappers
 from harness import registry, run_record, threads, tracking, tuning
 from harness.cli_args import from_namespace
-from harness.config import PROTOCOLS, ResolvedHyperparams, resolve_hyperparams, resolve_recorded
+from harness.config import PROTOCOLS, ResolvedHyperparams, constructor_defaults, resolve_hyperparams, resolve_recorded
 from harness.devices import check_device
 from harness.errors import ConfigError, check_int, choice_error
 from harness.registry import AlgoSpec
@@ -34,6 +35,18 @@ from wrappers.registry import TaskSpec
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
+
+
+class ShortBudgetWarning(UserWarning):
+    """A run's budget ends before its algorithm learns anything worth the name.
+
+    Off-policy: ``n_timesteps <= learning_starts``, so the run ends in its seed phase of random
+    actions and no update runs (the model is its random initialisation). On-policy: a budget
+    shorter than one rollout (``n_steps * n_envs``); SB3 collects whole rollouts, so such a run
+    trains one rollout's steps, more than asked, and learns from that rollout only. Either way
+    its evaluations are an (all but) untrained policy's, while run folders and reports name the
+    algorithm.
+    """
 
 
 @dataclass(frozen=True)
@@ -334,7 +347,7 @@ def _assemble(
         if not args.optimize_hyperparameters:
             print(f"Seed {seed} (drawn; recorded in run.yml; --seed {seed} repeats it)", file=sys.stderr)
     budget = args.n_timesteps if args.n_timesteps > 0 else int(resolved.hyperparams["n_timesteps"])
-    return ResolvedRun(
+    run = ResolvedRun(
         args=args,
         algo=spec,
         algo_cls=algo_cls,
@@ -347,3 +360,41 @@ def _assemble(
         params=params,
         env_overrides=env_overrides,
     )
+    # Here, not in harness.train: harness.train and the sweep worker both resolve through
+    # _assemble, once per run, before anything is built.
+    short = short_budget(run)
+    if short is not None:
+        warnings.warn(short, ShortBudgetWarning, stacklevel=3)
+    return run
+
+
+def short_budget(run: ResolvedRun) -> str | None:
+    """Why ``run``'s budget ends before it learns (:class:`ShortBudgetWarning`), or ``None`` when it does not.
+
+    Not judged for a run that continues a model (``-i``, a sweep's resumed run: the model's step
+    counter and replay buffer decide, and the budget is the steps left) or for a tuning study
+    (each trial samples its own ``learning_starts`` or ``n_steps``).
+    """
+    if run.args.trained_agent or run.args.optimize_hyperparameters:
+        return None
+    defaults = constructor_defaults(run.algo_cls)
+    hyperparams = run.hyperparams
+    where = f"{run.algo.name} on {run.task.name}: the budget of {run.n_timesteps} agent steps"
+    if run.algo.off_policy:
+        starts = hyperparams.get("learning_starts", defaults.get("learning_starts"))
+        if isinstance(starts, int) and run.n_timesteps <= starts:
+            return (
+                f"{where} ends before learning starts (learning_starts: {starts}): no update runs, the model stays "
+                f"as initialised; raise -n above {starts} or lower learning_starts"
+            )
+        return None
+    n_steps = hyperparams.get("n_steps", defaults.get("n_steps"))
+    n_envs = hyperparams.get("n_envs", 1)
+    if isinstance(n_steps, int) and isinstance(n_envs, int) and run.n_timesteps < n_steps * n_envs:
+        rollout = n_steps * n_envs
+        return (
+            f"{where} is shorter than one rollout (n_steps {n_steps} x n_envs {n_envs} = {rollout}): SB3 collects "
+            f"whole rollouts, so the run trains {rollout} steps and learns from that one rollout only; "
+            "raise -n or lower n_steps"
+        )
+    return None

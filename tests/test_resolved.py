@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -13,7 +14,7 @@ import wrappers
 from harness import registry, run_record
 from harness.algos import get_algo
 from harness.config import resolve_hyperparams, resolve_recorded, validate_hyperparams
-from harness.resolved import ResolvedRun, TrainArgs, resolve
+from harness.resolved import ResolvedRun, ShortBudgetWarning, TrainArgs, resolve
 from harness.sweeps import worker
 from harness.sweeps.spec import load_sweep
 from harness.sweeps.state import DONE
@@ -152,3 +153,49 @@ def test_the_sweep_worker_trains_the_run_its_sweep_resolved(tmp_path: Path, monk
     assert worker.train_run(spec, sweep_file, root, threads=1) == worker.EXIT_DONE
     assert calls == []
     assert run_record.read_mapping(spec.folder(root) / DONE)["num_timesteps"] >= 128
+
+
+ROOT = Path(__file__).resolve().parent.parent
+PUBLISHED_TD3 = ROOT / "results/cpu_features/hub/td3-reach_site_features/td3-reach_site_features.zip"
+
+
+@pytest.mark.parametrize(
+    ("argv", "warned"),
+    [
+        # Issue 41: off-policy runs that end in their seed phase, on-policy runs shorter than a rollout.
+        (["--algo", "td3", "-n", "1000", "-params", "learning_starts:1000"], "ends before learning starts"),
+        (["--algo", "td3", "-n", "1001", "-params", "learning_starts:1000"], None),
+        (["--algo", "td3", "--env", "reach_site_features", "-n", "3000"], "(learning_starts: 5000)"),
+        (["--algo", "drqv2", "--env", "reach_duplo", "-n", "300"], "(learning_starts: 2000)"),
+        (["--algo", "ppo", "-n", "127", "-params", "n_steps:64", "n_envs:2"], "(n_steps 64 x n_envs 2 = 128)"),
+        (["--algo", "ppo", "-n", "128", "-params", "n_steps:64", "n_envs:2"], None),
+        (["--algo", "vpg", "-n", "100", "-params", "n_steps:200", "n_envs:1"], "the run trains 200 steps and learns"),
+        # A continued model's own counter decides (its budget is the steps left): not judged.
+        (["--algo", "td3", "-n", "10", "-i", str(PUBLISHED_TD3)], None),
+    ],
+)
+def test_a_budget_that_ends_before_learning_warns_once_when_resolved(argv: list[str], warned: str | None) -> None:
+    if "--env" not in argv:
+        argv = [*argv, "--env", TASK]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run = resolve(parse_args([*argv, "--seed", "0"]))
+    short = [w for w in caught if issubclass(w.category, ShortBudgetWarning)]
+    if warned is None:
+        assert short == []
+        return
+    assert len(short) == 1
+    message = str(short[0].message)
+    assert message.startswith(f"{run.algo.name} on {run.task.name}: the budget of {run.n_timesteps} agent steps")
+    assert warned in message
+
+
+def test_the_sweep_worker_warns_of_a_short_budget(tmp_path: Path) -> None:
+    sweep_file = tmp_path / "s.yml"
+    sweep_file.write_text(
+        "name: s\nalgos: [sac]\ntasks: [reach_site_features]\nseeds: [0]\nn_timesteps: 64\n"
+        "params: {learning_starts: 64}\neval: {freq: 64, episodes: 1}\ncheckpoint_freq: 64\n"
+    )
+    spec = load_sweep(sweep_file).runs[0]
+    with pytest.warns(ShortBudgetWarning, match=r"sac on reach_site_features: the budget of 64 agent steps ends"):
+        spec.train_run(tmp_path / "runs" / "s", num_threads=1)
