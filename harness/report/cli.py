@@ -1,6 +1,7 @@
 """Turn run folders into the paper's table and figures, with baselines and honest aggregates.
 
     python -m harness.report -f logs -o results/my_benchmark [--baseline-episodes 30]
+    python -m harness.report --run logs/td3/reach_site_features_1 -o /tmp/td3   # one run, in seconds
 
 Writes into the output folder:
 
@@ -33,6 +34,7 @@ from harness.errors import ConfigError, check_int, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
 from harness.report.runs import DUPLICATE_POLICIES
+from harness.report.single import report_run
 from wrappers.registry import resolve_task
 
 
@@ -43,15 +45,26 @@ def build_parser() -> argparse.ArgumentParser:
         description=__doc__.splitlines()[0],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument(
+    which = p.add_mutually_exclusive_group(required=True)
+    which.add_argument(
         "-f",
         "--log-folder",
-        required=True,
         action="append",
         help="a folder of run folders (a sweep's folder, rl-zoo's logs/); repeat -f to report several together",
     )
+    which.add_argument(
+        "--run",
+        default=None,
+        help="one run folder (<algo>/<task>_<N>, finished or not): its evaluation and training curves only, "
+        "in seconds (run.png, run.md); baselines only with --baseline-episodes",
+    )
     p.add_argument("-o", "--output", required=True, help="folder to write the report into")
-    p.add_argument("--baseline-episodes", type=int, default=30, help="episodes per baseline and task (0: none)")
+    p.add_argument(
+        "--baseline-episodes",
+        type=int,
+        default=None,
+        help="episodes per baseline and task (0: none); default 30, or 0 with --run",
+    )
     p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
     p.add_argument("--iqm-tasks", nargs="+", default=None, help="aggregate over exactly these tasks")
     p.add_argument("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
@@ -85,12 +98,14 @@ def build_parser() -> argparse.ArgumentParser:
 class Args:
     """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
 
-    ``iqm_tasks`` ``None``: every task; ``paper_csv`` ``None``: the bundled copy.
+    ``iqm_tasks`` ``None``: every task; ``paper_csv`` ``None``: the bundled copy; exactly one of
+    ``log_folder`` and ``run``; ``baseline_episodes`` ``None``: 30, or 0 with ``run``.
     """
 
-    log_folder: list[str]
+    log_folder: list[str] | None
+    run: str | None
     output: str
-    baseline_episodes: int
+    baseline_episodes: int | None
     baseline_seed: int
     iqm_tasks: list[str] | None
     paper_csv: str | None
@@ -101,7 +116,8 @@ class Args:
 
     def __post_init__(self) -> None:
         """Check every flag before any run folder is read or anything written."""
-        check_int("--baseline-episodes", self.baseline_episodes, 0)
+        if self.baseline_episodes is not None:
+            check_int("--baseline-episodes", self.baseline_episodes, 0)
         check_int("--baseline-seed", self.baseline_seed, 0)
         check_int("--final-window", self.final_window, 1)
         for task in self.iqm_tasks or []:
@@ -110,9 +126,11 @@ class Args:
                 raise ConfigError(f"--iqm-tasks names tasks as the report's rows do: {canonical!r}, not {task!r}")
         if self.paper_csv is not None and not Path(self.paper_csv).is_file():
             raise ConfigError(f"--paper-csv {self.paper_csv!r} does not exist")
-        for folder in self.log_folder:
+        for folder in self.log_folder or []:
             if not Path(folder).is_dir():
                 raise ConfigError(f"log folder {folder!r} does not exist")
+        if self.run is not None and not Path(self.run).is_dir():
+            raise ConfigError(f"--run {self.run!r} does not exist")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -120,11 +138,15 @@ def main(argv: list[str] | None = None) -> int:
 
     def body() -> None:
         args = parse_args(Args, build_parser(), argv)
+        if args.run is not None:
+            episodes = args.baseline_episodes or 0
+            print(f"wrote {report_run(Path(args.run), Path(args.output), episodes, args.baseline_seed)}")
+            return
         command = "python -m harness.report " + " ".join(argv if argv is not None else sys.argv[1:])
         path = build_report(
-            [Path(f) for f in args.log_folder],
+            [Path(f) for f in args.log_folder or []],
             Path(args.output),
-            baseline_episodes=args.baseline_episodes,
+            baseline_episodes=30 if args.baseline_episodes is None else args.baseline_episodes,
             baseline_seed=args.baseline_seed,
             iqm_tasks=args.iqm_tasks,
             paper_csv=Path(args.paper_csv) if args.paper_csv else None,
