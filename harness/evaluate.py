@@ -18,6 +18,7 @@ loaded with ``--trust-pickles`` (rl-zoo asks for the same explicit trust).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from dataclasses import dataclass
@@ -214,8 +215,16 @@ class Args:
         check_int("--fps", self.fps)
 
 
+def _algo_name(algo: str | None) -> str | None:
+    # --algo TD3 or RANDOM: the registered (lower-case) spelling, as harness.train takes it.
+    if algo is None or algo.lower() in BASELINES:
+        return None if algo is None else algo.lower()
+    return registry.canonical(algo)
+
+
 def source_from_args(args: Args) -> AgentSource:
-    """Pick the loading path the flags ask for."""
+    """Pick the loading path the flags ask for (``--algo`` in any case)."""
+    args = dataclasses.replace(args, algo=_algo_name(args.algo))
     given = (("-f", args.folder), ("--model", args.model), ("--repo-id", args.repo_id))
     paths = [name for name, value in given if value]
     if args.algo in BASELINES:

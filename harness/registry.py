@@ -255,20 +255,31 @@ def names() -> list[str]:
     return list(algorithms())
 
 
+def canonical(name: str) -> str:
+    """The registered spelling of ``--algo name``, matched regardless of case (``TD3`` -> ``td3``).
+
+    Registered names are lower case (:class:`AlgoSpec` checks), so ``TD3`` can only mean
+    ``td3``; a name that matches none comes back unchanged, for the caller's check to report.
+    """
+    lowered = name.lower()
+    return lowered if lowered in algorithms() else name
+
+
 def get(name: str) -> AlgoSpec:
-    """The entry of ``--algo name``.
+    """The entry of ``--algo name``, in any case (:func:`canonical`); its ``name`` is the registered spelling.
 
     :raises ConfigError: naming the registered algorithms, with a "did you mean".
     """
     registry = algorithms()
-    if name not in registry:
+    spec = registry.get(canonical(name))
+    if spec is None:
         raise choice_error("--algo", name, list(registry))
-    return registry[name]
+    return spec
 
 
 def known(name: str) -> AlgoSpec | None:
-    """The entry of ``name`` if it is registered here (a report may read runs of plug-ins not installed)."""
-    return algorithms().get(name)
+    """The entry of ``name`` (any case) if it is registered here (a report may read runs of plug-ins not installed)."""
+    return algorithms().get(canonical(name))
 
 
 def _classes(group: str, builtins: dict[str, str], what: str) -> dict[str, str]:

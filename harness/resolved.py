@@ -282,6 +282,8 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     from harness.algos import get_algo
 
     spec = registry.get(args.algo)
+    # --algo TD3 trains td3: its run folder, records and every look-up below use the registered name.
+    args = dataclasses.replace(args, algo=spec.name)
     algo_cls = get_algo(args.algo)
     if args.tensorboard_log or args.track:
         check_tensorboard()
@@ -312,6 +314,7 @@ def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> Resolved
 
     :raises ConfigError: for an invalid flag.
     """
+    args = dataclasses.replace(args, algo=registry.canonical(args.algo))
     if args.algo != resolved.algo or args.env != resolved.task.name:
         theirs = f"{resolved.algo} on {resolved.task.name}"
         raise ConfigError(f"internal: {args.algo} on {args.env} beside an entry of {theirs}")

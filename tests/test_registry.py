@@ -200,3 +200,23 @@ def test_readme_names_the_entry_point_groups() -> None:
     for group in (registry.ALGORITHMS_GROUP, registry.FEATURES_EXTRACTORS_GROUP, registry.POLICIES_GROUP):
         assert group in readme, group
     assert textwrap.dedent("Benchmark your own algorithm") in readme
+
+
+def test_algo_names_are_matched_regardless_of_case() -> None:
+    # Issue 41: --algo TD3 was "must be one of [...], got 'TD3'" with no suggestion.
+    from harness import evaluate
+    from harness.cli_args import parse_args
+    from harness.resolved import resolve
+    from harness.train import parse_args as train_args
+
+    assert [registry.canonical(n) for n in ("TD3", "DrQv2", "nope")] == ["td3", "drqv2", "nope"]
+    assert registry.get("SAC").name == "sac" and registry.known("Ppo") is registry.get("ppo")
+    run = resolve(train_args(["--algo", "TD3", "--env", "reach_site_features", "--seed", "0"]))
+    # The run folder, args.yml and run.yml take the run's args: the registered spelling.
+    assert run.args.algo == run.algo.name == run.resolved.algo == "td3"
+    published = Path(__file__).resolve().parent.parent / "results/cpu_features/hub/td3-reach_site_features"
+    for argv, algo in [
+        (["--algo", "Zero", "--env", "reach_site_features"], "zero"),
+        (["--algo", "TD3", "--model", str(published / "td3-reach_site_features.zip")], "td3"),
+    ]:
+        assert evaluate.source_from_args(parse_args(evaluate.Args, evaluate.build_parser(), argv)).algo == algo
