@@ -11,6 +11,7 @@ registry (``harness.registry``).
 from __future__ import annotations
 
 import inspect
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ from harness.algos import get_algo
 from harness.errors import ConfigError, as_config_error, choice_error
 from harness.rules import REPLAY_BUFFER_CLASSES, ROLLOUT_BUFFER_CLASSES, as_float, as_int
 from harness.run_record import read_yaml
+from harness.suggest import suggestion
 from harness.values import Loader, load_yaml, parse_value
 from wrappers.factory import EnvSettings, check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
@@ -145,7 +147,10 @@ def _check_policy_kwargs(algo: str, policy: str, policy_cls: type, kwargs: Any) 
     }
     for key, value in kwargs.items():
         if key not in allowed:
-            raise choice_error(f"a policy_kwargs key of {algo} {policy}", key, sorted(allowed))
+            # The suggestion first: the list of a policy's arguments runs to hundreds of characters.
+            takes = sorted(allowed)
+            near = suggestion(key, takes)
+            raise ConfigError(f"unknown policy_kwargs key {key!r} for {algo} {policy}.{near} {policy} takes: {takes}")
         if key in choices:
             # rl-zoo writes nn.ReLU; the whitelist holds the class names.
             name = str(value).rsplit(".", 1)[-1]
@@ -206,7 +211,7 @@ def _validate(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> tuple[d
         if key in REJECTED_KEYS:
             raise ConfigError(f"hyperparameter {key!r} is not supported here: {REJECTED_KEYS[key]}")
         if key not in allowed:
-            raise choice_error(f"a hyperparameter of {algo}", key, sorted(allowed - REJECTED_KEYS.keys()))
+            raise unknown_hyperparameter(algo, key, allowed - REJECTED_KEYS.keys())
         if key in rules:
             out[key] = rules[key](key, value)
         elif key in _CHECKED_AFTER:
@@ -224,6 +229,47 @@ def _validate(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> tuple[d
         settings = check_env_kwargs(task.name, out.get("env_kwargs") or {})
     _check_normalize(out, settings.observation.value, defaults.get("gamma"))
     return out, settings
+
+
+def unknown_hyperparameter(algo: str, key: str, allowed: Iterable[str]) -> ConfigError:
+    """The error for a hyperparameter ``algo`` does not take: what the key is first, then what ``algo`` takes.
+
+    A key another registered algorithm takes (``n_epochs`` on ``td3``) says which ones take it
+    (and that they learn on-policy when ``algo`` does not, or the reverse); any other key gets the
+    allowed keys nearest by edit distance (:func:`harness.suggest.closest`), when one is near.
+    The allowed keys come last: the list runs to hundreds of characters.
+
+    :param algo: the ``--algo`` name.
+    :param key: the key given.
+    :param allowed: the keys ``algo`` takes.
+    """
+    takes = sorted(allowed)
+    others = _algorithms_taking(key, algo)
+    if others:
+        # "on-policy ppo takes it, not td3": the kind is named when it is what sets them apart.
+        opposite = {other.off_policy for other in others} == {not registry.get(algo).off_policy}
+        kind = ("off-policy " if others[0].off_policy else "on-policy ") if opposite else ""
+        verb = "takes" if len(others) == 1 else "take"
+        what = f": {kind}{', '.join(other.name for other in others)} {verb} it, not {algo}."
+    else:
+        what = "." + suggestion(key, takes)
+    return ConfigError(f"unknown hyperparameter {key!r} for {algo}{what} {algo} takes: {takes}")
+
+
+def _algorithms_taking(key: str, algo: str) -> list[registry.AlgoSpec]:
+    # The other registered algorithms whose constructor takes key. Only on the error's path: it
+    # imports their classes; one that does not import (a broken plug-in) cannot be asked.
+    found = []
+    for spec in registry.algorithms().values():
+        if spec.name == algo:
+            continue
+        try:
+            takes = key in constructor_defaults(get_algo(spec.name))
+        except ConfigError:
+            continue
+        if takes:
+            found.append(spec)
+    return found
 
 
 def _check_normalize(out: dict[str, Any], observation: str, default_gamma: Any) -> None:

@@ -177,10 +177,8 @@ BAD_SWEEPS: list[tuple[dict[str, Any], str | tuple[str, ...]]] = [
     ({"protocol": "papr"}, "protocol must be one of ['default', 'paper'], got 'papr'. Did you mean: 'paper'?"),
     (
         {"params": {"learning_rat": 1e-3}},
-        (
-            "tiny.yml: ppo on reach_site_features: a hyperparameter of ppo must be one of [",
-            "], got 'learning_rat'. Did you mean: 'learning_rate'",
-        ),
+        "tiny.yml: ppo on reach_site_features: unknown hyperparameter 'learning_rat' for ppo. "
+        "Did you mean: 'learning_rate'? ppo takes: [",
     ),
     ({"env_kwargs": {"action_repeat": 0}}, "action_repeat must be an integer >= 1, got 0"),
     ({"name": "a/b"}, "name must be a folder name"),

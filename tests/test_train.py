@@ -186,19 +186,19 @@ def test_continuing_uses_the_runs_own_hyperparameters(tmp_path: Path, capsys: An
 BAD_INPUT = [
     (["--algo", "sacc"], ("--algo must be one of ['vpg', ", "], got 'sacc'. Did you mean: 'sac'?")),
     (["--env", "reach_sight"], "unknown task 'reach_sight'. Did you mean: 'reach_site'"),
+    # The suggestion first, before the long list of what the algorithm takes (issue 41).
     (
         ["-params", "learning_rat:1e-3"],
-        (
-            "a hyperparameter of sac must be one of ['batch_size', ",
-            "], got 'learning_rat'. Did you mean: 'learning_rate'",
-        ),
+        "unknown hyperparameter 'learning_rat' for sac. Did you mean: 'learning_rate'? sac takes: ['batch_size', ",
     ),
+    # Another algorithm's key is named as such, not "corrected" to the nearest of this one's.
+    (["-params", "n_epochs:3"], "unknown hyperparameter 'n_epochs' for sac: on-policy ppo takes it, not sac. sac"),
     (["-params", "batch_size:many"], "hyperparameter batch_size must be an integer >= 2, got 'many'"),
     (["-params", "gamma:1.5"], "hyperparameter gamma must be in (0.0, 1.0], got 1.5"),
     (["-params", "tau:-0.1"], "hyperparameter tau must be in [0.0, 1.0], got -0.1"),
     (
         ["-params", "policy_kwargs:{net_arc: [8]}"],
-        ("a policy_kwargs key of sac MlpPolicy must be one of [", "], got 'net_arc'. Did you mean: 'net_arch'?"),
+        "unknown policy_kwargs key 'net_arc' for sac MlpPolicy. Did you mean: 'net_arch'? MlpPolicy takes: [",
     ),
     (["-params", "policy_kwargs:dict(net_arch=__import__('os').getcwd())"], "unsupported expression"),
     (

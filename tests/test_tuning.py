@@ -324,7 +324,7 @@ BAD_INPUT = [
     (["--n-evaluations", "301"], "--n-evaluations 301 exceeds the budget of 300 steps"),
     (["--trial-id", "1"], "--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize"),
     (["--export-best", "best.json"], "--export-best takes a .yml/.yaml path, got 'best.json'"),
-    (["-params", "learning_rat:1e-3"], "], got 'learning_rat'. Did you mean: 'learning_rate'"),
+    (["-params", "learning_rat:1e-3"], "unknown hyperparameter 'learning_rat' for sac. Did you mean: 'learning_rate'?"),
 ]
 
 
