@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import re
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, TypeVar
 
@@ -20,6 +21,27 @@ if TYPE_CHECKING:
     ArgsT = TypeVar("ArgsT", bound=DataclassInstance)
 else:
     ArgsT = TypeVar("ArgsT")
+
+
+#: A help text that states its flag's default itself: "(default: SQLite in the log folder)".
+_OWN_DEFAULT = re.compile(r"\(default\b|\bdefault:")
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """``ArgumentDefaultsHelpFormatter`` that appends a flag's default once, and only where it says something.
+
+    argparse's appends ``(default: X)`` to every flag: after a help text that states its default
+    already (``(default: <algo>-<task>) (default: None)``), as ``(default: None)`` or
+    ``(default: )`` where leaving the flag out is the default, and ``(default: False)`` on
+    switches. This one leaves those out and appends every other default as argparse does.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        unsaid = action.default is None or action.default == "" or action.default == [] or action.nargs == 0
+        if unsaid or action.default is argparse.SUPPRESS or _OWN_DEFAULT.search(text):
+            return action.help
+        return super()._get_help_string(action)
 
 
 def from_namespace(cls: type[ArgsT], namespace: argparse.Namespace, exclude: Iterable[str] = ()) -> ArgsT:

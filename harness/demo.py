@@ -12,14 +12,13 @@ import time
 
 import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
 from harness.baselines import run_baseline
+from harness.cli_args import HelpFormatter
 from harness.errors import run_cli
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     """Parse the demo's flags."""
-    parser = argparse.ArgumentParser(
-        description=__doc__.splitlines()[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
-    )
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], formatter_class=HelpFormatter)
     parser.add_argument("--task", default="reach_site", help="task to play an episode of")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--render-quality", default="default", choices=["default", "fast"])

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import wrappers  # noqa: F401  (first: MUJOCO_GL and the torch/dm_control import order)
 from harness import registry, run_record, threads, tracking, tuning
+from harness.cli_args import HelpFormatter
 from harness.config import PROTOCOLS
 from harness.errors import run_cli
 from harness.resolved import ResolvedRun, TrainArgs, resolve
@@ -34,7 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m harness.train",
         description=__doc__.splitlines()[0],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--algo", required=True, help=f"one of: {', '.join(registry.names())}")
     p.add_argument("--env", required=True, help="task name (reach_site, reach_site_features, ...) or gym id")

@@ -85,7 +85,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the tuning flags (rl-zoo's, plus ``--n-seeds`` and ``--export-best``) to ``parser``."""
     g = parser.add_argument_group("hyperparameter tuning (-optimize)")
     g.add_argument("-optimize", "--optimize-hyperparameters", action="store_true", help="tune with Optuna")
-    g.add_argument("--n-trials", type=int, default=500, help="trials of this process (default 500)")
+    g.add_argument("--n-trials", type=int, default=500, help="trials of this process")
     g.add_argument(
         "--max-total-trials", type=int, default=None, help="trials of the study, all workers (replaces --n-trials)"
     )
