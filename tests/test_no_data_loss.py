@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import zipfile
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -192,7 +193,7 @@ def test_collect_refuses_a_destination_holding_another_run(tmp_path: Path, capsy
     logs, results = tmp_path / "logs", tmp_path / "results"
     fake_sweep_run(logs / "tiny", "this one", {"seed": 0, "n_timesteps": 300})
     collect = ["collect", str(sweep_file), "-f", str(logs), "--to", str(results)]
-    cases = {
+    cases: dict[str, Callable[[Path], Path]] = {
         # Another setting, collected earlier with its model (--keep-models).
         "other settings": lambda root: fake_sweep_run(root, "other", {"seed": 0, "n_timesteps": 999}),
         # The same settings, trained again after the first copy was collected.
