@@ -13,8 +13,13 @@ from __future__ import annotations
 
 import contextlib
 import difflib
+import importlib
+import importlib.metadata
+import importlib.util
+import os
 import sys
 from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
 
 
 def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
@@ -73,6 +78,28 @@ def check_int(what: str, value: object, minimum: int | None = 1, error: type[Har
     return value
 
 
+def check_output_file(what: str, path: str | Path, error: type[HarnessError] = ConfigError) -> Path:
+    """Return ``path`` as a :class:`~pathlib.Path` when a file can be written there, else raise.
+
+    For an output flag checked before the work whose result it receives (an evaluation's
+    ``--json``): a path that is a folder, that has a file among its parents, or whose nearest
+    existing folder (or the file itself) may not be written would otherwise fail only at the end.
+
+    :param what: names the flag (``"--json"``).
+    :raises HarnessError: one line naming the path and what is wrong, as ``error``.
+    """
+    target = Path(path)
+    if target.is_dir():
+        raise error(f"{what} {str(target)!r} is a folder; give a file name")
+    existing = next(p for p in (target.parent, *target.parent.parents) if p.exists() or p == p.parent)
+    if not existing.is_dir():
+        raise error(f"{what} {str(target)!r}: {str(existing)!r} is a file where a folder is expected")
+    # The folder that would receive the file (or the folders made on the way), or the file itself.
+    if not os.access(existing, os.W_OK | os.X_OK) or (target.exists() and not os.access(target, os.W_OK)):
+        raise error(f"{what} {str(target)!r}: {str(target if target.exists() else existing)!r} is not writable")
+    return target
+
+
 #: The lower packages' error bases, by module: exceptions the user can fix, like HarnessError.
 _LOWER_ERRORS = (("wrappers.errors", "WrappersError"), ("drqv2.errors", "DrQV2Error"))
 
@@ -109,16 +136,99 @@ def as_config_error() -> Iterator[None]:
         raise ConfigError(str(exc)) from None
 
 
-def run_cli(body: Callable[[], object]) -> int:
-    """Run a command-line entry point's body and return its exit code.
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
 
-    An error of :func:`user_error_types` (bad input the user can fix, from the harness or from
-    ``wrappers``/``drqv2``) becomes one ``error: ...`` line on stderr and exit code 2, with no
-    traceback; anything else is a bug and propagates.
+
+def os_error_line(exc: OSError) -> str:
+    """One line for a file-system error: the path, and what is wrong with it.
+
+    ``"'/ro/result.json': Permission denied"``; where a path's parent is a file
+    (``NotADirectoryError``, or ``FileExistsError`` from making a folder) the line names that file:
+    ``"'/x/out.json': '/x' is a file where a folder is expected"``. An error that names no path
+    (a full disk on ``write``) says so by its class and reason alone.
+    """
+    reason = exc.strerror or _one_line(str(exc)) or type(exc).__name__
+    paths = [p for p in (exc.filename, exc.filename2) if isinstance(p, str | bytes | Path)]
+    if not paths:
+        return f"{type(exc).__name__}: {reason}"
+    path = Path(os.fsdecode(paths[0]))
+    if isinstance(exc, NotADirectoryError | FileExistsError):
+        # The first file among the path and its parents is what stands where a folder should be.
+        blocking = next((p for p in (path, *path.parents) if p.exists() and not p.is_dir()), None)
+        if blocking == path:
+            return f"{str(path)!r} is a file where a folder is expected"
+        if blocking is not None:
+            return f"{str(path)!r}: {str(blocking)!r} is a file where a folder is expected"
+    if isinstance(exc, IsADirectoryError):
+        return f"{str(path)!r} is a folder where a file is expected"
+    shown = " -> ".join(repr(os.fsdecode(p)) for p in paths)
+    return f"{shown}: {reason}"
+
+
+#: Entry-point groups of this project's plug-ins (``harness.registry``) all start with this.
+PLUGIN_GROUP_PREFIX = "rmbench."
+
+
+def plugin_error_line(exc: BaseException) -> str | None:
+    """One line naming the distribution and entry point whose import raised ``exc``, or ``None``.
+
+    A plug-in's module may raise anything while it is imported (``RuntimeError``,
+    ``SyntaxError``, ...), not only the ``ImportError`` the registry turns into its own error.
+    The traceback tells which module was being imported: each ``importlib.import_module`` call
+    on the way (the registry's and ``EntryPoint.load``'s) holds the module's name; the entry
+    points of :data:`PLUGIN_GROUP_PREFIX` groups that name that module are the culprits.
+    """
+    importing: list[str] = []
+    tb = exc.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        if frame.f_code is importlib.import_module.__code__:
+            name, package = frame.f_locals.get("name"), frame.f_locals.get("package")
+            if isinstance(name, str):
+                with contextlib.suppress(ImportError, ValueError):
+                    importing.append(importlib.util.resolve_name(name, package) if name.startswith(".") else name)
+        tb = tb.tb_next
+    if not importing:
+        return None
+    found = [
+        ep
+        for dist in importlib.metadata.distributions()
+        for ep in dist.entry_points
+        if ep.group.startswith(PLUGIN_GROUP_PREFIX) and ep.module in importing
+    ]
+    if not found:
+        return None
+    entries = ", ".join(f"{ep.name!r} ({ep.group})" for ep in found)
+    dist = found[0].dist
+    source = f"{dist.name} {dist.version}" if dist is not None else "an unknown distribution"
+    return (
+        f"plug-in entry point {entries} of {source} failed to load {found[0].value} "
+        f"({type(exc).__name__}: {_one_line(str(exc))}); fix or uninstall {dist.name if dist else 'it'}"
+    )
+
+
+def run_cli(body: Callable[[], object]) -> int:
+    """Run a command-line entry point's body and return its exit code: the CLIs' one boundary.
+
+    Three kinds of failure become one ``error: ...`` line on stderr and exit code 2, with no
+    traceback: an error of :func:`user_error_types` (bad input the user can fix, from the harness
+    or from ``wrappers``/``drqv2``); any exception raised while a plug-in's module is imported
+    (:func:`plugin_error_line`, naming its distribution and entry point, whatever it raised);
+    and an ``OSError`` (:func:`os_error_line`, naming the path: an unwritable output, a file
+    where a folder is expected). Anything else is a bug and propagates.
     """
     try:
         body()
-    except user_error_types() as exc:
-        print(f"error: {exc}", file=sys.stderr)
+    except Exception as exc:
+        # The plug-in first: an OSError or a harness error raised inside its import is its fault.
+        line = plugin_error_line(exc)
+        if line is None and isinstance(exc, user_error_types()):
+            line = str(exc)
+        if line is None and isinstance(exc, OSError):
+            line = os_error_line(exc)
+        if line is None:
+            raise
+        print(f"error: {line}", file=sys.stderr)
         return 2
     return 0

@@ -43,7 +43,7 @@ from harness.agents import (
 from harness.baselines import BASELINES, baseline_policy
 from harness.cli_args import parse_args
 from harness.devices import check_device
-from harness.errors import ConfigError, check_int, choice_error, run_cli
+from harness.errors import ConfigError, check_int, check_output_file, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
 
 #: Default first episode seed: apart from training seeds (small) and training-time evaluation (+1e6).
@@ -320,6 +320,10 @@ def main(argv: list[str] | None = None) -> int:
         from harness.values import parse_key_values
 
         args = parse_args(Args, build_parser(), argv)
+        # Checked before the episodes are played: otherwise their result is lost at the end.
+        for flag, path in (("--json", args.json), ("--video", args.video)):
+            if path is not None and path != "-":
+                check_output_file(flag, path)
         source = source_from_args(args)
         threads.apply(args.num_threads, source.task)
         result = evaluate(
