@@ -277,3 +277,36 @@ def test_a_diverged_simulation_ends_the_episode_instead_of_the_run() -> None:
     env.reset()
     assert env.step(zero)[2:4] == (False, False)
     env.close()
+
+
+def test_dm_controls_ik_retry_warning_is_silenced_and_nothing_else(caplog: pytest.LogCaptureFixture) -> None:
+    # Issue 41: "WARNING:absl:Failed to converge after 99 steps" in every command. Seed 1000031
+    # (an evaluation seed: training seed 31 + 1e6) makes reach_site's initializer retry its
+    # inverse kinematics once; a filter placed before ours sees the record, no handler does.
+    import logging
+
+    from absl import logging as absl_logging
+
+    from wrappers.factory import IK_NOT_CONVERGED, QuietIKRetries
+
+    seen: list[str] = []
+
+    class Spy(logging.Filter):
+        def filter(self, record: logging.LogRecord) -> bool:
+            seen.append(str(record.msg))
+            return True
+
+    env = wrappers.make_env("reach_site_features")
+    logger = logging.getLogger("absl")
+    assert sum(isinstance(f, QuietIKRetries) for f in logger.filters) == 1
+    spy = Spy()
+    logger.filters.insert(0, spy)
+    try:
+        with caplog.at_level(logging.WARNING):
+            env.reset(seed=1_000_031)
+            absl_logging.warning("another absl warning")
+    finally:
+        logger.removeFilter(spy)
+        env.close()
+    assert IK_NOT_CONVERGED in seen
+    assert [r.getMessage() for r in caplog.records if r.name == "absl"] == ["another absl warning"]

@@ -8,6 +8,7 @@ a keyword argument, so ``gym.make(id, **env_kwargs)`` and YAML ``env_kwargs`` ca
 from __future__ import annotations
 
 import enum
+import logging
 from dataclasses import dataclass
 from typing import Any
 
@@ -143,10 +144,40 @@ def check_env_kwargs(task: str, env_kwargs: dict[str, Any]) -> EnvSettings:
     return resolve_settings(task, **{k: v for k, v in env_kwargs.items() if k != "render_mode"})
 
 
+#: What dm_control's inverse kinematics (``dm_control/utils/inverse_kinematics.py``) logs through
+#: absl when one attempt does not converge: ``WARNING:absl:Failed to converge after 99 steps``.
+IK_NOT_CONVERGED = "Failed to converge after %i steps: err_norm=%3g"
+
+
+class QuietIKRetries(logging.Filter):
+    """Drops dm_control's "Failed to converge" IK warning; every other absl record passes.
+
+    At every reset the Jaco tasks place the arm's hand at a random pose by inverse kinematics
+    (composer's ``ToolCenterPointInitializer``). A failed attempt is retried from random joints
+    and then with a new target pose, and an episode whose attempts all fail is initialised again
+    (``EpisodeInitializationError``): the warning is an expected retry, not a fault, and it
+    printed in every command (issue 41; 8 of 100 resets of reach_site_features here). Removing this
+    filter from ``logging.getLogger("absl")`` shows them again.
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        """Whether ``record`` is printed: all but the IK retry's."""
+        return record.msg != IK_NOT_CONVERGED
+
+
+def _quiet_ik_retries() -> None:
+    # absl logs through the standard "absl" logger; a filter there drops the record before any
+    # handler (absl's own or the root logger's) formats it. Added once per process.
+    logger = logging.getLogger("absl")
+    if not any(isinstance(f, QuietIKRetries) for f in logger.filters):
+        logger.addFilter(QuietIKRetries())
+
+
 def _load_dm_env(task: TaskSpec, seed: int | None, quality: RenderQuality) -> Any:
     # Imported here, not at module top: wrappers/__init__ must choose MUJOCO_GL first.
     from dm_control import manipulation
 
+    _quiet_ik_retries()
     env = manipulation.load(task.dm_control_name, seed=seed)
     if quality is not RenderQuality.DEFAULT:
         apply_render_quality(env.task.root_entity.mjcf_model, quality)
