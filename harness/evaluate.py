@@ -41,7 +41,7 @@ from harness.agents import (
     make_env,
 )
 from harness.baselines import BASELINES, baseline_policy
-from harness.cli_args import parse_args
+from harness.cli_args import HelpFormatter, parse_args
 from harness.devices import check_device
 from harness.errors import ConfigError, check_int, check_output_file, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
@@ -148,7 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m harness.evaluate",
         description=__doc__.splitlines()[0],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--algo", help=f"one of: {', '.join([*registry.names(), *BASELINES])}")
     p.add_argument("--env", help="task name (required with -f or --algo random/zero)")

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from harness import train
+from harness import evaluate, train
 from harness.cli_args import HelpFormatter
 
 
@@ -42,3 +42,9 @@ def test_train_help_has_no_repeated_or_empty_defaults(monkeypatch: pytest.Monkey
         assert not re.search(r"\(default: (None|False|\[\])?\)", line), line
     assert "--n-trials N_TRIALS   trials of this process (default: 500)" in text
     assert "(default: 25000)" in text, "defaults that are values are still shown"
+
+
+def test_evaluate_help_has_no_empty_defaults(monkeypatch: pytest.MonkeyPatch) -> None:
+    text = _help(evaluate.build_parser(), monkeypatch)
+    assert not re.search(r"\(default: (None|False|\[\])?\)", text)
+    assert "seed of the first episode (default: 2000000)" in text
