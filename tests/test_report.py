@@ -237,7 +237,17 @@ def test_report_on_partial_data_labels_it_and_writes_every_file(tmp_path: Path) 
     out = tmp_path / "out"
     path = build_report(logs, out, baseline_episodes=0, command="python -m harness.report -f logs -o out")
     text = path.read_text()
-    for name in ("report.md", "mer.md", "mer.csv", "final.md", "final.csv", "iqm.csv", "curves.png", "bars.png"):
+    for name in (
+        "report.md",
+        "mer.md",
+        "mer.csv",
+        "final.md",
+        "final.csv",
+        "iqm.csv",
+        "curves.png",
+        "training_curves.png",
+        "bars.png",
+    ):
         assert (out / name).stat().st_size > 0, name
     assert (out / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "budgets differ: 200-400" in text  # sac seeds ran 400 and 200 steps

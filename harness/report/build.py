@@ -8,7 +8,7 @@ from pathlib import Path
 from harness import run_record
 from harness.errors import ConfigError
 from harness.report import reference_check
-from harness.report.plots import plot_algo_bars, plot_bars, plot_curves
+from harness.report.plots import plot_algo_bars, plot_bars, plot_curves, plot_eval_curves
 from harness.report.reference import baseline_cells, load_paper
 from harness.report.reference_curves import reference_bands
 from harness.report.runs import Run, algo_key, algos_for, group, load_runs, row_task, unique_runs
@@ -96,7 +96,8 @@ def build_report(
         [{"algo": a.algo, "iqm": a.iqm, "ci_low": a.low, "ci_high": a.high, "tasks": " ".join(a.tasks),
           "runs_per_task": a.runs_per_task} for a in aggs],
     )  # fmt: skip
-    plot_curves(grouped, baselines, out / "curves.png", curve_style, references)
+    plot_eval_curves(grouped, finals, baselines, out / "curves.png", final_window, references)
+    plot_curves(grouped, baselines, out / "training_curves.png", curve_style, references)
     plot_bars(mer, baselines, out / "bars.png")
     plot_algo_bars(mer, baselines, out / "algo_bars.png")
     # Missing means missing from what was asked for: the sweep files the runs came from, else
@@ -139,7 +140,9 @@ def build_report(
         final_md,
         "## Figures",
         "",
-        "![learning curves](curves.png)",
+        "![evaluation curves: deterministic episodes, up to each row's matched budget](curves.png)",
+        "",
+        "![training curves: training episodes, exploration on](training_curves.png)",
         "",
         *(f"- {row}: {c.label} from {c.source}, {c.licence}" for row, c in references.items()),
         *(f"- {note}" for note in reference_notes),

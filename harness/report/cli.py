@@ -13,9 +13,13 @@ Writes into the output folder:
   at the largest env-step budget every run of the task reached (matched budgets), mean and std
   over seeds; and across tasks the interquartile mean with 95% stratified-bootstrap confidence
   intervals (rliable).
-- ``curves.png``: training episode return vs agent steps, one panel per task, a trailing moving
-  average over 10 episodes (over fewer at the start, never zero-padded), mean and one std over
-  seeds; ``bars.png``: MER per algorithm, one panel per task.
+- ``curves.png``, the headline: evaluation return (``evaluations.npz``: deterministic episodes,
+  as rl-zoo and the paper evaluate) vs agent steps, one panel per row, mean and one std over
+  seeds up to the matched budget, each seed smoothed over ``--final-window`` evaluations, so
+  each curve ends at ``final.md``'s figure; ``training_curves.png``: training episode return
+  (exploration on), a trailing mean of up to 10 episodes (never zero-padded), mean and one std
+  over seeds; x in control steps where a panel's runs differ in action repeat;
+  ``bars.png``: MER per algorithm, one panel per task.
 - ``report.md``: all of the above with the runs' commits, machines and budgets.
 
 Partial data is labelled rather than hidden: seed counts are printed with every number, runs of
@@ -72,7 +76,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--curve-style",
         default="default",
         choices=CURVE_STYLES,
-        help="curves.png: default (every episode, control steps) or paper (Fig. 2: 2000-step blocks)",
+        help="training_curves.png: default (every episode, agent steps) or paper (Fig. 2: 2000-control-step blocks)",
     )
     p.add_argument(
         "--final-window",

@@ -21,21 +21,70 @@ def moving_average(values: np.ndarray, window: int = MOVING_AVERAGE) -> np.ndarr
     return (csum[idx] - csum[start]) / (idx - start)
 
 
-def seed_band(runs: Sequence[Run], points: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Mean and std over seeds of the smoothed curves on a common grid of control steps.
+def common_action_repeat(runs: Sequence[Run]) -> int | None:
+    """The action repeat all ``runs`` share, or ``None`` when they differ.
+
+    A figure whose runs share one counts agent steps (what ``-n`` counts) on its x axis;
+    otherwise control steps (simulated time), the one unit in which they compare.
+    """
+    repeats = {r.action_repeat for r in runs}
+    return repeats.pop() if len(repeats) == 1 else None
+
+
+def step_axis_label(action_repeat: int | None) -> str:
+    """The x label for :func:`common_action_repeat`'s choice."""
+    if action_repeat is None:
+        return "control steps (0.04 s of simulated time; the runs' action repeats differ)"
+    return f"agent steps (x {action_repeat} = control steps)"
+
+
+def seed_band(
+    runs: Sequence[Run], points: int = 200, agent_steps: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Mean and std over seeds of the smoothed training curves on a common grid of steps.
 
     The x axis is simulated time (control steps), the same for every algorithm whatever its
-    action repeat. Each seed contributes only between its first and last episode, so runs of
-    different lengths do not drag the mean; the fourth array counts the seeds at each point.
+    action repeat, or with ``agent_steps`` agent steps (for runs of one action repeat). Each
+    seed contributes only between its first and last episode, so runs of different lengths do
+    not drag the mean; the fourth array counts the seeds at each point.
     """
-    end = max(int(r.control_end[-1]) for r in runs)
+    ends = [r.episode_end if agent_steps else r.control_end for r in runs]
+    end = max(int(e[-1]) for e in ends)
     grid = np.linspace(0, end, points)
     curves = np.full((len(runs), points), np.nan)
-    for i, r in enumerate(runs):
+    for i, (r, x) in enumerate(zip(runs, ends, strict=True)):
         smooth = moving_average(r.returns)
-        inside = (grid >= r.control_end[0]) & (grid <= r.control_end[-1])
-        curves[i, inside] = np.interp(grid[inside], r.control_end, smooth)
+        inside = (grid >= x[0]) & (grid <= x[-1])
+        curves[i, inside] = np.interp(grid[inside], x, smooth)
     return (grid, *_nan_mean_std(curves))
+
+
+def eval_band(
+    runs: Sequence[Run], budget: int | None, window: int = 1, agent_steps: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Evaluation curve over seeds: mean and population std of each seed's last ``window`` evaluations.
+
+    At each evaluation step every seed has, up to ``budget``, each seed contributes the mean of
+    its last ``window`` evaluations at or before that step.
+
+    With the report's matched budget and final window, the curve's last point is the seed mean
+    that ``final.md`` gives. x: agent steps, or control steps without ``agent_steps`` (the runs
+    of one cell share their action repeat).
+
+    :return: x, mean, std, and the number of seeds.
+    """
+    steps = [set(r.eval_steps.tolist()) for r in runs if len(r.eval_steps)]
+    if len(steps) < len(runs) or not runs:
+        return np.empty(0), np.empty(0), np.empty(0), 0
+    common = sorted(s for s in set.intersection(*steps) if budget is None or s <= budget)
+    values = np.full((len(runs), len(common)), np.nan)
+    for i, r in enumerate(runs):
+        for j, step in enumerate(common):
+            value = r.final_eval(step, window)
+            values[i, j] = np.nan if value is None else value
+    keep = ~np.isnan(values).any(axis=0)
+    x = np.array(common, dtype=np.float64)[keep] * (1 if agent_steps else runs[0].action_repeat)
+    return x, values[:, keep].mean(axis=0), values[:, keep].std(axis=0), len(runs)
 
 
 def _nan_mean_std(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -1,4 +1,4 @@
-"""The report's figures (matplotlib, Agg backend): learning curves and MER bars."""
+"""The report's figures (matplotlib, Agg backend): evaluation and training curves, MER bars."""
 
 from __future__ import annotations
 
@@ -9,7 +9,16 @@ from typing import Any
 import numpy as np
 
 from harness import registry
-from harness.report.curves import MOVING_AVERAGE, PAPER_BLOCK, panel_order, paper_band, seed_band
+from harness.report.curves import (
+    MOVING_AVERAGE,
+    PAPER_BLOCK,
+    common_action_repeat,
+    eval_band,
+    panel_order,
+    paper_band,
+    seed_band,
+    step_axis_label,
+)
 from harness.report.reference import BASELINE_ROWS
 from harness.report.reference_curves import ReferenceCurve
 from harness.report.runs import Run, algo_key, display_name
@@ -57,13 +66,14 @@ def plot_curves(
     style: str = "default",
     references: dict[str, ReferenceCurve] | None = None,
 ) -> Path:
-    """The learning-curves figure, one panel per table row, x in simulated time.
+    """The training-curves figure (training episodes, exploration on), one panel per table row.
 
-    ``default``: every episode at its control step, a 10-episode trailing mean, one std over
-    seeds. ``paper``: Fig. 2 of the paper: x = 2000-control-step blocks, the block's mean
-    episode return smoothed over ten blocks, one std over seeds, the paper's panel order.
-    ``references``: a published curve per row (:mod:`harness.report.reference_curves`), drawn
-    in black over the x range of the row's runs.
+    ``default``: every episode at its agent step (control steps when a panel's runs differ in
+    action repeat), a trailing mean of up to 10 episodes, one std over seeds. ``paper``: Fig. 2
+    of the paper: x = 2000-control-step blocks, the block's mean episode return smoothed over
+    ten blocks, one std over seeds, the paper's panel order. ``references``: a published curve
+    per row (:mod:`harness.report.reference_curves`), drawn in black over the x range of the
+    row's runs.
     """
     import matplotlib.pyplot as plt
 
@@ -71,18 +81,22 @@ def plot_curves(
     colors = _colors([a for seeds_by_algo in grouped.values() for a in seeds_by_algo])
     for ax, (row, title) in zip(axes, panel_order(list(grouped), style), strict=True):
         end = 0.0
+        repeat = common_action_repeat([r for seeds in grouped[row].values() for r in seeds])
         for algo, seeds in grouped[row].items():
-            grid, mean, std, _ = paper_band(seeds) if style == "paper" else seed_band(seeds)
+            if style == "paper":
+                grid, mean, std, _ = paper_band(seeds)
+            else:
+                grid, mean, std, _ = seed_band(seeds, agent_steps=repeat is not None)
             color = colors.get(algo)
-            ax.plot(grid, mean, color=color, label=f"{algo} (n={len(seeds)})")
+            ax.plot(grid, mean, color=color, label=f"{display_name(algo)} (n={len(seeds)})")
             ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
             end = max(end, float(grid[-1]))
         if references and row in references:
-            _draw_reference(ax, references[row], end, PAPER_BLOCK if style == "paper" else 1)
-        for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
-            if policy in baselines.get(row, {}):
-                ax.axhline(baselines[row][policy].mean, color="gray", linestyle=line, label=policy)
-        ax.set_title(title)
+            per_x = PAPER_BLOCK if style == "paper" else (repeat or 1)
+            _draw_reference(ax, references[row], end, per_x)
+        _baseline_lines(ax, baselines.get(row, {}))
+        _band_legend(ax, "±1 std over seeds")
+        ax.set_title(f"{title}: training episodes", fontsize=9)
         if style == "paper":
             ax.set_xlabel(f"training episode ({PAPER_BLOCK} control steps)")
             ax.set_ylabel("episode reward (10-episode average)")
@@ -90,18 +104,80 @@ def plot_curves(
             from matplotlib.ticker import FuncFormatter
 
             ax.xaxis.set_major_formatter(FuncFormatter(step_label))
-            ax.set_xlabel("control steps (0.04 s of simulated time each)")
-            ax.set_ylabel(f"episode return ({MOVING_AVERAGE}-episode moving average)")
-        ax.legend(fontsize=7)
+            ax.set_xlabel(step_axis_label(repeat))
+            ax.set_ylabel(f"training episode return (trailing mean of up to {MOVING_AVERAGE})", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
+def plot_eval_curves(
+    grouped: dict[str, dict[str, list[Run]]],
+    finals: dict[str, tuple[int | None, dict[str, list[float]]]],
+    baselines: dict[str, dict[str, Cell]],
+    path: Path,
+    window: int = 1,
+    references: dict[str, ReferenceCurve] | None = None,
+) -> Path:
+    """The headline figure: evaluation curves (deterministic episodes, ``evaluations.npz``), one panel per row.
+
+    Each algorithm's curve is the mean over seeds, at each evaluation, of each seed's mean of its
+    last ``window`` evaluations (the report's ``--final-window``), up to the row's matched
+    budget, so its last point is the seed mean ``final.md`` gives; shaded: one std over seeds.
+    ``references``: a published evaluation curve, drawn in black.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter
+
+    fig, axes = _panels(len(grouped))
+    colors = _colors([a for seeds_by_algo in grouped.values() for a in seeds_by_algo])
+    for ax, row in zip(axes, grouped, strict=True):
+        budget = finals.get(row, (None, {}))[0]
+        repeat = common_action_repeat([r for seeds in grouped[row].values() for r in seeds])
+        end = 0.0
+        for algo, seeds in grouped[row].items():
+            x, mean, std, n = eval_band(seeds, budget, window, agent_steps=repeat is not None)
+            if not len(x):
+                continue
+            color = colors.get(algo)
+            ax.plot(x, mean, color=color, marker=".", label=f"{display_name(algo)} (n={n})")
+            ax.fill_between(x, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
+            end = max(end, float(x[-1]))
+        if references and row in references and end > 0:
+            _draw_reference(ax, references[row], end, repeat or 1)
+        _baseline_lines(ax, baselines.get(row, {}))
+        _band_legend(ax, "±1 std over seeds")
+        ax.set_title(f"{row}: evaluation (deterministic policy)", fontsize=9)
+        ax.xaxis.set_major_formatter(FuncFormatter(step_label))
+        ax.set_xlabel(step_axis_label(repeat))
+        what = "evaluation return" if window == 1 else f"evaluation return (mean of the last {window} evaluations)"
+        ax.set_ylabel(what, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _baseline_lines(ax: Any, cells: dict[str, Cell]) -> None:
+    for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+        if policy in cells:
+            ax.axhline(cells[policy].mean, color="gray", linestyle=line, label=f"{policy} policy (mean)")
+
+
+def _band_legend(ax: Any, band: str) -> None:
+    # Every mark named: the lines' own entries, then one grey patch for what the shading means.
+    from matplotlib.patches import Patch
+
+    handles, _ = ax.get_legend_handles_labels()
+    handles.append(Patch(facecolor="gray", alpha=0.3, label=f"shaded: {band}"))
+    ax.legend(handles=handles, fontsize=7)
+
+
 def _draw_reference(ax: Any, curve: ReferenceCurve, end: float, per_x: int) -> None:
-    # Frames are control steps; the paper style counts 2000-control-step blocks. Up to the
-    # first reference point past the runs' end, so the band spans what the runs span.
+    # Frames are control steps; an agent-step axis divides by the action repeat, the paper
+    # style counts 2000-control-step blocks. Up to the first reference point past the runs'
+    # end, so the band spans what the runs span.
     frames, mean, std, _ = curve.band()
     x = frames / per_x
     keep = x <= end
