@@ -106,6 +106,12 @@ def build_parser() -> argparse.ArgumentParser:
     collect.add_argument("-f", "--log-folder", default="logs")
     collect.add_argument("--to", required=True, help="destination log folder (the sweep folder is made inside it)")
     collect.add_argument("--keep-models", action="store_true", help="also copy the final model zips")
+    collect.add_argument(
+        "--include-unfinished",
+        action="store_true",
+        help="also copy the small files of runs still training or interrupted (their evaluations so far; "
+        "the report skips them until they finish)",
+    )
 
     worker = sub.add_parser(
         "worker", help="(internal) train one run of a sweep", formatter_class=argparse.ArgumentDefaultsHelpFormatter
@@ -186,12 +192,13 @@ class PlanArgs:
 
 @dataclass(frozen=True)
 class CollectArgs:
-    """``collect``'s flags: the sweep file, the log folder, the destination, and ``--keep-models``."""
+    """``collect``'s flags: the sweep file, the log folder, the destination and what to copy (see the parser)."""
 
     sweep: str
     log_folder: str
     to: str
     keep_models: bool
+    include_unfinished: bool = False
 
     def __post_init__(self) -> None:
         """Refuse a log folder that does not exist: a typo would copy nothing and say so quietly."""
@@ -507,9 +514,14 @@ def command_collect(args: CollectArgs) -> int:
         raise SweepError(f"--to {args.to}: {target} is inside the sweep folder {root}; collect to a folder outside it")
     ignore = [p for p in LARGE_OR_LIVE if not (args.keep_models and p == "*.zip")]
     pending: list[tuple[Path, Path]] = []
+    unfinished = 0
     for state in (run_state(r, root) for r in sweep.runs):
         if state.status != "done":
-            continue
+            # A run still training (or stopped) has records, monitor rows and evaluations so
+            # far; its run.yml says so, and the report skips it until it is done.
+            if not (args.include_unfinished and state.status in ("running", "interrupted")):
+                continue
+            unfinished += 1
         destination = state.spec.folder(target)
         if _collected(state.folder, destination, args.keep_models):
             continue
@@ -525,7 +537,11 @@ def command_collect(args: CollectArgs) -> int:
             if words and Path(words[0]).is_absolute():
                 command.write_text(" ".join(["python", *words[1:]]))
         copied += 1
-    print(f"copied {copied} finished runs to {target}")
+    print(
+        f"copied {copied - unfinished} finished runs"
+        + (f" and {unfinished} unfinished" if unfinished else "")
+        + f" to {target}"
+    )
     return 0
 
 

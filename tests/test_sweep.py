@@ -308,6 +308,25 @@ def test_collect_copies_small_files_and_the_models_when_asked(tmp_path: Path, ca
     assert not (logs / "tiny" / "copy").exists()
 
 
+def test_collect_copies_an_unfinished_runs_evaluations_only_when_asked(tmp_path: Path, capsys: Any) -> None:
+    logs, results = tmp_path / "logs", tmp_path / "results"
+    sweep = write_sweep(tmp_path, seeds=[0])
+    run_sweep("run", str(sweep), "-f", str(logs))
+    source = logs / "tiny" / "ppo" / "reach_site_features_1"
+    # The run as a stopped one looks: no done.yml, its progress so far (interrupted).
+    (source / "done.yml").unlink()
+    (source / "progress.yml").write_text("num_timesteps: 128\n")
+    collect = ["collect", str(sweep), "-f", str(logs), "--to", str(results)]
+    assert main(collect) == 0
+    assert "copied 0 finished runs to" in capsys.readouterr().out
+    run = results / "tiny" / "ppo" / "reach_site_features_1"
+    assert not run.exists()
+    assert main([*collect, "--include-unfinished"]) == 0
+    assert "copied 0 finished runs and 1 unfinished to" in capsys.readouterr().out
+    assert (run / "evaluations.npz").read_bytes() == (source / "evaluations.npz").read_bytes()
+    assert not (run / "progress.yml").exists() and not list(run.rglob("*.zip"))
+
+
 # --------------------------------------------------------------------------- runs and resume
 
 
