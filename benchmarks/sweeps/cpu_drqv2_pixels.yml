@@ -30,6 +30,9 @@
 #   python -m harness.sweep plan benchmarks/sweeps/cpu_drqv2_pixels.yml
 #   python -m harness.sweep run benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --only seed=0 --threads-per-run 2
 #   python -m harness.sweep run benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --threads-per-run 2
+#   python -m harness.sweep collect benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --to results/drqv2_pixels/runs --include-unfinished
+#   python -m harness.report -f results/drqv2_pixels/runs/cpu_drqv2_pixels -o results/drqv2_pixels
+# (harness.report applies the rule above: final.md's "Against the published reference curve".)
 name: cpu_drqv2_pixels
 description: DrQ-v2 x reach_duplo (pixels) x seeds 0-2, 150k agent steps (300k frames), default protocol, float32
 protocol: default
