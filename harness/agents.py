@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import wrappers
-from harness import run_record
+from harness import registry, run_record
 from harness.algos import class_for_model, get_algo
 from harness.baselines import check_baseline
 from harness.errors import ConfigError, check_int
@@ -222,6 +222,7 @@ def from_run_folder(
     from rl_zoo3.utils import get_latest_run_id
 
     get_algo(algo)
+    algo = registry.canonical(algo)  # --algo TD3 finds logs/td3/
     name = wrappers.resolve_task(task).name
     algo_folder = Path(log_folder) / algo
     if exp_id < 0:

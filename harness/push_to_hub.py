@@ -31,7 +31,7 @@ import yaml
 
 from harness import run_record, threads
 from harness.agents import AgentSource, check_repo_id, from_run_folder, load_stats
-from harness.cli_args import parse_args
+from harness.cli_args import HelpFormatter, parse_args
 from harness.devices import check_device
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
@@ -315,7 +315,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m harness.push_to_hub",
         description=__doc__.splitlines()[0],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--algo", required=True, help="algorithm of the run")
     p.add_argument("--env", required=True, help="task of the run")

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from harness import run_record
-from harness.cli_args import from_namespace
+from harness.cli_args import HelpFormatter, from_namespace
 from harness.errors import check_int, choice_error, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select, speed_digest
 from harness.sweeps.state import (
@@ -53,13 +53,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m harness.sweep",
         description=__doc__.splitlines()[0],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     sub = p.add_subparsers(dest="command", required=True)
 
-    run = sub.add_parser(
-        "run", help="train every run that is not done", formatter_class=argparse.ArgumentDefaultsHelpFormatter
-    )
+    run = sub.add_parser("run", help="train every run that is not done", formatter_class=HelpFormatter)
     run.add_argument("sweep", help="sweep file (benchmarks/sweeps/*.yml)")
     run.add_argument("-f", "--log-folder", default="logs", help="root of sweep folders")
     run.add_argument("--backend", default="local", choices=["local", "slurm"], help="where runs execute")
@@ -83,16 +81,12 @@ def build_parser() -> argparse.ArgumentParser:
     slurm.add_argument("--array-parallelism", type=int, default=256, help="array tasks running at once")
     slurm.add_argument("--wait", action="store_true", help="wait until every submitted run has ended")
 
-    status = sub.add_parser(
-        "status", help="what each run of a sweep is doing", formatter_class=argparse.ArgumentDefaultsHelpFormatter
-    )
+    status = sub.add_parser("status", help="what each run of a sweep is doing", formatter_class=HelpFormatter)
     status.add_argument("sweep")
     status.add_argument("-f", "--log-folder", default="logs")
     status.add_argument("--json", action="store_true", help="JSON on stdout")
 
-    plan = sub.add_parser(
-        "plan", help="what a sweep costs before launching it", formatter_class=argparse.ArgumentDefaultsHelpFormatter
-    )
+    plan = sub.add_parser("plan", help="what a sweep costs before launching it", formatter_class=HelpFormatter)
     plan.add_argument("sweep")
     plan.add_argument("--device", default="cpu", help=f"speed rows to use: {' or '.join(PLAN_DEVICES)}")
     plan.add_argument("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
@@ -100,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     collect = sub.add_parser(
         "collect",
         help="copy finished runs' small files (no models or checkpoints) elsewhere",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     collect.add_argument("sweep")
     collect.add_argument("-f", "--log-folder", default="logs")
@@ -113,9 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
         "the report skips them until they finish)",
     )
 
-    worker = sub.add_parser(
-        "worker", help="(internal) train one run of a sweep", formatter_class=argparse.ArgumentDefaultsHelpFormatter
-    )
+    worker = sub.add_parser("worker", help="(internal) train one run of a sweep", formatter_class=HelpFormatter)
     worker.add_argument("sweep")
     worker.add_argument("--run", required=True, help="algo/task/seed")
     worker.add_argument("--sweep-root", required=True)

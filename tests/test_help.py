@@ -48,3 +48,16 @@ def test_evaluate_help_has_no_empty_defaults(monkeypatch: pytest.MonkeyPatch) ->
     text = _help(evaluate.build_parser(), monkeypatch)
     assert not re.search(r"\(default: (None|False|\[\])?\)", text)
     assert "seed of the first episode (default: 2000000)" in text
+
+
+def test_every_other_cli_help_has_no_repeated_or_empty_defaults(monkeypatch: pytest.MonkeyPatch) -> None:
+    from harness import push_to_hub, sweep
+    from harness.report import cli as report_cli
+
+    parser = sweep.build_parser()
+    subparsers = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    parsers = [push_to_hub.build_parser(), report_cli.build_parser(), *subparsers.choices.values()]
+    for p in parsers:
+        for line in _help(p, monkeypatch).splitlines():
+            assert len(re.findall(r"\(default\b", line)) <= 1, (p.prog, line)
+            assert not re.search(r"\(default: (None|False|\[\])?\)", line), (p.prog, line)

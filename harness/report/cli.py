@@ -33,7 +33,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.cli_args import parse_args
+from harness.cli_args import HelpFormatter, parse_args
 from harness.errors import ConfigError, check_int, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
@@ -47,7 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m harness.report",
         description=__doc__.splitlines()[0],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument(
