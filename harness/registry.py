@@ -19,6 +19,11 @@ Optuna take theirs:
 Classes are named by ``"module:attribute"`` strings and imported only when used, so reading
 the registry (``harness.report``) imports neither torch nor a plug-in's algorithm. A
 hyperparameter file can only name what is registered here: it never imports a path.
+
+A plug-in entry that does not load (its module raises anything while imported, or the entry
+is no :class:`AlgoSpec`, or is named unlike its entry point) breaks only the commands that need
+it: it is left out with a :class:`PluginWarning`, and ``--algo <its name>`` is its one-line
+error. Two entries of one name are an error for every command (which one would run is unknown).
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ import importlib
 import importlib.metadata
 import importlib.resources
 import re
+import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -56,6 +62,14 @@ _REF = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_][\w.]*")
 
 class RegistryError(ConfigError):
     """A plug-in's entry is malformed, clashes with another, or names what does not import."""
+
+
+class PluginWarning(UserWarning):
+    """A plug-in entry that does not load was left out; only the commands that need it fail."""
+
+
+#: The algorithm entries left out by :func:`algorithms`, by name, with why (for :func:`get`).
+_BROKEN: dict[str, RegistryError] = {}
 
 
 def load_ref(ref: str, what: str) -> Any:
@@ -235,19 +249,39 @@ def algorithms() -> dict[str, AlgoSpec]:
         is named unlike its entry point, or clashes with a built-in or another plug-in (naming both).
     """
     found: dict[str, AlgoSpec] = {spec.name: spec for spec in BUILTINS}
+    _BROKEN.clear()
     for ep in _entry_points(ALGORITHMS_GROUP):
         source = _distribution(ep)
-        if ep.name in found:
-            raise RegistryError(
-                f"algorithm {ep.name!r} is registered twice: by {found[ep.name].source} and by {source}"
-            )
-        spec = load_ref(ep.value, f"entry point {ep.name!r} of {source}")
-        if not isinstance(spec, AlgoSpec):
-            raise RegistryError(f"entry point {ep.name!r} of {source}: {ep.value} is not a harness.registry.AlgoSpec")
-        if spec.name != ep.name:
-            raise RegistryError(f"entry point {ep.name!r} of {source} registers an AlgoSpec named {spec.name!r}")
+        if ep.name in found or ep.name in _BROKEN:
+            first = found[ep.name].source if ep.name in found else "a plug-in that does not load"
+            raise RegistryError(f"algorithm {ep.name!r} is registered twice: by {first} and by {source}")
+        try:
+            spec = _load_spec(ep, source)
+        except RegistryError as exc:
+            # Left out, loudly: a report of built-in runs still works; --algo <name> says why.
+            _BROKEN[ep.name] = exc
+            warnings.warn(f"{exc}; left out", PluginWarning, stacklevel=2)
+            continue
         found[spec.name] = dataclasses.replace(spec, source=source)
     return found
+
+
+def _load_spec(ep: importlib.metadata.EntryPoint, source: str) -> AlgoSpec:
+    # One plug-in's AlgoSpec, or a RegistryError naming the entry point and its distribution,
+    # whatever its module raised while imported (a plug-in may raise anything there).
+    what = f"entry point {ep.name!r} of {source}"
+    try:
+        spec = load_ref(ep.value, what)
+    except RegistryError:
+        raise
+    except Exception as exc:
+        message = " ".join(str(exc).split())
+        raise RegistryError(f"{what}: importing {ep.value!r} raised {type(exc).__name__}: {message}") from None
+    if not isinstance(spec, AlgoSpec):
+        raise RegistryError(f"{what}: {ep.value} is not a harness.registry.AlgoSpec")
+    if spec.name != ep.name:
+        raise RegistryError(f"{what} registers an AlgoSpec named {spec.name!r}")
+    return spec
 
 
 def names() -> list[str]:
@@ -273,6 +307,8 @@ def get(name: str) -> AlgoSpec:
     registry = algorithms()
     spec = registry.get(canonical(name))
     if spec is None:
+        if name in _BROKEN:
+            raise _BROKEN[name]
         raise choice_error("--algo", name, list(registry))
     return spec
 
@@ -291,6 +327,9 @@ def _classes(group: str, builtins: dict[str, str], what: str) -> dict[str, str]:
         found[ep.name] = (ep.value, source)
     return {name: ref for name, (ref, _) in found.items()}
 
+
+#: The entry-point group of each kind of registered class, by the name messages give it.
+_CLASS_GROUPS = {FEATURES_EXTRACTORS_GROUP: "features extractor", POLICIES_GROUP: "policy"}
 
 #: Features extractors a hyperparameter file may name (SB3's own).
 BUILTIN_FEATURES_EXTRACTORS = {
@@ -324,31 +363,57 @@ def policies() -> dict[str, str]:
     return found
 
 
-def _load_registered(registry: dict[str, str], name: str, key: str, what: str) -> type:
-    # One registered class by name, or a "must be one of" naming the file key and the registered names.
+def _load_registered(registry: dict[str, str], name: str, key: str, what: str, base: type) -> type:
+    # One registered class by name, or a "must be one of" naming the file key and the registered
+    # names; a registered object that is no subclass of ``base`` is refused here, by name, not
+    # deep inside Stable-Baselines3 when it is first called.
     if name not in registry:
         raise choice_error(key, name, list(registry))
-    return load_ref(registry[name], f"{what} {name!r}")  # type: ignore[no-any-return]
+    ref = registry[name]
+    try:
+        obj = load_ref(ref, f"{what} {name!r}")
+    except RegistryError:
+        raise
+    except Exception as exc:
+        message = " ".join(str(exc).split())
+        group = next((g for g, n in _CLASS_GROUPS.items() if n == what), "")
+        sources = [_distribution(ep) for ep in _entry_points(group) if ep.name == name]
+        where = f" (entry point of {sources[0]})" if sources else ""
+        raise RegistryError(
+            f"{what} {name!r}{where}: importing {ref!r} raised {type(exc).__name__}: {message}"
+        ) from None
+    if not (isinstance(obj, type) and issubclass(obj, base)):
+        shown = type(obj).__name__ if not isinstance(obj, type) else obj.__name__
+        raise RegistryError(f"{what} {name!r}: {ref} is a {shown}, not a subclass of {base.__module__}.{base.__name__}")
+    return obj
 
 
 def load_features_extractor(name: str) -> type:
     """The features extractor class registered as ``name``.
 
-    :raises ConfigError: naming the registered ones when ``name`` is not one.
+    :raises ConfigError: naming the registered ones when ``name`` is not one, or when what it
+        names does not import or is no ``BaseFeaturesExtractor`` subclass.
     """
-    return _load_registered(features_extractors(), name, "policy_kwargs features_extractor_class", "features extractor")
+    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+
+    key = "policy_kwargs features_extractor_class"
+    return _load_registered(features_extractors(), name, key, "features extractor", BaseFeaturesExtractor)
 
 
 def load_policy(name: str) -> type:
     """The plug-in policy class registered as ``name``.
 
-    :raises ConfigError: naming the registered ones when ``name`` is not one.
+    :raises ConfigError: naming the registered ones when ``name`` is not one, or when what it
+        names does not import or is no ``BasePolicy`` subclass.
     """
-    return _load_registered(policies(), name, "policy", "policy")
+    from stable_baselines3.common.policies import BasePolicy
+
+    return _load_registered(policies(), name, "policy", "policy", BasePolicy)
 
 
 def clear_cache() -> None:
     """Forget the loaded entry points (after installing or removing a plug-in in this process)."""
     algorithms.cache_clear()
+    _BROKEN.clear()
     features_extractors.cache_clear()
     policies.cache_clear()

@@ -161,15 +161,19 @@ def _cli(site: Path, *args: str) -> subprocess.CompletedProcess[str]:
 )
 def test_a_plugin_algorithm_that_raises_at_import_is_one_line(source: str, raised: str, tmp_path: Path) -> None:
     make_dist(tmp_path, {"rmbench.algorithms": {"bad": "plugsix.spec:SPEC"}}, {"spec": source})
-    proc = _cli(tmp_path, "harness.train", "--algo", "sac", "--env", TASK, "-f", str(tmp_path / "logs"))
+    # The command that needs the plug-in: one line naming the entry point and its distribution.
+    proc = _cli(tmp_path, "harness.train", "--algo", "bad", "--env", TASK, "-f", str(tmp_path / "logs"))
     assert proc.returncode == 2, proc.stderr[-3000:]
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr[-3000:]
-    assert lines[0].startswith(
-        "error: plug-in entry point 'bad' (rmbench.algorithms) of broken-plugin 1.0 failed to load plugsix.spec:SPEC ("
-        + raised
-    ), lines[0]
+    assert not [line for line in lines if "Traceback" in line], proc.stderr[-3000:]
+    assert lines[-1].startswith(
+        "error: entry point 'bad' of broken-plugin 1.0: importing 'plugsix.spec:SPEC' raised " + raised
+    ), lines[-1]
     assert not (tmp_path / "logs").exists()
+    # A command that does not need it runs, with a warning naming it.
+    proc = _cli(tmp_path, "harness.train", "--algo", "sac", "--env", TASK, "--help")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "PluginWarning: entry point 'bad' of broken-plugin 1.0" in proc.stderr and "; left out" in proc.stderr
 
 
 def test_a_plugin_extractor_that_raises_at_import_is_one_line(tmp_path: Path) -> None:
@@ -184,7 +188,7 @@ def test_a_plugin_extractor_that_raises_at_import_is_one_line(tmp_path: Path) ->
     assert proc.returncode == 2, proc.stderr[-3000:]
     lines = proc.stderr.strip().splitlines()
     # An OSError raised by the plug-in's import is the plug-in's failure, not a path's.
-    expected = "error: plug-in entry point 'BadNet' (rmbench.features_extractors) of broken-plugin 1.0 failed to load"
-    assert lines[-1].startswith(expected) and "(OSError: x)" in lines[-1], proc.stderr[-3000:]
+    expected = "error: features extractor 'BadNet' (entry point of broken-plugin 1.0): importing 'plugsix.nets:BadNet'"
+    assert lines[-1].startswith(expected) and "raised OSError: x" in lines[-1], proc.stderr[-3000:]
     assert not [line for line in lines if "Traceback" in line]
     assert not logs.exists()

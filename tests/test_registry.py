@@ -129,15 +129,41 @@ def test_a_broken_entry_point_is_a_one_line_cli_error(site: Path, value: str, me
     info = next(site.glob("broken_plugin-*.dist-info"))
     name = "other" if value.endswith(":SPEC") and "spec_bad" in value else "bad"
     (info / "entry_points.txt").write_text(f"[rmbench.algorithms]\n{name} = {value}\n")
-    code = (
-        "import sys; from harness.train import main; sys.exit(main(['--algo', 'sac', '--env', 'reach_site_features']))"
-    )
+    # The broken entry breaks only the command that names it: --algo <its name> is one line.
+    argv = ["--algo", name, "--env", "reach_site_features"]
+    code = f"import sys; from harness.train import main; sys.exit(main({argv!r}))"
     proc = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env={**_env(), "PYTHONPATH": str(site)}
     )
     assert proc.returncode == 2, proc.stderr[-2000:]
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], proc.stderr
+    errors = [line for line in lines if line.startswith("error: ")]
+    assert errors == [lines[-1]] and message in lines[-1], proc.stderr
+    assert "Traceback" not in proc.stderr and "PluginWarning" in proc.stderr  # the warning, then the error
+
+
+def test_a_broken_plugin_leaves_the_builtins_working_with_a_warning(site: Path) -> None:
+    make_plugin(site, "broken-plugin", "plugfive", {"bad": "plugfive.spec_bad:SPEC"}, {})
+    info = next(site.glob("broken_plugin-*.dist-info"))
+    (info / "entry_points.txt").write_text("[rmbench.algorithms]\nbad = plugfive.missing:SPEC\n")
+    with pytest.warns(
+        registry.PluginWarning, match=r"entry point 'bad' of broken-plugin 1.0: cannot load .*; left out"
+    ):
+        names = registry.names()
+    assert "bad" not in names and "sac" in names and registry.get("sac").name == "sac"
+    assert registry.known("bad") is None  # a report reads a run of it as a plug-in not installed
+    with pytest.raises(registry.RegistryError, match=r"entry point 'bad' of broken-plugin 1\.0: cannot load"):
+        registry.get("bad")
+
+
+def test_a_registered_extractor_of_the_wrong_type_is_refused_by_name(site: Path) -> None:
+    make_plugin(site, "typo-plugin", "plugseven", {}, {"Net": "plugseven:Net"})
+    (site / "plugseven" / "__init__.py").write_text("Net = 3\n")
+    with pytest.raises(
+        registry.RegistryError,
+        match=r"features extractor 'Net': plugseven:Net is a int, not a subclass of .*BaseFeaturesExtractor",
+    ):
+        registry.load_features_extractor("Net")
 
 
 def _env() -> dict[str, str]:
