@@ -250,15 +250,28 @@ def from_run_folder(
     else:
         model = run / f"{name}.zip"
     if not model.is_file():
-        if load_best and (run / f"{name}.zip").is_file():
-            args = run_record.read_mapping(run / name / "args.yml", missing_ok=True)
-            raise ConfigError(
-                f"{str(run)!r} finished without a best_model.zip: it is written at each new best evaluation, "
-                f"every --eval-freq steps (this run: {args.get('eval_freq', '?')}, budget "
-                f"{args.get('n_timesteps', '?')}); leave out --load-best for its final model"
-            )
-        raise ConfigError(f"model file {str(model)!r} does not exist (an unfinished run?)")
+        raise _missing_model(run, name, model, load_best)
     return from_model_file(model, algo, name, origin=str(model))
+
+
+def _missing_model(run: Path, name: str, model: Path, load_best: bool) -> ConfigError:
+    """Why ``model`` is not in ``run``: no best model yet, a collected run's records only, or unfinished."""
+    if load_best and (run / f"{name}.zip").is_file():
+        args = run_record.read_mapping(run / name / "args.yml", missing_ok=True)
+        return ConfigError(
+            f"{str(run)!r} finished without a best_model.zip: it is written at each new best evaluation, "
+            f"every --eval-freq steps (this run: {args.get('eval_freq', '?')}, budget "
+            f"{args.get('n_timesteps', '?')}); leave out --load-best for its final model"
+        )
+    status = run_record.read_mapping(run / name / "run.yml", missing_ok=True).get("status")
+    if status == "finished":
+        # Collected run folders (results/*/runs) keep records, not models (sweep collect).
+        why = "the run finished, but its models were not kept here (a collected run's records only?)"
+    elif status in ("running", "interrupted", "failed"):
+        why = f"the run is {status}: it writes {model.name} when it finishes"
+    else:
+        why = "no run.yml says what became of this run"
+    return ConfigError(f"model file {str(model)!r} does not exist: {why}")
 
 
 def check_repo_id(repo_id: str) -> None:

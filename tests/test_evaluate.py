@@ -276,3 +276,17 @@ def test_rl_zoo_config_beside_a_bare_model_gives_its_env_settings(logs: Path, tm
     data = json.loads(out.read_text())
     assert data["env_settings_from"] == "config.yml" and data["env_kwargs"] == {"action_repeat": 2}
     assert data["lengths"] == [125]
+
+
+def test_a_collected_finished_run_without_models_says_so(tmp_path: Path) -> None:
+    from harness.agents import from_run_folder
+
+    runs = Path(__file__).resolve().parent.parent / "results" / "ppo_duplo_500k" / "runs" / "cpu_ppo_duplo_500k"
+    with pytest.raises(ConfigError, match=r"the run finished, but its models were not kept here"):
+        from_run_folder("ppo", "reach_duplo_features", runs, 5)
+    # A run still training says that instead.
+    folder = tmp_path / "ppo" / "reach_duplo_features_1"
+    (folder / "reach_duplo_features").mkdir(parents=True)
+    (folder / "reach_duplo_features" / "run.yml").write_text("status: running\n")
+    with pytest.raises(ConfigError, match=r"the run is running: it writes reach_duplo_features.zip when it finishes"):
+        from_run_folder("ppo", "reach_duplo_features", tmp_path, 1)
