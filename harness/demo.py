@@ -44,7 +44,8 @@ def play_episode(task: str, seed: int, render_quality: str) -> float:
     stats = run_baseline("random", task, 1, seed, {"render_quality": render_quality})
     total, steps = stats.returns[0], stats.lengths[0]
     rate = steps / (time.perf_counter() - start)  # includes building the env
-    print(f"{task}: random policy, seed {seed}: return {total:.3f} over {steps} steps ({rate:.1f} steps/s)")
+    # Action repeat 1 here: an agent step is one control step (0.04 s of simulated time).
+    print(f"{task}: random policy, seed {seed}: return {total:.3f} over {steps} agent steps ({rate:.1f} agent steps/s)")
     return total
 
 

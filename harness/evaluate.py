@@ -265,7 +265,8 @@ def report(result: Evaluation) -> str:
         f"env settings: {result.env_kwargs} (from {result.source.settings_source or '--env-kwargs'}"
         + (", overridden by --env-kwargs)" if result.overridden else ")"),
         "returns: " + " ".join(f"{r:.2f}" for r in s.returns),
-        f"mean {s.mean:.3f} std {s.std:.3f} over {len(s.returns)} episodes (mean length {np.mean(s.lengths):.0f})",
+        f"mean {s.mean:.3f} std {s.std:.3f} over {len(s.returns)} episodes (mean length {np.mean(s.lengths):.0f} "
+        f"agent steps = {np.mean(s.lengths) * int(result.env_kwargs.get('action_repeat', 1)):.0f} control steps)",
     ]
     if result.video:
         lines.append(f"video: {result.video} ({result.video_frames} frames)")

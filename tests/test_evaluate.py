@@ -97,7 +97,7 @@ def test_bare_model_file_needs_algo_and_env(logs: Path, tmp_path: Path, capsys: 
     assert "state them with --env-kwargs" in err[0]
     argv += ["--env-kwargs", "action_repeat:2"]
     assert evaluate.main(argv) == 0
-    assert "(mean length 125)" in capsys.readouterr().out
+    assert "(mean length 125 agent steps = 250 control steps)" in capsys.readouterr().out
 
 
 def test_video_has_one_frame_per_step_plus_the_reset_at_the_requested_size(logs: Path, tmp_path: Path) -> None:
