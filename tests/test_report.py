@@ -31,6 +31,7 @@ from harness.report.stats import (
     mer_cells,
     ranks,
 )
+from harness.report.tables import final_markdown
 
 ENV = {"task": "reach_site_features", "observation": "features", "frame_stack": 1, "action_repeat": 2}
 
@@ -447,25 +448,62 @@ def test_report_writes_algo_bars_and_the_paper_style_curves(tmp_path: Path) -> N
     assert "algo_bars.png" in (tmp_path / "out" / "report.md").read_text()
 
 
-def test_algo_bars_families_and_hatching_read_back_from_the_figure() -> None:
-    from matplotlib.colors import to_rgba
+def test_algo_bars_colours_families_and_hatching_read_back_from_the_figure() -> None:
+    from harness.report.plots import _colors
 
     mer = {"a": {a: Cell(float(i), 0.0, 2) for i, a in enumerate(PAPER_ALGOS)}, "b": {"td3": Cell(1.0, 0.0, 2)}}
     baselines = {"a": {"random": Cell(3.0, 0.0, 10, unit="episodes"), "zero": Cell(1.0, 0.0, 10, unit="episodes")}}
     fig = algo_bars_figure(mer, baselines)
     ax = fig.axes[0]
-    bars = [p for p in ax.patches if p.get_height() >= 0 and p.get_width() > 0]
-    labels = [t.get_text() for t in ax.get_xticklabels()]
-    assert labels == ["VPG", "TRPO", "PPO", "DDPG", "TD3", "SAC", "DrQ-v2"]
-    green, blue = to_rgba("tab:green"), to_rgba("tab:blue")
-    for label, bar in zip(labels, bars, strict=True):
-        algo = "drqv2" if label == "DrQ-v2" else label.lower()
-        assert bar.get_facecolor() == (green if algo in ("vpg", "trpo", "ppo") else blue), label
-        assert bool(bar.get_hatch()) == (algo in ("vpg", "trpo", "ppo", "sac")), label
+    bars = [p for p in ax.patches if p.get_y() == 0 and p.get_width() > 0][: len(PAPER_ALGOS)]
+    labels = [t.get_text().splitlines() for t in ax.get_xticklabels()]
+    assert [lab[0] for lab in labels] == ["VPG", "TRPO", "PPO", "DDPG", "TD3", "SAC", "DrQ-v2"]
+    assert [lab[1] for lab in labels] == ["policy opt."] * 3 + ["actor-critic"] * 4
+    assert labels[4][2] == "2 tasks, 4 runs" and labels[0][2] == "1 task, 2 runs"
+    # One colour per algorithm, the one every other figure gives it.
+    colors = _colors(list(PAPER_ALGOS))
+    for algo, bar in zip(PAPER_ALGOS, bars, strict=True):
+        assert bar.get_facecolor()[:3] == pytest.approx(colors[algo][:3]), algo
+        assert bool(bar.get_hatch()) == (algo in ("vpg", "trpo", "ppo", "sac")), algo
     assert bars[4].get_height() == pytest.approx((4.0 + 1.0) / 2)  # td3: mean over its two tasks
     baseline_lines = [line for line in ax.get_lines() if line.get_linestyle() in ("--", ":")]
     assert sorted(line.get_ydata()[0] for line in baseline_lines) == [1.0, 3.0]  # zero and random
     assert "tasks differ between algorithms" in ax.get_title()
+
+
+def test_bar_errors_are_ranges_that_never_leave_the_values(tmp_path: Path) -> None:
+    from harness.report.stats import algo_spread
+
+    # Seeds 0, 0, 30: a std bar (mean 10, std 14.1) would reach below 0; the range is 0 to 30.
+    c = cell([0.0, 0.0, 30.0])
+    assert (c.low, c.high) == (0.0, 30.0) and c.mean - c.std < 0
+    assert algo_spread({"a": {"td3": c}}) == {"td3": (0.0, 30.0, "range over seeds")}
+    two = algo_spread({"a": {"td3": c}, "b": {"td3": cell([50.0, 70.0])}})
+    assert two["td3"] == (10.0, 60.0, "range of the per-task seed means")
+
+
+def test_a_task_at_two_budgets_counts_once_across_tasks(tmp_path: Path) -> None:
+    logs = tmp_path / "logs"
+    for seed in range(2):
+        short = make_run(logs, "td3", "reach_site_features", seed, [(1.0, 125)] * 4, evals=[(500, [1.0])])
+        _set_record(short, "reach_site_features", n_timesteps=500)
+        long = make_run(
+            logs, "td3", "reach_site_features", seed, [(9.0, 125)] * 8, evals=[(1000, [9.0])], exp_id=seed + 3
+        )
+        _set_record(long, "reach_site_features", n_timesteps=1000)
+        duplo = make_run(logs, "td3", "reach_duplo_features", seed, [(5.0, 125)] * 4, evals=[(500, [5.0])])
+        _set_record(duplo, "reach_duplo_features", n_timesteps=500)
+    grouped = group(load_runs(logs)[0])
+    long_row, short_row = "reach_site_features [budget=1000]", "reach_site_features [budget=500]"
+    assert sorted(grouped) == ["reach_duplo_features", long_row, short_row]
+    means = algo_means(mer_cells(grouped))
+    # two tasks, not three: reach_site by its 1000-step row (MER 9), reach_duplo (MER 5)
+    assert means["td3"][0] == pytest.approx(7.0) and means["td3"][2] == 2
+    finals = final_scores(grouped)
+    (agg,) = aggregates(finals)
+    assert agg.tasks == ("reach_duplo_features", long_row)
+    text = final_markdown(finals, [agg])
+    assert f"counts once here, by its row with the largest budget; left out: {short_row} (td3)." in text
 
 
 @pytest.mark.parametrize("task", ["reach_site_features", "reach_site"])

@@ -22,7 +22,7 @@ from harness.report.curves import (
 from harness.report.reference import BASELINE_ROWS
 from harness.report.reference_curves import ReferenceCurve
 from harness.report.runs import Run, algo_key, display_name
-from harness.report.stats import Cell, algo_means
+from harness.report.stats import Cell, algo_means, algo_spread
 
 
 def _panels(n: int) -> tuple[Any, list[Any]]:
@@ -186,14 +186,19 @@ def _draw_reference(ax: Any, curve: ReferenceCurve, end: float, per_x: int) -> N
     ax.fill_between(x[keep], (mean - std)[keep], (mean + std)[keep], color="black", alpha=0.1, linewidth=0)
 
 
-def _family_style(algo: str) -> tuple[str, str | None]:
-    # Fig. 3's encoding: colour by family, hatching for stochastic policies (registry entries);
-    # grey, unhatched, for runs of an algorithm not installed here.
+def _family_label(algo: str) -> str:
+    # Fig. 3's two families, named under each bar (the colour is the algorithm's, as in every
+    # figure); "not installed" for runs of a plug-in this machine lacks.
     spec = registry.known(algo)
     if spec is None:
-        return "tab:gray", None
-    color = "tab:green" if spec.family == registry.POLICY_OPTIMIZATION else "tab:blue"
-    return color, "///" if spec.stochastic else None
+        return "not installed"
+    return "policy opt." if spec.family == registry.POLICY_OPTIMIZATION else "actor-critic"
+
+
+def _hatch(algo: str) -> str | None:
+    # Hatched: a stochastic policy (the registry's entry), as in the paper's Fig. 3.
+    spec = registry.known(algo)
+    return "///" if spec is not None and spec.stochastic else None
 
 
 def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
@@ -209,57 +214,55 @@ def plot_algo_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[st
 def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]]) -> Any:
     """The paper's Fig. 3: each algorithm's MER averaged over the tasks present, one bar each.
 
-    Green: policy optimization (VPG, TRPO, PPO); blue: actor-critic (DDPG, TD3, SAC, DrQ-v2
-    and the others so registered); hatched: stochastic policy; grey: not installed here.
-    Error bars: std of the per-task means; each label states the tasks and runs behind the bar.
-    Random and zero-action lines average the baselines over all rows; when algorithms cover
-    different tasks the figure says so.
+    Each bar in the algorithm's colour (the same in every figure of the report), its family
+    (policy optimization or actor-critic) and the tasks and runs behind it under it, hatched
+    for a stochastic policy. Error bar: the range of its per-task means (over one task, of that
+    task's seeds), which never leaves the values it spans. A task with several rows counts once.
+    Random and zero-action lines average the baselines over the tasks; when algorithms cover
+    different tasks the title says so.
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
 
     stats = algo_means(mer)
+    spread = algo_spread(mer)
     algos = list(stats)
-    fig, ax = plt.subplots(figsize=(1.3 * len(algos) + 2.5, 4.2))
+    colors = _colors(algos)
+    fig, ax = plt.subplots(figsize=(max(6.5, 1.4 * len(algos) + 3.0), 4.6))
+    labels = []
     for i, algo in enumerate(algos):
-        mean, std, n_tasks, n_runs = stats[algo]
-        ax.bar(
-            i,
-            mean,
-            yerr=std,
-            capsize=4,
-            color=_family_style(algo)[0],
-            hatch=_family_style(algo)[1],
-            edgecolor="black",
-        )
-        label = f"{n_tasks} task{'s' if n_tasks != 1 else ''}\n{n_runs} run{'s' if n_runs != 1 else ''}"
-        ax.text(i, 0, label, ha="center", va="bottom", fontsize=7, color="white")
-    ax.set_xticks(range(len(algos)), [display_name(a) for a in algos])
+        mean, _, n_tasks, n_runs = stats[algo]
+        low, high, _ = spread[algo]
+        err = [[max(mean - low, 0.0)], [max(high - mean, 0.0)]]
+        ax.bar(i, mean, 0.6, yerr=err, capsize=4, color=colors.get(algo), hatch=_hatch(algo), edgecolor="black")
+        tasks = f"{n_tasks} task{'s' if n_tasks != 1 else ''}, {n_runs} run{'s' if n_runs != 1 else ''}"
+        labels.append(f"{display_name(algo)}\n{_family_label(algo)}\n{tasks}")
+    ax.set_xticks(range(len(algos)), labels, fontsize=8)
+    centre, half = (len(algos) - 1) / 2, max(len(algos), 3) / 2
+    ax.set_xlim(centre - half, centre + half)  # one or two bars keep a bar's width, centred
     for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
         values = [b[policy].mean for b in baselines.values() if policy in b]
         if values:
-            ax.axhline(float(np.mean(values)), color="gray", linestyle=line, label=f"{policy} (mean over tasks)")
-    tasks = {algo: {row for row, cells in mer.items() if algo in cells} for algo in algos}
-    title = "MER averaged over tasks (error bar: std over tasks of the seed means)"
-    if len({frozenset(t) for t in tasks.values()}) > 1:
-        counts = ", ".join(f"{a}: {len(t)}" for a, t in tasks.items())
-        title += f"\ntasks differ between algorithms ({counts} of {len(mer)})"
+            ax.axhline(float(np.mean(values)), color="gray", linestyle=line, label=f"{policy} policy (mean over tasks)")
+    kinds = sorted({what for _, _, what in spread.values()})
+    title = f"MER averaged over tasks\n(error bar: {' or '.join(kinds)})"
+    tasks_of = {algo: {row for row, cells in mer.items() if algo in cells} for algo in algos}
+    if len({frozenset(t) for t in tasks_of.values()}) > 1:
+        counts = ", ".join(f"{display_name(a)}: {len(t)}" for a, t in tasks_of.items())
+        title += f"\ntasks differ between algorithms ({counts} of {len(mer)} rows)"
     ax.set_title(title, fontsize=9)
     ax.set_ylabel("MER")
-    # The encoding of the bars, then the baseline lines: every mark of the figure is explained.
-    from matplotlib.patches import Patch
-
-    handles = [
-        Patch(facecolor="tab:green", edgecolor="black", label="policy optimization"),
-        Patch(facecolor="tab:blue", edgecolor="black", label="actor-critic"),
-        Patch(facecolor="white", edgecolor="black", hatch="///", label="stochastic policy"),
-        *ax.get_legend_handles_labels()[0],
-    ]
-    ax.legend(handles=handles, fontsize=7)
+    handles = [Patch(facecolor="white", edgecolor="black", hatch="///", label="stochastic policy")]
+    ax.legend(handles=[*handles, *ax.get_legend_handles_labels()[0]], fontsize=7, loc="best", framealpha=0.9)
     fig.tight_layout()
     return fig
+
+
+def _or(value: float | None, default: float) -> float:
+    return default if value is None else value
 
 
 def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Cell]], path: Path) -> Path:
@@ -270,19 +273,23 @@ def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Ce
     colors = _colors([a for cells in mer.values() for a in cells])
     for ax, (task, cells) in zip(axes, mer.items(), strict=True):
         algos = list(cells)
+        means = [cells[a].mean for a in algos]
+        # The range over seeds (min to max), which never leaves the values, unlike a std bar.
+        lows = [m - _or(cells[a].low, m) for a, m in zip(algos, means, strict=True)]
+        highs = [_or(cells[a].high, m) - m for a, m in zip(algos, means, strict=True)]
         ax.bar(
             range(len(algos)),
-            [cells[a].mean for a in algos],
-            yerr=[cells[a].std for a in algos],
+            means,
+            yerr=[lows, highs],
             color=[colors.get(a, "C9") for a in algos],
             capsize=3,
         )
-        ax.set_xticks(range(len(algos)), [f"{a}\nn={cells[a].n}" for a in algos], fontsize=8)
+        ax.set_xticks(range(len(algos)), [f"{display_name(a)}\nn={cells[a].n}" for a in algos], fontsize=8)
         for policy, style in zip(BASELINE_ROWS, ("--", ":"), strict=True):
             if policy in baselines.get(task, {}):
-                ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=policy)
+                ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=f"{policy} policy (mean)")
         ax.set_title(task)
-        ax.set_ylabel("MER (error bar: population std over seeds)", fontsize=8)
+        ax.set_ylabel("MER (error bar: range over seeds)", fontsize=8)
         if baselines.get(task):
             ax.legend(fontsize=7)
     fig.tight_layout()

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from harness.report.runs import Run, algo_key
+from harness.report.runs import Run, algo_key, row_task
 
 #: Bootstrap replications of the confidence intervals.
 BOOTSTRAP_REPS = 5000
@@ -24,6 +24,8 @@ class Cell:
     :param n: number of seeds.
     :param steps: the distinct budgets (agent steps) of the runs.
     :param unit: what ``n`` counts: ``seeds`` or ``episodes`` (baselines).
+    :param low: the smallest value summarised (``None``: not known, e.g. the paper's cells).
+    :param high: the largest.
     """
 
     mean: float
@@ -31,6 +33,8 @@ class Cell:
     n: int
     steps: tuple[int, ...] = ()
     unit: str = "seeds"
+    low: float | None = None
+    high: float | None = None
 
     def text(self, digits: int = 3) -> str:
         """``mean ± std (n=k)`` (``k ep.`` for episodes), with the budgets when they differ."""
@@ -44,7 +48,8 @@ class Cell:
 def cell(values: Sequence[float], steps: Iterable[int] = (), unit: str = "seeds") -> Cell:
     """Summarise per-seed (or per-episode) values."""
     arr = np.asarray(values, dtype=np.float64)
-    return Cell(float(arr.mean()), float(arr.std()), len(arr), tuple(sorted(set(steps))), unit)
+    budgets = tuple(sorted(set(steps)))
+    return Cell(float(arr.mean()), float(arr.std()), len(arr), budgets, unit, float(arr.min()), float(arr.max()))
 
 
 def ranks(cells: dict[str, Cell]) -> dict[str, int]:
@@ -148,11 +153,12 @@ def aggregates(
     seeds on one task uses its first ``k`` seeds everywhere, ``k`` being its smallest count.
     """
     per_algo: dict[str, dict[str, list[float]]] = defaultdict(dict)
+    chosen = task_rows({row: b for row, (b, _) in finals.items()}, {row: list(sc) for row, (_, sc) in finals.items()})
     for task, (_, scores) in finals.items():
         if tasks is not None and task not in tasks:
             continue
         for algo, values in scores.items():
-            if values:
+            if values and chosen.get((algo, row_task(task)), task) == task:
                 per_algo[algo][task] = values
     result = []
     for algo in sorted(per_algo, key=algo_key):
@@ -211,14 +217,63 @@ def beats(values: Sequence[float], baseline: Cell | None) -> str:
     return "yes" if beats_interval(values, cell_interval(baseline)[1]) else "no"
 
 
+def task_rows(budgets: dict[str, int | None], algos_by_row: dict[str, Iterable[str]]) -> dict[tuple[str, str], str]:
+    """For each (algorithm, task) with several table rows, the one row that across-task aggregates use.
+
+    A task's rows split its runs by budget or settings (``reach_site [budget=3000]``); counted
+    as two tasks they would weigh that task twice. The row with the largest budget is kept
+    (ties: the first row); ``algos_by_row`` says which algorithms each row has. Only
+    (algorithm, task) pairs with several rows are returned.
+    """
+    rows_of: dict[tuple[str, str], list[str]] = defaultdict(list)
+    for row in budgets:
+        for algo in algos_by_row.get(row, ()):
+            rows_of[(algo, row_task(row))].append(row)
+    return {
+        key: max(rows, key=lambda r: budgets[r] or -1)  # max keeps the first of equal budgets
+        for key, rows in rows_of.items()
+        if len(rows) > 1
+    }
+
+
 def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, int, int]]:
-    """Per algorithm: MER averaged over the rows it has, the std of its row means, rows, runs."""
+    """Per algorithm: MER averaged over the tasks it has, the std of its task means, tasks, runs.
+
+    A task with several rows for the algorithm counts once, by :func:`task_rows`'s row.
+    """
+    budgets = {row: max((max(c.steps) for c in cells.values() if c.steps), default=None) for row, cells in mer.items()}
+    chosen = task_rows(budgets, {row: list(cells) for row, cells in mer.items()})
     per_algo: dict[str, list[Cell]] = defaultdict(list)
-    for cells in mer.values():
+    for row, cells in mer.items():
         for algo, c in cells.items():
-            per_algo[algo].append(c)
+            if chosen.get((algo, row_task(row)), row) == row:
+                per_algo[algo].append(c)
     out = {}
     for algo in sorted(per_algo, key=algo_key):
         means = np.array([c.mean for c in per_algo[algo]])
         out[algo] = (float(means.mean()), float(means.std()), len(means), sum(c.n for c in per_algo[algo]))
+    return out
+
+
+def algo_spread(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, str]]:
+    """Per algorithm, the error bar of its across-task mean MER: (low, high, what it is).
+
+    The range of its per-task means over two or more tasks; over one task, the range of that
+    task's seeds. A range never leaves the values it spans (a std bar could go below 0).
+    """
+    budgets = {row: max((max(c.steps) for c in cells.values() if c.steps), default=None) for row, cells in mer.items()}
+    chosen = task_rows(budgets, {row: list(cells) for row, cells in mer.items()})
+    per_algo: dict[str, list[Cell]] = defaultdict(list)
+    for row, cells in mer.items():
+        for algo, c in cells.items():
+            if chosen.get((algo, row_task(row)), row) == row:
+                per_algo[algo].append(c)
+    out = {}
+    for algo, kept in per_algo.items():
+        if len(kept) > 1:
+            means = [c.mean for c in kept]
+            out[algo] = (min(means), max(means), "range of the per-task seed means")
+        else:
+            c = kept[0]
+            out[algo] = (c.mean if c.low is None else c.low, c.mean if c.high is None else c.high, "range over seeds")
     return out

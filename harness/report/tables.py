@@ -9,8 +9,18 @@ from pathlib import Path
 from typing import Any
 
 from harness.report.reference import BASELINE_ROWS
-from harness.report.runs import PAPER_ALGOS, Run, algo_key, paper_task
-from harness.report.stats import BOOTSTRAP_REPS, Aggregate, Cell, beats, cell, cell_interval, mean_interval, ranks
+from harness.report.runs import PAPER_ALGOS, Run, algo_key, paper_task, row_task
+from harness.report.stats import (
+    BOOTSTRAP_REPS,
+    Aggregate,
+    Cell,
+    beats,
+    cell,
+    cell_interval,
+    mean_interval,
+    ranks,
+    task_rows,
+)
 
 RANK_MARKS = {1: " (1)", 2: " (2)", 3: " (3)"}
 
@@ -144,6 +154,7 @@ def final_markdown(
         "Across tasks: interquartile mean of the final returns (raw returns, not normalised) with 95%",
         f"stratified-bootstrap confidence intervals (rliable, {BOOTSTRAP_REPS} replications). Compare",
         "rows only over the same tasks.",
+        *_one_row_per_task_note(finals),
         "",
         "| algo | IQM | 95% CI | tasks | runs per task |",
         "|---|---|---|---|---|",
@@ -153,6 +164,24 @@ def final_markdown(
             f"| {a.algo} | {a.iqm:.3f} | [{a.low:.3f}, {a.high:.3f}] | {', '.join(a.tasks)} | {a.runs_per_task} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def _one_row_per_task_note(finals: dict[str, tuple[int | None, dict[str, list[float]]]]) -> list[str]:
+    # Said only where it applies, so reports without split rows keep their bytes.
+    chosen = task_rows({row: b for row, (b, _) in finals.items()}, {row: list(sc) for row, (_, sc) in finals.items()})
+    left = sorted(
+        f"{row} ({algo})"
+        for (algo, task), kept in chosen.items()
+        for row, (_, scores) in finals.items()
+        if row_task(row) == task and row != kept and algo in scores
+    )
+    if not left:
+        return []
+    return [
+        "A task with several rows counts once here, by its row with the largest budget; left out: "
+        + ", ".join(left)
+        + "."
+    ]
 
 
 def write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
