@@ -197,10 +197,17 @@ def _eval_settings(resolved: ResolvedHyperparams, eval_env_kwargs: dict[str, Any
     return check_env_kwargs(resolved.task.name, {**resolved.env_kwargs, **eval_env_kwargs})
 
 
+#: The largest training seed: the harness derives env and evaluation seeds from it by adding
+#: offsets, and numpy and the envs take seeds below 2^32 (a drawn seed is below 2^31 too).
+MAX_SEED = 2**31 - 1
+
+
 def _check_flags(args: TrainArgs) -> None:
     """The cheap checks of every flag, the tuning ones last, in the order the CLI reports them."""
     if args.protocol not in PROTOCOLS and not args.conf_file:
         raise choice_error("--protocol", args.protocol, PROTOCOLS)
+    if args.seed > MAX_SEED:
+        raise ConfigError(f"--seed must be at most {MAX_SEED} (2^31 - 1; negative: draw one), got {args.seed}")
     check_device("--device", args.device)
     check_int("--eval-episodes", args.eval_episodes)
     check_int("--n-eval-envs", args.n_eval_envs)

@@ -224,16 +224,28 @@ def _root(log_folder: str, sweep: Sweep) -> Path:
     return root
 
 
+def _check_before_workers(args: RunArgs, runs: list[Any]) -> None:
+    """What the workers would each fail on, checked once here: W&B, and the device where they run."""
+    if args.track or any(run.track is not None for run in runs):
+        from harness import tracking
+
+        tracking.require_wandb()  # one line now, not one failed run per worker
+        tracking.check_mode()
+    if args.backend == "local":
+        # Here, where the workers will run; a Slurm job's node is checked by its worker.
+        from harness.devices import check_device
+
+        for device in sorted({run.device for run in runs}):
+            check_device(f"{args.sweep}: device", device)
+
+
 def command_run(args: RunArgs) -> int:
     """``run``: validate everything, then train the runs that are not done."""
     from harness.sweeps import backends
 
     sweep = load_sweep(args.sweep)
     runs = select(sweep.runs, parse_only(args.only))
-    if args.track or any(run.track is not None for run in runs):
-        from harness import tracking
-
-        tracking.require_wandb()  # one line now, not one failed run per worker
+    _check_before_workers(args, runs)
     root = _root(args.log_folder, sweep)
     try:
         check_fingerprints(runs, root)

@@ -59,6 +59,37 @@ def require_wandb() -> ModuleType:
         raise ConfigError(f"--track needs the wandb package ({exc}): pip install '.[track]'") from None
 
 
+#: ``WANDB_MODE`` values W&B accepts (``wandb.sdk.wandb_settings``); any other fails inside ``wandb.init``.
+WANDB_MODES = ("online", "offline", "disabled", "dryrun", "run", "shared")
+#: Characters W&B refuses in a project name, and its longest name.
+PROJECT_FORBIDDEN = "/\\#?%:"
+PROJECT_MAX_LEN = 128
+
+
+def check_mode() -> None:
+    """Refuse a ``WANDB_MODE`` W&B would reject mid-run, naming the allowed values."""
+    import os
+
+    mode = os.environ.get("WANDB_MODE")
+    if mode is not None and mode not in WANDB_MODES:
+        from harness.errors import choice_error
+
+        raise choice_error("the environment variable WANDB_MODE", mode, WANDB_MODES)
+
+
+def check_project(name: str, where: str = "--wandb-project-name") -> None:
+    """Refuse a project name W&B would reject: empty, too long, or with a character it forbids."""
+    if not name.strip():
+        raise ConfigError(f"{where} must not be empty")
+    bad = sorted({c for c in name if c in PROJECT_FORBIDDEN})
+    if bad or len(name) > PROJECT_MAX_LEN:
+        why = f"it contains {' '.join(bad)}" if bad else f"it is {len(name)} characters long"
+        raise ConfigError(
+            f"{where} {name!r}: W&B refuses it ({why}); project names are 1 to {PROJECT_MAX_LEN} characters "
+            f"without {' '.join(PROJECT_FORBIDDEN)}"
+        )
+
+
 def check(args: TrainArgs) -> None:
     """Refuse ``--track`` without wandb, and malformed tracking flags, before anything is built.
 
@@ -67,8 +98,8 @@ def check(args: TrainArgs) -> None:
     if not args.track:
         return
     require_wandb()
-    if not str(args.wandb_project_name or "").strip():
-        raise ConfigError("--wandb-project-name must not be empty")
+    check_mode()
+    check_project(str(args.wandb_project_name or ""))
     for tag in args.wandb_tags or []:
         if not tag or len(tag) > 64:
             raise ConfigError(f"-tags: W&B tags are 1 to 64 characters, got {tag!r}")

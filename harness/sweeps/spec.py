@@ -36,7 +36,7 @@ import wrappers
 from harness import registry, tracking
 from harness.config import PROTOCOLS, ResolvedHyperparams, resolve_hyperparams
 from harness.errors import ConfigError, check_int, choice_error
-from harness.resolved import ResolvedRun, TrainArgs, from_hyperparams
+from harness.resolved import MAX_SEED, ResolvedRun, TrainArgs, from_hyperparams
 from harness.values import load_yaml
 
 #: Keys of a sweep file and what they hold.
@@ -290,6 +290,11 @@ def _check_track(path: Path, value: Any) -> dict[str, Any] | None:
     for key in ("project", "entity"):
         if key in given and (not isinstance(given[key], str) or not given[key]):
             raise SweepError(f"{_where(path, f'track.{key}')} must be a non-empty string, got {given[key]!r}")
+    if "project" in given:
+        try:
+            tracking.check_project(given["project"], _where(path, "track.project"))
+        except ConfigError as exc:
+            raise SweepError(str(exc)) from None
     tags = given.get("tags", [])
     if not isinstance(tags, list) or not all(isinstance(t, str) and t for t in tags):
         raise SweepError(f"{_where(path, 'track.tags')} must be a list of strings, got {tags!r}")
@@ -346,6 +351,8 @@ def _grid(path: Path, data: dict[str, Any]) -> tuple[list[str], list[str], list[
     seeds = _check_list(path, "seeds", data["seeds"])
     for seed in seeds:
         _check_int(path, "seeds", seed, 0)
+        if seed > MAX_SEED:
+            raise SweepError(f"{_where(path, 'seeds')}: a seed is at most {MAX_SEED} (2^31 - 1), got {seed}")
     _no_duplicates(path, "seeds", seeds)
     return algos, tasks, seeds
 

@@ -1,0 +1,64 @@
+"""Seeds, W&B settings and devices are checked before anything starts, in train and in sweeps (issue 42.4)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import torch
+
+from harness import sweep, train
+from tests.sweep_helpers import write_sweep
+
+TASK = "reach_site_features"
+
+
+def _one_line(capsys: pytest.CaptureFixture[str]) -> str:
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: "), err
+    return err[0]
+
+
+def test_train_refuses_a_seed_beyond_the_range_in_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["--algo", "td3", "--env", TASK, "-f", str(tmp_path / "logs"), "--seed", str(2**32)]
+    assert train.main(argv) == 2
+    assert "--seed must be at most 2147483647" in _one_line(capsys)
+    assert not (tmp_path / "logs").exists()
+
+
+def test_train_refuses_a_wandb_mode_or_project_wandb_would_refuse(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("wandb")
+    argv = ["--algo", "td3", "--env", TASK, "-f", str(tmp_path / "logs"), "--track"]
+    monkeypatch.setenv("WANDB_MODE", "ofline")
+    assert train.main(argv) == 2
+    line = _one_line(capsys)
+    assert "WANDB_MODE must be one of" in line and "Did you mean: 'offline'" in line
+    monkeypatch.setenv("WANDB_MODE", "offline")
+    assert train.main([*argv, "--wandb-project-name", "team/project"]) == 2
+    assert "'team/project': W&B refuses it (it contains /)" in _one_line(capsys)
+    assert not (tmp_path / "logs").exists()
+
+
+def test_a_sweep_file_is_checked_for_seeds_and_project_before_any_worker(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    big = write_sweep(tmp_path, file_name="big", seeds=[0, 2**31])
+    for command in (["plan", str(big)], ["run", str(big), "-f", str(tmp_path / "logs"), "--dry-run"]):
+        assert sweep.main(command) == 2
+        assert "a seed is at most 2147483647 (2^31 - 1), got 2147483648" in _one_line(capsys)
+    slash = write_sweep(tmp_path, file_name="slash", track={"project": "a:b"})
+    assert sweep.main(["plan", str(slash)]) == 2
+    assert "track.project 'a:b': W&B refuses it (it contains :)" in _one_line(capsys)
+    assert not (tmp_path / "logs").exists()
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="checks a machine without CUDA")
+def test_a_local_sweep_on_cuda_without_one_is_refused_before_any_worker(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write_sweep(tmp_path, device="cuda")
+    assert sweep.main(["run", str(path), "-f", str(tmp_path / "logs"), "--dry-run"]) == 2
+    assert "device cuda: CUDA is not available here" in _one_line(capsys)
+    assert not (tmp_path / "logs").exists()
