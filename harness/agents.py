@@ -175,9 +175,24 @@ def _with_stats(source: AgentSource) -> AgentSource:
 
     from harness import normalization
 
-    if source.model_path is None or not normalization.run_normalizes(_config_of(source.model_path, source.folder)):
+    if source.model_path is None:
         return source
+    config = _config_of(source.model_path, source.folder)
     stats = normalization.stats_path(source.model_path, source.task)
+    if not normalization.run_normalizes(config):
+        if not stats.is_file():
+            return source
+        # What plays a model is what trained it: statistics beside it mean it saw normalised
+        # observations, and playing it raw gives other returns without a word.
+        if "normalize" in config:
+            raise ConfigError(
+                f"{source.origin}: its config says normalize: {config['normalize']!r}, but {str(stats)!r} sits beside "
+                "the model; one of the two files is not this run's: remove the wrong one"
+            )
+        import sys
+
+        print(f"note: no config says whether {source.origin} normalised; using {stats} beside it", file=sys.stderr)
+        return replace(source, stats=stats)
     if source.model_path.name == "best_model.zip" and not stats.is_file():
         # A run written by rl-zoo keeps one file for the best and the final model (its #278).
         fallback = stats.with_name(normalization.STATS_FILE)

@@ -131,6 +131,10 @@ def evaluate(
             policy = baseline_policy(source.algo, env, seed)
         else:
             check_spaces(model, env, source)
+            if stats is not None:
+                from harness import normalization
+
+                normalization.check_matches(stats, model, str(source.stats), source.origin)
             policy = model_policy(model, stats, deterministic)
         recorder = FrameRecorder(video_episodes, video_max_frames) if video_path else None
         stats = play_episodes(env, policy, n_episodes, seed, recorder)

@@ -171,6 +171,21 @@ def stats_path(model: Path, task: str) -> Path:
     return folder / task / STATS_FILE
 
 
+def check_matches(stats: Any, model: Any, stats_origin: str, model_origin: str) -> None:
+    """Refuse statistics whose observation shape is not the model's (another task's, say).
+
+    :raises ConfigError: naming both files and both shapes.
+    """
+    mean = getattr(getattr(stats, "obs_rms", None), "mean", None)
+    want = getattr(model.observation_space, "shape", None)
+    have = getattr(mean, "shape", None)
+    if have is not None and want is not None and tuple(have) != tuple(want):
+        raise ConfigError(
+            f"{stats_origin} normalises observations of shape {tuple(have)}, but {model_origin} takes {tuple(want)}: "
+            "these statistics belong to another run"
+        )
+
+
 def run_normalizes(config: dict[str, Any]) -> bool:
     """Whether a run's resolved ``config.yml`` says it trained with normalisation."""
     value = config.get("normalize")

@@ -196,3 +196,38 @@ def test_rl_zoos_own_loader_plays_a_normalised_run(normalised_run: Path) -> None
     env.close()
     ours = evaluate.evaluate(agents.from_run_folder("ppo", TASK, normalised_run.parent.parent), 1, seed=11)
     assert total == pytest.approx(ours.stats.returns[0], abs=1e-4)
+
+
+def test_statistics_beside_a_model_are_never_silently_dropped(
+    normalised_run: Path, tmp_path: Path, capsys: Any
+) -> None:
+    # Issue 42.2: a config saying normalize: false beside the statistics is a contradiction.
+    copy = tmp_path / "ppo" / f"{TASK}_1"
+    shutil.copytree(normalised_run, copy)
+    config = copy / TASK / "config.yml"
+    data = yaml.safe_load(config.read_text())
+    config.write_text(yaml.safe_dump({**data, "normalize": False}))
+    assert evaluate.main(["--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "says normalize: False, but" in err[0] and "vecnormalize.pkl' sits beside" in err[0]
+    # No config at all: the statistics beside the model are used, with a note (as a normalised run plays).
+    config.unlink()
+    source = agents.from_run_folder("ppo", TASK, tmp_path)
+    assert source.stats == copy / TASK / "vecnormalize.pkl"
+    assert "using" in capsys.readouterr().err
+    reference = agents.from_run_folder("ppo", TASK, normalised_run.parent.parent)
+    assert evaluate.evaluate(source, 1, seed=7).stats == evaluate.evaluate(reference, 1, seed=7).stats
+
+
+def test_statistics_of_another_shape_are_refused_naming_both(
+    normalised_run: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from types import SimpleNamespace
+
+    source = agents.from_run_folder("ppo", TASK, normalised_run.parent.parent)
+    real = agents.load_stats(source)
+    # Another task's statistics: three more observation entries than this model takes.
+    other = SimpleNamespace(obs_rms=SimpleNamespace(mean=np.zeros(real.obs_rms.mean.shape[0] + 3)))
+    monkeypatch.setattr(evaluate, "load_stats", lambda _source: other)
+    with pytest.raises(ConfigError, match=r"normalises observations of shape \(\d+,\), but .* takes \(\d+,\)"):
+        evaluate.evaluate(source, 1)
