@@ -299,6 +299,20 @@ def recorded_note(result: Evaluation) -> str | None:
         return (
             f"results.json: {recorded.get('n_episodes')} other episodes (seed {recorded.get('seed')}), mean {mean:.3f}"
         )
+    # The settings it replays and the episode lengths first: returns are often 0 on these tasks,
+    # so equal returns alone say little (an action repeat of 4 instead of 2 halves the lengths).
+    recorded_env = recorded.get("env_kwargs")
+    if isinstance(recorded_env, dict) and recorded_env != result.env_kwargs:
+        here = result.env_kwargs
+        differ = sorted(k for k in {*recorded_env, *here} if recorded_env.get(k) != here.get(k))
+        shown = ", ".join(f"{k} {recorded_env.get(k)!r} there, {here.get(k)!r} here" for k in differ)
+        return f"results.json: recorded with other env settings ({shown}); these episodes are not comparable"
+    lengths = recorded.get("lengths")
+    if isinstance(lengths, list) and list(lengths[:n]) != list(result.stats.lengths[:n]):
+        return (
+            f"results.json: the first {n} episodes last {sorted(set(result.stats.lengths[:n]))} agent steps here "
+            f"and {sorted(set(lengths[:n]))} there: another model, settings or code"
+        )
     same = np.allclose(recorded["returns"][:n], result.stats.returns[:n], rtol=0, atol=1e-6)
     then = recorded.get("eval_machine") or {}
     now = run_record.machine()

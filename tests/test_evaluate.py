@@ -174,6 +174,14 @@ def test_evaluate_says_when_the_recorded_episodes_differ(logs: Path, tmp_path: P
     assert "Some Other CPU (AVX512), this machine is" in note and "distribution of returns" in note
     other_seed = evaluate.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 1, seed=5)
     assert "other episodes" in str(evaluate.recorded_note(other_seed))
+    # Equal returns are not enough (they are often 0 here): lengths and settings are compared first.
+    recorded["returns"] = list(result.stats.returns)
+    recorded["lengths"] = [length // 2 for length in result.stats.lengths]
+    (folder / "results.json").write_text(json.dumps(recorded))
+    assert "last [125] agent steps here and [62] there" in str(evaluate.recorded_note(result))
+    recorded["env_kwargs"] = {**recorded["env_kwargs"], "action_repeat": 4}
+    (folder / "results.json").write_text(json.dumps(recorded))
+    assert "other env settings (action_repeat 4 there, 2 here)" in str(evaluate.recorded_note(result))
 
 
 def test_load_best_of_a_run_that_never_evaluated_says_why(tmp_path: Path) -> None:
