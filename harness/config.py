@@ -225,6 +225,7 @@ def _validate(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> tuple[d
     if "policy_kwargs" in out:
         out["policy_kwargs"] = _check_policy_kwargs(algo, str(policy), policy_cls, out["policy_kwargs"])
     _check_replay_buffer(algo_cls, out)
+    _check_batch_fits(algo, {**defaults, **out})
     with as_config_error():
         settings = check_env_kwargs(task.name, out.get("env_kwargs") or {})
     _check_normalize(out, settings.observation.value, defaults.get("gamma"))
@@ -284,6 +285,17 @@ def _check_normalize(out: dict[str, Any], observation: str, default_gamma: Any) 
 
 #: Keys checked after the per-key rules, because their check depends on another key (the policy).
 _CHECKED_AFTER = frozenset({"policy", "policy_kwargs", "normalize", "normalize_kwargs"})
+
+
+def _check_batch_fits(algo: str, values: dict[str, Any]) -> None:
+    # A batch larger than the replay buffer can hold samples the same transitions over and over
+    # (SB3 draws with replacement and says nothing): refused, naming both.
+    batch, buffer = values.get("batch_size"), values.get("buffer_size")
+    if isinstance(batch, int) and isinstance(buffer, int) and not isinstance(batch, bool) and batch > buffer:
+        raise ConfigError(
+            f"{algo}: batch_size {batch} is larger than buffer_size {buffer}: every batch would repeat transitions; "
+            f"lower batch_size or raise buffer_size"
+        )
 
 
 def _check_replay_buffer(algo_cls: type[BaseAlgorithm], out: dict[str, Any]) -> None:

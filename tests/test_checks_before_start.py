@@ -62,3 +62,23 @@ def test_a_local_sweep_on_cuda_without_one_is_refused_before_any_worker(
     assert sweep.main(["run", str(path), "-f", str(tmp_path / "logs"), "--dry-run"]) == 2
     assert "device cuda: CUDA is not available here" in _one_line(capsys)
     assert not (tmp_path / "logs").exists()
+
+
+def test_a_batch_larger_than_the_replay_buffer_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = [
+        "--algo",
+        "sac",
+        "--env",
+        TASK,
+        "-f",
+        str(tmp_path / "logs"),
+        "-params",
+        "buffer_size:100",
+        "batch_size:512",
+    ]
+    assert train.main(argv) == 2
+    assert "sac: batch_size 512 is larger than buffer_size 100" in _one_line(capsys)
+    # SAC's own default batch (256) against a small buffer, too.
+    assert train.main([*argv[:-1]]) == 2
+    assert "batch_size 256 is larger than buffer_size 100" in _one_line(capsys)
+    assert not (tmp_path / "logs").exists()

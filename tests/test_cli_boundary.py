@@ -181,7 +181,7 @@ def test_a_plugin_extractor_that_raises_at_import_is_one_line(tmp_path: Path) ->
         tmp_path, {"rmbench.features_extractors": {"BadNet": "plugsix.nets:BadNet"}}, {"nets": "raise OSError('x')"}
     )
     conf = tmp_path / "conf.yml"
-    entry = {"n_timesteps": 10, "policy": "MlpPolicy", "buffer_size": 100}
+    entry = {"n_timesteps": 10, "policy": "MlpPolicy", "buffer_size": 100, "batch_size": 16}
     conf.write_text(yaml.safe_dump({TASK: {**entry, "policy_kwargs": {"features_extractor_class": "BadNet"}}}))
     logs = tmp_path / "logs"
     proc = _cli(tmp_path, "harness.train", "--algo", "sac", "--env", TASK, "-conf", str(conf), "-f", str(logs))
