@@ -48,13 +48,17 @@ demo: setup
 	@echo "== 3/4 that agent, 5 episodes, a video of the first"
 	$(PY) -m harness.evaluate --algo td3 --env reach_site_features -f logs/demo -n 5 \
 	  --env-kwargs render_quality:fast --video logs/demo/td3-reach_site_features.mp4
-	@echo "== 4/4 the published TD3 agent (100k agent steps) and the two baselines on the same 10 episodes:"
-	@echo "   a reach episode scores near 200 when the arm reaches the target and near 0 when it does not"
+	@echo "== 4/4 the published TD3 agent and the two baselines on the same 10 episodes. The agent is seed 1 of"
+	@echo "   results/cpu_features (100k agent steps; the seed whose last evaluation was highest, index.yml says so)."
+	@echo "   Rewards per control step lie in [0, 1], so a return is at most 250 (125 agent steps x action repeat 2):"
+	@echo "   episodes where the arm reaches the site and stays score tens to 200, those where it misses score near 0."
 	$(PY) -m harness.evaluate --model results/cpu_features/hub/td3-reach_site_features/td3-reach_site_features.zip \
 	  -n 10 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
 	$(PY) -m harness.evaluate --algo random --env reach_site_features -n 10
 	$(PY) -m harness.evaluate --algo zero --env reach_site_features -n 10
-	@echo "== the published agent's 50-episode evaluation against both baselines: results/cpu_features/hub/index.yml"
+	@echo "== these are 10 episodes of one seed. Its 50-episode evaluation: its card,"
+	@echo "   results/cpu_features/hub/td3-reach_site_features/README.md (against both baselines: index.yml beside it);"
+	@echo "   the benchmark's figure, the mean over 3 seeds: results/cpu_features/final.md"
 
 lint: setup
 	$(VENV)/bin/ruff check .
