@@ -61,3 +61,24 @@ def test_the_report_draws_evaluation_and_training_curves(tmp_path: Path) -> None
     assert text.index("evaluation curves") < text.index("training curves")
     for name in ("curves.png", "training_curves.png"):
         assert (tmp_path / "out" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_report_names_runs_that_ended_before_they_learned(tmp_path: Path) -> None:
+    import yaml
+
+    from harness.report.build import short_run_notes
+
+    logs = tmp_path / "logs"
+    td3 = make_run(logs, "td3", TASK, 0, [(1.0, 125)] * 4, evals=[(500, [0.3])])  # 500 agent steps
+    (td3 / TASK / "config.yml").write_text(yaml.safe_dump({"learning_starts": 5000, "train_freq": 1}))
+    ppo = make_run(logs, "ppo", TASK, 0, [(1.0, 125)] * 4, evals=[(500, [0.3])])
+    (ppo / TASK / "config.yml").write_text(yaml.safe_dump({"n_steps": 512, "n_envs": 4}))
+    sac = make_run(logs, "sac", TASK, 0, [(1.0, 125)] * 4, evals=[(500, [0.3])])
+    (sac / TASK / "config.yml").write_text(yaml.safe_dump({"learning_starts": 100}))
+    notes = short_run_notes(load_runs(logs)[0])
+    assert notes == [
+        f"ppo/{TASK}_1: trained 500 agent steps, one rollout of 2048: one update only",
+        f"td3/{TASK}_1: trained 500 agent steps, learning_starts 5000: no update ran",
+    ]
+    text = build_report(logs, tmp_path / "out", baseline_episodes=0).read_text()
+    assert "learning_starts 5000: no update ran" in text

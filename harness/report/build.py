@@ -33,6 +33,27 @@ def expected_algos(runs: Sequence[Run]) -> set[str]:
     return expected
 
 
+def short_run_notes(runs: Sequence[Run]) -> list[str]:
+    """A note for each run whose budget ended before it learned (its ``config.yml`` says so).
+
+    Off-policy: ``learning_starts`` at or above the steps trained, so no update ran; on-policy:
+    fewer steps than one rollout (``n_steps`` x ``n_envs``), so it learned from one rollout only.
+    """
+    notes = []
+    for run in runs:
+        config = run_record.read_mapping(run.folder / run.task / "config.yml", missing_ok=True)
+        starts, n_steps = config.get("learning_starts"), config.get("n_steps")
+        where = f"{run.algo}/{run.folder.name}"
+        if isinstance(starts, int):  # off-policy (DrQ-v2's n_steps is its n-step return, not a rollout)
+            if run.steps <= starts:
+                notes.append(f"{where}: trained {run.steps} agent steps, learning_starts {starts}: no update ran")
+        elif isinstance(n_steps, int):
+            rollout = n_steps * int(config.get("n_envs") or 1)
+            if run.steps <= rollout:
+                notes.append(f"{where}: trained {run.steps} agent steps, one rollout of {rollout}: one update only")
+    return notes
+
+
 def build_report(
     log_folder: Path | Sequence[Path],
     out: Path,
@@ -111,6 +132,7 @@ def build_report(
             absent := [a for a in sorted(expected, key=algo_key) if a in algos_for(row_task(task)) and a not in by_algo]
         )
     ]
+    partial = [*missing, *notes, *short_run_notes(runs), *duplicate_notes, *(f"skipped {s}" for s in skipped)]
     split = [row for row in grouped if row != row_task(row)]
     groups_line = (
         "- rows split because their runs differ in settings (never pooled): " + "; ".join(split)
@@ -154,8 +176,8 @@ def build_report(
         "",
         "## Partial data",
         "",
-        *(f"- {line}" for line in [*missing, *notes, *duplicate_notes, *(f"skipped {s}" for s in skipped)]),
-        "" if (missing or notes or skipped or duplicate_notes) else "- none: every algorithm ran on every task",
+        *(f"- {line}" for line in partial),
+        "" if partial else "- none: every algorithm ran on every task",
         "",
     ]
     path = out / "report.md"
