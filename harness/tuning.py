@@ -327,8 +327,17 @@ class Tuner:
         }
 
     def open_study(self) -> optuna.Study:
-        """Create the study, or join it after checking it was set up the same way."""
-        storage = open_storage(self.storage_url)
+        """Create the study, or join it after checking it was set up the same way.
+
+        With ``--n-trials 0`` (summarise a study, train nothing) the storage and the study must
+        exist already: a mistyped path would otherwise create an empty study and report nothing.
+        """
+        summarise_only = self.args.n_trials == 0 and self.args.max_total_trials is None
+        storage = open_storage(self.storage_url, create=not summarise_only)
+        if summarise_only and self.study_name not in {s.study_name for s in storage.get_all_studies()}:
+            raise ConfigError(
+                f"--n-trials 0: no study {self.study_name!r} in {redacted_url(self.storage_url)} to summarise"
+            )
         study = optuna.create_study(
             storage=storage,
             study_name=self.study_name,

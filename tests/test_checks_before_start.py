@@ -82,3 +82,20 @@ def test_a_batch_larger_than_the_replay_buffer_is_refused(tmp_path: Path, capsys
     assert train.main([*argv[:-1]]) == 2
     assert "batch_size 256 is larger than buffer_size 100" in _one_line(capsys)
     assert not (tmp_path / "logs").exists()
+
+
+def test_summarising_a_study_that_does_not_exist_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # Issue 42: --n-trials 0 with a mistyped journal path created an empty study and exited 0.
+    typo = tmp_path / "studies" / "sac-reach.log"
+    argv = ["--algo", "sac", "--env", TASK, "-optimize", "-n", "300", "--n-trials", "0", "-f", str(tmp_path / "logs")]
+    assert train.main([*argv, "--storage", str(typo)]) == 2
+    assert f"--storage {str(typo)!r}: no such journal file" in _one_line(capsys)
+    assert not typo.exists()
+    # An existing storage without that study: named, nothing created in it.
+    import optuna
+
+    other = tmp_path / "other.db"
+    optuna.create_study(storage=f"sqlite:///{other}", study_name="something-else")
+    assert train.main([*argv, "--storage", f"sqlite:///{other}"]) == 2
+    assert "--n-trials 0: no study 'sac-reach_site_features' in" in _one_line(capsys)
+    assert [s.study_name for s in optuna.get_all_study_summaries(f"sqlite:///{other}")] == ["something-else"]
