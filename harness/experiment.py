@@ -296,6 +296,11 @@ class Experiment(ExperimentManager):
             return VecNormalize(env, **kwargs)
         stats = normalization.load_stats(stats_path, origin=f"-i {self.trained_agent}")
         stats.set_venv(env)
+        # The running statistics continue; the settings are this run's (what config.yml records),
+        # not the loaded file's: a changed clip_obs or gamma applies from here on.
+        for key in ("norm_obs", "clip_obs", "clip_reward", "gamma", "epsilon"):
+            if key in kwargs and getattr(stats, key, None) != kwargs[key]:
+                setattr(stats, key, kwargs[key])
         stats.training = not eval_env
         stats.norm_reward = bool(kwargs.get("norm_reward", True))
         return cast(VecEnv, stats)

@@ -231,3 +231,16 @@ def test_statistics_of_another_shape_are_refused_naming_both(
     monkeypatch.setattr(evaluate, "load_stats", lambda _source: other)
     with pytest.raises(ConfigError, match=r"normalises observations of shape \(\d+,\), but .* takes \(\d+,\)"):
         evaluate.evaluate(source, 1)
+
+
+def test_continuing_with_other_normalize_kwargs_applies_them(normalised_run: Path, tmp_path: Path) -> None:
+    # Issue 42: config.yml recorded the new kwargs while the loaded statistics kept the old ones.
+    model = normalised_run / f"{TASK}.zip"
+    args = ["--algo", "ppo", "--env", TASK, "-n", "64", "-f", str(tmp_path), "--seed", "5", "--verbose", "0"]
+    args += ["--eval-freq", "-1", "-i", str(model)]
+    assert train_main([*args, "-params", "normalize:{clip_obs: 3.0, epsilon: 0.001}", *TINY]) == 0
+    continued = _stats(tmp_path / "ppo" / f"{TASK}_1" / TASK / "vecnormalize.pkl")
+    assert (continued.clip_obs, continued.epsilon) == (3.0, 0.001)
+    assert _stats(normalised_run / TASK / "vecnormalize.pkl").clip_obs == 10.0
+    config = yaml.safe_load((tmp_path / "ppo" / f"{TASK}_1" / TASK / "config.yml").read_text())
+    assert "clip_obs: 3.0" in str(config["normalize"]) or config["normalize"]["clip_obs"] == 3.0
