@@ -29,6 +29,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -155,6 +156,8 @@ class Experiment(ExperimentManager):
         self.interrupted = False
         # rl-zoo derives folder names from the gym id ("rmbench-reach_site-v0"); use the task name.
         self.env_name = TaskName(run.task)
+        #: Whether this Experiment picks (and so owns) its run folder: rl-zoo's next number.
+        self._own_folder = run_folder is None
         if run_folder is not None:
             self.save_path = str(run_folder)
         else:
@@ -216,9 +219,22 @@ class Experiment(ExperimentManager):
         """
         unprocessed, saved = self.read_hyperparameters()
         hyperparams, self.env_wrapper, self.callbacks, self.vec_env_wrapper = self._preprocess_hyperparams(unprocessed)
-        if not self.trial:
-            self.create_log_folder()  # type: ignore[no-untyped-call]
-            self.create_callbacks()
+        fresh_folder = self._own_folder and not self.trial and not Path(self.save_path).exists()
+        try:
+            if not self.trial:
+                self.create_log_folder()  # type: ignore[no-untyped-call]
+                self.create_callbacks()
+            model, saved = self._build(hyperparams, saved)
+        except BaseException:
+            # A start that failed leaves no run folder behind to take the next run number
+            # (only a folder this call made, holding only what it wrote: monitor, empty params).
+            if fresh_folder and Path(self.save_path).is_dir():
+                shutil.rmtree(self.save_path, ignore_errors=True)
+            raise
+        return model, saved
+
+    def _build(self, hyperparams: dict[str, Any], saved: dict[str, Any]) -> tuple[BaseAlgorithm, dict[str, Any]]:
+        # build_model's envs and model, once the run folder exists.
         env = self.create_envs(self.n_envs, no_log=self.trial)
         try:
             hyperparams = self._preprocess_action_noise(hyperparams, saved, env)
@@ -244,15 +260,24 @@ class Experiment(ExperimentManager):
         # rl-zoo's, with the run's class (rl-zoo looks the name up in its ALGOS table).
         print("Loading pretrained agent")
         kwargs = {k: v for k, v in hyperparams.items() if k not in ("policy", "policy_kwargs")}
-        model = self.run.algo_cls.load(
-            self.trained_agent,
-            env=env,
-            seed=self.seed,
-            tensorboard_log=self.tensorboard_log,
-            verbose=self.verbose,
-            device=self.device,
-            **kwargs,
-        )
+        try:
+            model = self.run.algo_cls.load(
+                self.trained_agent,
+                env=env,
+                seed=self.seed,
+                tensorboard_log=self.tensorboard_log,
+                verbose=self.verbose,
+                device=self.device,
+                **kwargs,
+            )
+        except ValueError as exc:
+            # SB3's check_for_correct_spaces: a model of another task or observation kind.
+            if "spaces do not match" not in str(exc):
+                raise
+            raise ConfigError(
+                f"-i {self.trained_agent}: the model does not fit {self.resolved.task.name} with these env settings "
+                f"({exc}); continue it on the task and observation it was trained on"
+            ) from None
         replay_buffer = Path(self.trained_agent).parent / "replay_buffer.pkl"
         if replay_buffer.is_file():
             print("Loading replay buffer")

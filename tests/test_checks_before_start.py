@@ -99,3 +99,19 @@ def test_summarising_a_study_that_does_not_exist_is_refused(tmp_path: Path, caps
     assert train.main([*argv, "--storage", f"sqlite:///{other}"]) == 2
     assert "--n-trials 0: no study 'sac-reach_site_features' in" in _one_line(capsys)
     assert [s.study_name for s in optuna.get_all_study_summaries(f"sqlite:///{other}")] == ["something-else"]
+
+
+def test_continuing_a_model_of_another_task_is_one_line_and_leaves_no_run_folder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 42: SB3's "Observation spaces do not match" traceback, and a run folder left behind
+    # (0.monitor.csv) that took the next run number.
+    root = Path(__file__).resolve().parent.parent
+    model = root / "results" / "cpu_features" / "hub" / "td3-reach_site_features" / "td3-reach_site_features.zip"
+    logs = tmp_path / "logs"
+    argv = ["--algo", "td3", "--env", "lift_brick_features", "-i", str(model), "-n", "10", "-f", str(logs)]
+    assert train.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("error: -i ") and "does not fit lift_brick_features" in err[-1], err
+    assert "Traceback" not in "\n".join(err)
+    assert not list(logs.glob("td3/lift_brick_features_*"))
