@@ -12,7 +12,7 @@ APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0 libosmesa6
 STAMP := $(VENV)/.setup-done
 PYTEST_ARGS ?=
 
-.PHONY: setup system-packages demo test lint format type pytest clean
+.PHONY: setup system-packages demo test lint format type pytest docs clean
 
 setup: system-packages $(STAMP)
 
@@ -79,5 +79,10 @@ pytest: setup
 
 test: lint type pytest
 
+# The documentation site (mkdocs.yml: docs/ and the API reference from the docstrings) into
+# site/, offline, every warning (a broken link or anchor, a page left out of the nav) an error.
+docs: setup
+	$(VENV)/bin/mkdocs build --strict
+
 clean:
-	rm -rf $(VENV) .mypy_cache .ruff_cache .pytest_cache *.egg-info
+	rm -rf $(VENV) .mypy_cache .ruff_cache .pytest_cache *.egg-info site

@@ -221,11 +221,13 @@ def test_malformed_specs_fail_when_made() -> None:
             registry.AlgoSpec(**{**good, key: value})
 
 
-def test_readme_names_the_entry_point_groups() -> None:
-    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+def test_the_plugin_docs_name_the_entry_point_groups() -> None:
+    root = Path(__file__).resolve().parent.parent
+    page = (root / "docs" / "plugins.md").read_text()
     for group in (registry.ALGORITHMS_GROUP, registry.FEATURES_EXTRACTORS_GROUP, registry.POLICIES_GROUP):
-        assert group in readme, group
-    assert textwrap.dedent("Benchmark your own algorithm") in readme
+        assert group in page, group
+    assert textwrap.dedent("Benchmark your own algorithm") in page
+    assert "(docs/plugins.md)" in (root / "README.md").read_text()  # the front page links to it
 
 
 def test_algo_names_are_matched_regardless_of_case() -> None:
