@@ -187,20 +187,28 @@ class ResolvedHyperparams:
         return kwargs
 
 
-def validate_hyperparams(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> dict[str, Any]:
+def validate_hyperparams(algo: str | registry.AlgoSpec, task: TaskSpec, hyperparams: dict[str, Any]) -> dict[str, Any]:
     """Check every key, type and range; return the entry with numbers normalised.
 
     The same check for every source: bundled and ``-conf`` files, ``-params``, tuning trials.
 
     :raises ConfigError: for the first bad key, naming it, with a "did you mean" for typos.
     """
-    return _validate(algo, task, hyperparams)[0]
+    return _validate(_spec(algo), task, hyperparams)[0]
 
 
-def _validate(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> tuple[dict[str, Any], EnvSettings]:
+def _spec(algo: str | registry.AlgoSpec) -> registry.AlgoSpec:
+    # The registry entry, looked up only when the caller passed a name (resolve() passes the entry).
+    return algo if isinstance(algo, registry.AlgoSpec) else registry.get(algo)
+
+
+def _validate(
+    spec: registry.AlgoSpec, task: TaskSpec, hyperparams: dict[str, Any]
+) -> tuple[dict[str, Any], EnvSettings]:
     # validate_hyperparams, with the env settings its env_kwargs resolve to.
-    algo_cls = get_algo(algo)
-    rules = registry.get(algo).load_rules()
+    algo = spec.name
+    algo_cls = spec.load_class()
+    rules = spec.load_rules()
     defaults = constructor_defaults(algo_cls)
     allowed = set(defaults) | HARNESS_KEYS
     out: dict[str, Any] = {}
@@ -227,7 +235,7 @@ def _validate(algo: str, task: TaskSpec, hyperparams: dict[str, Any]) -> tuple[d
     _check_replay_buffer(algo_cls, out)
     _check_batch_fits(algo, {**defaults, **out})
     with as_config_error():
-        settings = check_env_kwargs(task.name, out.get("env_kwargs") or {})
+        settings = check_env_kwargs(task, out.get("env_kwargs") or {})
     _check_normalize(out, settings.observation.value, defaults.get("gamma"))
     return out, settings
 
@@ -307,14 +315,15 @@ def _check_replay_buffer(algo_cls: type[BaseAlgorithm], out: dict[str, Any]) -> 
             check_buffer_kwargs(out["replay_buffer_kwargs"])
 
 
-def hyperparams_file(algo: str, protocol: str) -> Path:
-    """The hyperparameter file of ``algo`` under ``protocol``, from its registry entry's package.
+def hyperparams_file(algo: str | registry.AlgoSpec, protocol: str) -> Path:
+    """The hyperparameter file of ``algo`` (a name or its entry) under ``protocol``, from its entry's package.
 
     :raises ConfigError: for an unknown protocol, or one the algorithm has no file for.
     """
     if protocol not in PROTOCOLS:
         raise choice_error("--protocol", protocol, PROTOCOLS)
-    spec = registry.get(algo)
+    spec = _spec(algo)
+    algo = spec.name
     path = spec.hyperparams_dir() / protocol / f"{algo}.yml"
     if not path.is_file():
         have = [p for p in PROTOCOLS if (spec.hyperparams_dir() / p / f"{algo}.yml").is_file()]
@@ -339,12 +348,13 @@ def _entry_key(entries: dict[str, Any], task: TaskSpec, source: Path) -> str:
     raise ConfigError(f"{str(source)!r} has no entry for {task.name!r} (looked for {fallbacks}){hint}")
 
 
-def check_observations(algo: str, task: TaskSpec) -> None:
-    """Refuse a task whose observations the algorithm does not take (its registry entry says).
+def check_observations(algo: str | registry.AlgoSpec, task: TaskSpec) -> None:
+    """Refuse a task whose observations the algorithm (a name or its entry) does not take.
 
     :raises ConfigError: naming the algorithm, what it takes and the task variant to use.
     """
-    spec = registry.get(algo)
+    spec = _spec(algo)
+    algo = spec.name
     if spec.takes(task.modality.value):
         return
     other = f"{task.name}_features" if task.modality is Modality.VISION else task.name.removesuffix("_features")
@@ -353,7 +363,7 @@ def check_observations(algo: str, task: TaskSpec) -> None:
 
 
 def resolve_hyperparams(
-    algo: str,
+    algo: str | registry.AlgoSpec,
     task: TaskSpec,
     protocol: str = "default",
     conf_file: str | None = None,
@@ -365,11 +375,13 @@ def resolve_hyperparams(
     Precedence, lowest first: the file's entry, ``overrides`` (``-params``, tuned trials), then
     ``env_kwargs`` merged key by key over the entry's ``env_kwargs``.
 
+    :param algo: the algorithm's name, or its registry entry (then not looked up again).
     :param conf_file: a custom YAML file (``-conf``); otherwise the protocol's bundled file.
     :raises ConfigError: for anything invalid, before any env or folder is created.
     """
-    check_observations(algo, task)
-    source = Path(conf_file) if conf_file else hyperparams_file(algo, protocol)
+    spec = _spec(algo)
+    check_observations(spec, task)
+    source = Path(conf_file) if conf_file else hyperparams_file(spec, protocol)
     if source.suffix not in (".yml", ".yaml"):
         raise ConfigError(f"-conf takes a .yml/.yaml file, got {str(source)!r}")
     entries = load_yaml(source)
@@ -381,8 +393,9 @@ def resolve_hyperparams(
         raise ConfigError(f"entry {key!r} of {str(source)!r} must be a mapping")
     merged = {**entry, **(overrides or {})}
     merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
-    hyperparams, env = _validate(algo, task, merged)
-    return ResolvedHyperparams(algo, task, "custom" if conf_file else protocol, str(source), key, hyperparams, env)
+    hyperparams, env = _validate(spec, task, merged)
+    protocol_used = "custom" if conf_file else protocol
+    return ResolvedHyperparams(spec.name, task, protocol_used, str(source), key, hyperparams, env)
 
 
 #: Keys a continued run cannot change: they define the network the model already has.
@@ -390,7 +403,7 @@ FIXED_WHEN_CONTINUING = ("policy", "policy_kwargs")
 
 
 def resolve_recorded(
-    algo: str,
+    algo: str | registry.AlgoSpec,
     task: TaskSpec,
     config_path: Path,
     protocol: str,
@@ -418,8 +431,9 @@ def resolve_recorded(
             )
     merged = {**recorded, **(overrides or {})}
     merged["env_kwargs"] = {**(merged.get("env_kwargs") or {}), **(env_kwargs or {})}
-    hyperparams, env = _validate(algo, task, merged)
-    return ResolvedHyperparams(algo, task, protocol, str(config_path), "config.yml", hyperparams, env)
+    spec = _spec(algo)
+    hyperparams, env = _validate(spec, task, merged)
+    return ResolvedHyperparams(spec.name, task, protocol, str(config_path), "config.yml", hyperparams, env)
 
 
 def materialize(hyperparams: dict[str, Any]) -> dict[str, Any]:

@@ -194,7 +194,7 @@ class ResolvedRun:
 def _eval_settings(resolved: ResolvedHyperparams, eval_env_kwargs: dict[str, Any]) -> EnvSettings:
     if not eval_env_kwargs:
         return resolved.env
-    return check_env_kwargs(resolved.task.name, {**resolved.env_kwargs, **eval_env_kwargs})
+    return check_env_kwargs(resolved.task, {**resolved.env_kwargs, **eval_env_kwargs})
 
 
 #: The largest training seed: the harness derives env and evaluation seeds from it by adding
@@ -202,7 +202,7 @@ def _eval_settings(resolved: ResolvedHyperparams, eval_env_kwargs: dict[str, Any
 MAX_SEED = 2**31 - 1
 
 
-def _check_flags(args: TrainArgs) -> None:
+def _check_flags(args: TrainArgs, spec: AlgoSpec) -> None:
     """The cheap checks of every flag, the tuning ones last, in the order the CLI reports them."""
     if args.protocol not in PROTOCOLS and not args.conf_file:
         raise choice_error("--protocol", args.protocol, PROTOCOLS)
@@ -224,17 +224,19 @@ def _check_flags(args: TrainArgs) -> None:
         path = Path(args.trained_agent)
         if path.suffix != ".zip" or not path.is_file():
             raise ConfigError(f"-i/--trained-agent must be an existing .zip model, got {args.trained_agent!r}")
-        check_model_zip(path, args.algo)
+        check_model_zip(path, spec)
     tuning.check_arguments(args)
 
 
-def check_model_zip(path: Path, algo: str) -> None:
+def check_model_zip(path: Path, algo: str | AlgoSpec) -> None:
     """Refuse a model file SB3 could not load, before any run folder exists.
 
+    :param algo: the algorithm's name, or its registry entry (then not looked up again).
     :raises ConfigError: for a file that is not a zip, lacks SB3's ``data`` entry, or was saved
         by another algorithm.
     """
-    from harness.algos import get_algo
+    spec = algo if isinstance(algo, AlgoSpec) else registry.get(algo)
+    algo = spec.name
 
     try:
         with zipfile.ZipFile(path) as archive:
@@ -244,7 +246,8 @@ def check_model_zip(path: Path, algo: str) -> None:
         reason = "not a zip file" if isinstance(exc, zipfile.BadZipFile) else f"{type(exc).__name__}: {exc}"
         raise ConfigError(f"-i/--trained-agent {str(path)!r} is not a readable SB3 model ({reason})") from None
     saved = data.get("policy_class", {}).get("__module__")
-    allowed = {cls.__module__ for cls in get_algo(algo).policy_aliases.values()}
+    algo_cls: type[BaseAlgorithm] = spec.load_class()
+    allowed = {cls.__module__ for cls in algo_cls.policy_aliases.values()}
     if saved is not None and saved not in allowed:
         raise ConfigError(
             f"-i/--trained-agent {str(path)!r} holds a {saved} policy, which {algo} cannot load "
@@ -286,17 +289,16 @@ def resolve(args: TrainArgs) -> ResolvedRun:
 
     :raises ConfigError: for the first invalid flag or hyperparameter (one line, naming it).
     """
-    from harness.algos import get_algo
-
     spec = registry.get(args.algo)
-    # --algo TD3 trains td3: its run folder, records and every look-up below use the registered name.
+    # --algo TD3 trains td3: its run folder and records use the registered name; everything
+    # below takes the entry and the task, never their names to look up again.
     args = dataclasses.replace(args, algo=spec.name)
-    algo_cls = get_algo(args.algo)
+    algo_cls = spec.load_class()
     if args.tensorboard_log or args.track:
         check_tensorboard()
     tracking.check(args)
     task = wrappers.resolve_task(args.env)
-    _check_flags(args)
+    _check_flags(args, spec)
     params, env_kwargs = _parsed_overrides(args)
     # A tuned trial's entry, with -params still on top (rl-zoo's order).
     overrides = {**tuning.trial_hyperparams(args, task.name), **params} if args.trial_id is not None else params
@@ -306,9 +308,9 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     if recorded is not None:
         config_path, protocol = recorded
         print(f"Continuing with the hyperparameters of {config_path} (-params on top)", file=sys.stderr)
-        resolved = resolve_recorded(args.algo, task, config_path, protocol, overrides, env_kwargs)
+        resolved = resolve_recorded(spec, task, config_path, protocol, overrides, env_kwargs)
     else:
-        resolved = resolve_hyperparams(args.algo, task, args.protocol, args.conf_file, overrides, env_kwargs)
+        resolved = resolve_hyperparams(spec, task, args.protocol, args.conf_file, overrides, env_kwargs)
     return _assemble(args, spec, algo_cls, resolved, params, env_kwargs)
 
 
@@ -325,13 +327,12 @@ def from_hyperparams(args: TrainArgs, resolved: ResolvedHyperparams) -> Resolved
     if args.algo != resolved.algo or args.env != resolved.task.name:
         theirs = f"{resolved.algo} on {resolved.task.name}"
         raise ConfigError(f"internal: {args.algo} on {args.env} beside an entry of {theirs}")
-    from harness.algos import get_algo
-
     if args.tensorboard_log or args.track:
         check_tensorboard()
     tracking.check(args)
-    _check_flags(args)
-    return _assemble(args, registry.get(args.algo), get_algo(args.algo), resolved, *_parsed_overrides(args))
+    spec = registry.get(args.algo)
+    _check_flags(args, spec)
+    return _assemble(args, spec, spec.load_class(), resolved, *_parsed_overrides(args))
 
 
 def _parsed_overrides(args: TrainArgs) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -199,3 +199,39 @@ def test_the_sweep_worker_warns_of_a_short_budget(tmp_path: Path) -> None:
     spec = load_sweep(sweep_file).runs[0]
     with pytest.warns(ShortBudgetWarning, match=r"sac on reach_site_features: the budget of 64 agent steps ends"):
         spec.train_run(tmp_path / "runs" / "s", num_threads=1)
+
+
+def count_resolving(monkeypatch: pytest.MonkeyPatch, resolvers: tuple[Callable[..., Any], ...]) -> list[str]:
+    """Like :func:`forbid_resolving`, but each resolver runs and its call is recorded."""
+    calls: list[str] = []
+    for module in list(sys.modules.values()):
+        name = getattr(module, "__name__", "")
+        if name.split(".")[0] not in ("harness", "wrappers", "drqv2", "vpg"):
+            continue
+        for attr, value in list(vars(module).items()):
+            for resolver in resolvers:
+                if value is resolver:
+
+                    def counted(*args: Any, _real: Callable[..., Any] = resolver, **kwargs: Any) -> Any:
+                        calls.append(_real.__name__)
+                        return _real(*args, **kwargs)
+
+                    monkeypatch.setattr(module, attr, counted)
+    return calls
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [[], ["--eval-env-kwargs", "render_quality:fast"], ["-params", "learning_rate:0.001"]],
+    ids=["plain", "eval-env-kwargs", "params"],
+)
+def test_resolve_looks_each_name_up_once(extra: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    # Issue 40: resolve() handed names down, and the config and env checks looked the algorithm
+    # and the task up again (registry.get three times, the task three times in one call).
+    args = parse_args(["--algo", "TD3", "--env", TASK, "--seed", "0", *extra])
+    calls = count_resolving(monkeypatch, (wrappers.resolve_task, registry.get, get_algo))
+    run = resolve(args)
+    assert calls.count("get") == 1, calls
+    assert calls.count("resolve_task") == 1, calls
+    assert "get_algo" not in calls, calls
+    assert run.algo.name == "td3" and run.task.name == TASK

@@ -100,7 +100,7 @@ ENV_KWARGS = ("observation", "frame_stack", "action_repeat", "render_quality", "
 
 
 def resolve_settings(
-    task: str,
+    task: str | TaskSpec,
     *,
     observation: str | None = None,
     frame_stack: int = 1,
@@ -110,10 +110,12 @@ def resolve_settings(
 ) -> EnvSettings:
     """Validate env options and return them resolved, without building anything.
 
+    :param task: a task name (any of its names), or its registry entry when the caller has it
+        (not looked up again).
     :raises UnknownTaskError: for a task that is not registered.
     :raises EnvConfigError: for an invalid value, naming the allowed values.
     """
-    spec = resolve_task(task)
+    spec = task if isinstance(task, TaskSpec) else resolve_task(task)
     return EnvSettings(
         spec=spec,
         observation=_parse_mode(observation, spec),
@@ -129,8 +131,8 @@ def _check_render_mode(render_mode: object) -> None:
         raise EnvConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
 
 
-def check_env_kwargs(task: str, env_kwargs: dict[str, Any]) -> EnvSettings:
-    """Validate a dict of env kwargs (from YAML or ``--env-kwargs``) for ``task``.
+def check_env_kwargs(task: str | TaskSpec, env_kwargs: dict[str, Any]) -> EnvSettings:
+    """Validate a dict of env kwargs (from YAML or ``--env-kwargs``) for ``task`` (a name or its entry).
 
     :raises EnvConfigError: for an unknown key (with "did you mean") or an invalid value.
     """
