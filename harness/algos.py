@@ -43,11 +43,6 @@ def class_for_model(name: str, saved_policy_module: str | None) -> type[BaseAlgo
     return LEGACY_CLASSES.get((name, saved_policy_module or ""), cls)
 
 
-def is_off_policy(name: str) -> bool:
-    """Whether ``--algo name`` learns from a replay buffer (its registry entry says)."""
-    return registry.get(name).off_policy
-
-
 def register_with_rl_zoo() -> None:
     """Add every registered name to rl_zoo3's registry so its experiment code resolves them."""
     from rl_zoo3.utils import ALGOS as ZOO_ALGOS
