@@ -202,11 +202,11 @@ def make_env(
     task: str,
     *,
     observation: str | None = None,
-    frame_stack: int = 1,
-    action_repeat: int = 1,
-    render_quality: str = "default",
+    frame_stack: int | None = None,
+    action_repeat: int | None = None,
+    render_quality: str | None = None,
     render_mode: str | None = None,
-    render_size: tuple[int, int] | list[int] = (256, 256),
+    render_size: tuple[int, int] | list[int] | None = None,
     settings: EnvSettings | None = None,
 ) -> gym.Env[Any, np.ndarray]:
     """Build one manipulation task as a gymnasium env.
@@ -223,31 +223,27 @@ def make_env(
     :param render_mode: ``None`` or ``rgb_array`` (frames for videos from ``env.render()``).
     :param render_size: ``(height, width)`` of ``render()`` frames, at most 480.
     :param settings: options already resolved by :func:`resolve_settings` (what the harness
-        passes: it checked them once), in place of the five options above, which must then
-        keep their defaults; ``task`` must be its short name.
+        passes: it checked them once), in place of the five options above, which must then be
+        left out; ``task`` must be its short name.
+
+    An option left out (``None``) takes :func:`resolve_settings`'s default, the one place the
+    defaults are written (frame stack 1, action repeat 1, ``default`` quality, 256 x 256).
     :raises UnknownTaskError: for a task that is not registered.
     :raises EnvConfigError: for an invalid keyword argument, naming the allowed values.
     """
+    options = {
+        "observation": observation,
+        "frame_stack": frame_stack,
+        "action_repeat": action_repeat,
+        "render_quality": render_quality,
+        "render_size": render_size,
+    }
+    given: dict[str, Any] = {key: value for key, value in options.items() if value is not None}
     if settings is None:
-        settings = resolve_settings(
-            task,
-            observation=observation,
-            frame_stack=frame_stack,
-            action_repeat=action_repeat,
-            render_quality=render_quality,
-            render_size=render_size,
-        )
-    else:
-        given = {
-            "observation": observation is not None,
-            "frame_stack": frame_stack != 1,
-            "action_repeat": action_repeat != 1,
-            "render_quality": render_quality != "default",
-            "render_size": tuple(render_size) != (256, 256),
-        }
-        if any(given.values()) or task != settings.task:
-            named = [k for k, v in given.items() if v] or [f"task {task!r} (settings are for {settings.task!r})"]
-            raise EnvConfigError(f"settings= replaces the env options; got {', '.join(named)} beside it")
+        settings = resolve_settings(task, **given)
+    elif given or task != settings.task:
+        named = list(given) or [f"task {task!r} (settings are for {settings.task!r})"]
+        raise EnvConfigError(f"settings= replaces the env options; got {', '.join(named)} beside it")
     _check_render_mode(render_mode)
     spec = settings.spec
     mode, quality = settings.observation, settings.render_quality
