@@ -19,10 +19,18 @@ Bad input is one line on stderr and exit code 2, before anything starts.
 
 from __future__ import annotations
 
+import sys
+
+if __name__ == "__main__" and sys.argv[1:2] == ["worker"]:
+    # A worker records stop signals from its first instant: the imports below take seconds,
+    # and a SIGTERM or Ctrl-C then must stop it cleanly, not kill it (harness.sweeps.early_stop).
+    from harness.sweeps import early_stop
+
+    early_stop.install()
+
 import argparse
 import json
 import os
-import sys
 import time
 import warnings
 from collections import Counter

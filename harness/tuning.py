@@ -333,7 +333,7 @@ class Tuner:
         exist already: a mistyped path would otherwise create an empty study and report nothing.
         """
         summarise_only = self.args.n_trials == 0 and self.args.max_total_trials is None
-        storage = open_storage(self.storage_url, create=not summarise_only)
+        storage = open_storage(self.storage_url, create=False) if summarise_only else open_storage(self.storage_url)
         if summarise_only and self.study_name not in {s.study_name for s in storage.get_all_studies()}:
             raise ConfigError(
                 f"--n-trials 0: no study {self.study_name!r} in {redacted_url(self.storage_url)} to summarise"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
 import pytest
@@ -115,3 +116,31 @@ def test_continuing_a_model_of_another_task_is_one_line_and_leaves_no_run_folder
     assert err[-1].startswith("error: -i ") and "does not fit lift_brick_features" in err[-1], err
     assert "Traceback" not in "\n".join(err)
     assert not list(logs.glob("td3/lift_brick_features_*"))
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_worker_signalled_while_starting_stops_cleanly(tmp_path: Path, signum: int) -> None:
+    # Issue 42.5: a stop signal during a worker's first seconds (its imports) killed it (exit -15,
+    # "killed or crashed") or raised a traceback; it must exit as stopped (3), resumable.
+    import subprocess
+    import time
+
+    from tests.sweep_helpers import ROOT, sweep_cmd
+
+    sweep_file = write_sweep(tmp_path, seeds=[0])
+    root = tmp_path / "logs" / "tiny"
+    cmd = sweep_cmd("worker", str(sweep_file), "--run", "ppo/reach_site_features/0", "--sweep-root", str(root))
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # As soon as the process catches SIGTERM (Python catches SIGINT from its start on; the early
+    # handlers take all four at once, in the module's first lines), while its imports still run.
+    deadline = time.time() + 30
+    while time.time() < deadline and proc.poll() is None:
+        caught = next(line for line in Path(f"/proc/{proc.pid}/status").read_text().splitlines() if "SigCgt" in line)
+        if int(caught.split()[1], 16) >> (signal.SIGTERM - 1) & 1:
+            break
+        time.sleep(0.005)
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 3, (proc.returncode, err[-2000:])
+    assert "while starting" in err and "Traceback" not in err
+    assert not (root / "ppo" / "reach_site_features_1" / "0.monitor.csv").exists()

@@ -7,6 +7,7 @@ from collections import Counter, defaultdict
 from importlib import resources
 from pathlib import Path
 
+from harness.errors import ConfigError
 from harness.report.runs import Run, row_task
 from harness.report.stats import Cell, cell
 
@@ -20,8 +21,14 @@ def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
     else:
         text = path.read_text()
     table: dict[str, dict[str, Cell]] = defaultdict(dict)
-    for row in csv.DictReader(text.splitlines()):
-        table[row["task"]][row["algo"]] = Cell(float(row["mer_mean"]), float(row["mer_std"]), 5)
+    for number, row in enumerate(csv.DictReader(text.splitlines()), start=2):
+        try:
+            table[row["task"]][row["algo"]] = Cell(float(row["mer_mean"]), float(row["mer_std"]), 5)
+        except (KeyError, TypeError, ValueError):
+            raise ConfigError(
+                f"--paper-csv {str(path)!r} line {number}: expected columns task, algo, mer_mean, mer_std "
+                f"with numbers, got {dict(row)!r}"
+            ) from None
     return dict(table)
 
 

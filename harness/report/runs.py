@@ -98,10 +98,18 @@ def read_monitor(folder: Path) -> tuple[np.ndarray, np.ndarray]:
     """
     rows: list[tuple[float, float, int]] = []
     for path in sorted(folder.glob("*.monitor.csv")):
-        with path.open() as handle:
-            handle.readline()  # the JSON header line
-            for row in csv.DictReader(handle):
+        text = path.read_text(errors="replace")
+        lines = text.splitlines()
+        if lines and not text.endswith("\n"):
+            lines = lines[:-1]  # a row still being written (a run in progress, or killed mid-write)
+        for number, row in enumerate(csv.DictReader(lines[1:]), start=3):  # line 1: SB3's JSON header
+            try:
                 rows.append((float(row["t"]), float(row["r"]), int(row["l"])))
+            except (KeyError, TypeError, ValueError):
+                raise ConfigError(
+                    f"{str(path)!r} line {number}: not a monitor row (r, l, t): {dict(row)!r}; "
+                    "a damaged or foreign file"
+                ) from None
     rows.sort(key=lambda r: r[0])
     returns = np.array([r[1] for r in rows], dtype=np.float64)
     ends = np.cumsum([r[2] for r in rows]).astype(np.int64)

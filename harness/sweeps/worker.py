@@ -32,6 +32,7 @@ from harness.resume import (
     usable_checkpoint,
 )
 from harness.run_record import atomic_write_bytes, write_yaml
+from harness.sweeps import early_stop
 from harness.sweeps.spec import RunSpec, SweepError, load_sweep
 from harness.sweeps.state import CONSOLE, DONE, ERROR, FINGERPRINT, LOCK, RunLock, check_fingerprints
 
@@ -121,6 +122,11 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int, t
 def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int, track: bool) -> int:
     import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
     from harness.train import build_experiment
+
+    if early_stop.requested():
+        # Stopped while starting: nothing trained, nothing written; the last checkpoint stays.
+        print(f"{spec.run_id}: stopped before training (resumable)", flush=True)
+        return EXIT_STOPPED
 
     clean_stale_checkpoints(folder)
     # The newest checkpoint that verifies (the previous one when it is damaged); an error, never
@@ -217,8 +223,10 @@ def _install_stop_handlers(callback: ResumeCallback) -> None:
         print(f"received signal {signum}: stopping at the next safe point", file=sys.stderr, flush=True)
         callback.request_stop()
 
-    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGUSR2):
+    for sig in early_stop.STOP_SIGNALS:
         signal.signal(sig, handler)
+    if early_stop.requested():
+        callback.request_stop()  # a signal between the start-up check and these handlers
 
 
 #: Seconds between two looks at the parent process.
@@ -254,6 +262,7 @@ def worker_main(sweep_file: str, run_id: str, sweep_root: str, threads: int, tra
 
     :param track: track the run with W&B whatever the sweep file says (``sweep run --track``).
     """
+    early_stop.install()  # harmless when python -m harness.sweep installed it already
     sweep = load_sweep(sweep_file)
     spec = find_run(sweep.runs, run_id)
     root = Path(sweep_root)
