@@ -346,7 +346,16 @@ def load_model(source: AgentSource, device: str = "auto") -> Any:
             f"{source.origin}: loading {source.model_path.name} unpickles code from a downloaded file; "
             "pass --trust-pickles if you trust its author"
         )
-    cls = class_for_model(source.algo, saved_policy_module(source.model_path))
+    saved = saved_policy_module(source.model_path)
+    cls = class_for_model(source.algo, saved)
+    policies = {policy.__module__ for policy in getattr(cls, "policy_aliases", {}).values()}
+    if saved and policies and saved not in policies:
+        # The record beside the zip names another algorithm than the one that saved it (an
+        # edited or mixed-up run.yml): SB3 would fail deep inside the wrong class.
+        raise ConfigError(
+            f"{str(source.model_path)!r} holds a {saved} policy, but the record beside it says {source.algo} "
+            f"(whose policies live in {', '.join(sorted(policies))}): the model and its record disagree"
+        )
     if cls is not get_algo(source.algo):
         import sys
 

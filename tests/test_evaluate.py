@@ -298,3 +298,18 @@ def test_a_collected_finished_run_without_models_says_so(tmp_path: Path) -> None
     (folder / "reach_duplo_features" / "run.yml").write_text("status: running\n")
     with pytest.raises(ConfigError, match=r"the run is running: it writes reach_duplo_features.zip when it finishes"):
         from_run_folder("ppo", "reach_duplo_features", tmp_path, 1)
+
+
+def test_a_hub_record_naming_another_algorithm_than_its_zip_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 42.3: an edited run.yml (td3 -> sac) made SB3 fail deep inside SAC with a traceback.
+    hub = Path(__file__).resolve().parent.parent / "results" / "cpu_features" / "hub" / "td3-reach_site_features"
+    folder = tmp_path / "hub"
+    shutil.copytree(hub, folder)
+    record = folder / "run.yml"
+    record.write_text(record.read_text().replace("algo: td3", "algo: sac", 1))
+    assert evaluate.main(["--model", str(folder / "td3-reach_site_features.zip"), "-n", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    expected = "holds a stable_baselines3.td3.policies policy, but the record beside it says sac"
+    assert len(err) == 1 and expected in err[0]
