@@ -21,6 +21,7 @@ nav:
   - Results: results.md
   - Measured here: speed.md
   - Status in detail: status.md
+  - What every command promises: promises.md
   - Protocol: protocol.md
   - Development: development.md
   - API reference:
