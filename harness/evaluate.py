@@ -61,6 +61,7 @@ class Evaluation:
     :param env_kwargs: the env settings used.
     :param video: the video written, if any, and its frame count.
     :param overridden: whether ``--env-kwargs`` changed the recorded settings.
+    :param overridden_keys: the settings ``--env-kwargs`` gave.
     """
 
     source: AgentSource
@@ -71,6 +72,7 @@ class Evaluation:
     video: Path | None = None
     video_frames: int = 0
     overridden: bool = False
+    overridden_keys: tuple[str, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         """The machine-readable form written by ``--json``."""
@@ -144,7 +146,8 @@ def evaluate(
     if video_path is not None and recorder is not None:
         write_video(recorder.frames, video_path, fps)
         frames = len(recorder.frames)
-    return Evaluation(source, stats, seed, deterministic, env_kwargs, video_path, frames, bool(env_overrides))
+    given = tuple(sorted(env_overrides or {}))
+    return Evaluation(source, stats, seed, deterministic, env_kwargs, video_path, frames, bool(env_overrides), given)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -259,6 +262,27 @@ def source_from_args(args: Args) -> AgentSource:
     return from_hub(args.repo_id or "", args.revision, trust_pickles=args.trust_pickles)
 
 
+#: Env settings that change how frames are rendered, not what happens in an episode of a state-vector task.
+RENDER_KEYS = {"render_quality", "render_size", "render_mode"}
+
+
+def _differing(recorded: dict[str, Any], here: dict[str, Any]) -> list[str]:
+    # The settings in which two evaluations' episodes can differ (not the video's rendering of a
+    # state-vector task).
+    ignored = RENDER_KEYS if str(here.get("observation")) == "features" else set()
+    return sorted(k for k in {*recorded, *here} - ignored if recorded.get(k) != here.get(k))
+
+
+def _override_note(result: Evaluation) -> str:
+    # On a state-vector task the camera only films the video: saying the settings were
+    # "overridden" would suggest the episodes changed, which render settings cannot do there.
+    render_only = set(result.overridden_keys) <= RENDER_KEYS
+    if render_only and str(result.env_kwargs.get("observation")) == "features":
+        keys = ", ".join(result.overridden_keys)
+        return f"--env-kwargs {keys}: the video's rendering only; the episodes are the same"
+    return "overridden by --env-kwargs"
+
+
 def report(result: Evaluation) -> str:
     """The lines printed for a human."""
     s = result.stats
@@ -267,7 +291,7 @@ def report(result: Evaluation) -> str:
         f"{result.source.algo} on {result.source.task} ({result.source.origin}), "
         f"{mode}seeds {result.seed}..{result.seed + len(s.returns) - 1}",
         f"env settings: {result.env_kwargs} (from {result.source.settings_source or '--env-kwargs'}"
-        + (", overridden by --env-kwargs)" if result.overridden else ")"),
+        + (f", {_override_note(result)})" if result.overridden else ")"),
         "returns: " + " ".join(f"{r:.2f}" for r in s.returns),
         f"mean {s.mean:.3f} std {s.std:.3f} over {len(s.returns)} episodes (mean length {np.mean(s.lengths):.0f} "
         f"agent steps = {np.mean(s.lengths) * int(result.env_kwargs.get('action_repeat', 1)):.0f} control steps)",
@@ -302,9 +326,9 @@ def recorded_note(result: Evaluation) -> str | None:
     # The settings it replays and the episode lengths first: returns are often 0 on these tasks,
     # so equal returns alone say little (an action repeat of 4 instead of 2 halves the lengths).
     recorded_env = recorded.get("env_kwargs")
-    if isinstance(recorded_env, dict) and recorded_env != result.env_kwargs:
+    differ = _differing(recorded_env, result.env_kwargs) if isinstance(recorded_env, dict) else []
+    if isinstance(recorded_env, dict) and differ:
         here = result.env_kwargs
-        differ = sorted(k for k in {*recorded_env, *here} if recorded_env.get(k) != here.get(k))
         shown = ", ".join(f"{k} {recorded_env.get(k)!r} there, {here.get(k)!r} here" for k in differ)
         return f"results.json: recorded with other env settings ({shown}); these episodes are not comparable"
     lengths = recorded.get("lengths")

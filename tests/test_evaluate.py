@@ -313,3 +313,14 @@ def test_a_hub_record_naming_another_algorithm_than_its_zip_is_one_line(
     err = capsys.readouterr().err.strip().splitlines()
     expected = "holds a stable_baselines3.td3.policies policy, but the record beside it says sac"
     assert len(err) == 1 and expected in err[0]
+
+
+def test_render_settings_on_a_state_task_change_only_the_video(capsys: pytest.CaptureFixture[str]) -> None:
+    # Issue 41.8: "overridden by --env-kwargs" for render_quality on a _features task suggested
+    # other episodes; they are the same, and the recorded ones still match.
+    hub = Path(__file__).resolve().parent.parent / "results" / "cpu_features" / "hub" / "td3-reach_site_features"
+    argv = ["--model", str(hub / "td3-reach_site_features.zip"), "-n", "1", "--env-kwargs", "render_quality:fast"]
+    assert evaluate.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "--env-kwargs render_quality: the video's rendering only; the episodes are the same" in out
+    assert "other env settings" not in out and "results.json:" in out
