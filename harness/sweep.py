@@ -332,7 +332,7 @@ def _wait_slurm(jobs: list[Any], runs: list[Any], root: Path) -> int:
 
 
 def _counts_text(counts: Counter[str]) -> str:
-    order = ("done", "running", "interrupted", "failed", "pending")
+    order = ("done", "running", "interrupted", "failed", "pending", "foreign")
     return ", ".join(f"{counts[k]} {k}" for k in order if counts.get(k))
 
 

@@ -153,6 +153,10 @@ def test_sweep_run_refuses_a_run_folder_it_did_not_make(
     line = one_error_line(capsys)
     assert f"{run} holds a run this sweep did not make (no sweep_run.yml" in line
     assert hashes(logs) == before
+    # status says so too: not "pending", which reads as "will be trained".
+    assert sweep.main(["status", argv[1], "-f", str(logs)]) == 0
+    status = capsys.readouterr().out
+    assert "foreign" in status and "not made by this sweep" in status and " pending " not in status.split("\n")[2]
     # What a sweep itself leaves before the fingerprint (its console log, the worker's lock) is no
     # foreign run: such a folder is pending.
     other = tmp_path / "other"

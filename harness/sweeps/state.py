@@ -86,7 +86,7 @@ class RunState:
     :param spec: the run.
     :param folder: its folder.
     :param status: ``done``, ``running``, ``interrupted`` (has a checkpoint or progress),
-        ``failed`` or ``pending``.
+        ``failed``, ``pending``, or ``foreign`` (a run folder this sweep did not make).
     :param steps: agent steps reached (last heartbeat or completion).
     :param steps_per_s: speed at the last heartbeat (running runs).
     :param eta_s: seconds left at that speed.
@@ -146,6 +146,11 @@ def run_state(spec: RunSpec, sweep_root: Path) -> RunState:
         return RunState(spec, folder, "interrupted", steps=steps, detail=f"resumes at step {pointer['num_timesteps']}")
     if steps:
         return RunState(spec, folder, "interrupted", steps=steps, detail="no checkpoint yet: restarts from step 0")
+    if foreign := foreign_files(folder):
+        # A run this sweep did not make (an rl-zoo folder of the same name, say): never pending,
+        # which would read as "will be trained"; run refuses it (check_fingerprints).
+        detail = f"not made by this sweep (no {FINGERPRINT}; holds {foreign[0]})"
+        return RunState(spec, folder, "foreign", detail=detail)
     return RunState(spec, folder, "pending")
 
 
