@@ -12,7 +12,7 @@ APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0 libosmesa6
 STAMP := $(VENV)/.setup-done
 PYTEST_ARGS ?=
 
-.PHONY: setup system-packages demo test lint format type pytest docs clean
+.PHONY: setup system-packages demo test test-learning lint format type pytest docs clean
 
 setup: system-packages $(STAMP)
 
@@ -78,6 +78,11 @@ pytest: setup
 	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(PY) -m pytest -n $(PYTEST_WORKERS) --dist loadgroup $(PYTEST_ARGS)
 
 test: lint type pytest
+
+# The learning tests alone (marker learning: TD3 on reach_duplo_features, DrQ-v2 on a synthetic
+# pixel task, VPG on CartPole; about 7 minutes here); make test runs them too.
+test-learning: setup
+	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(PY) -m pytest -n $(PYTEST_WORKERS) -m learning $(PYTEST_ARGS)
 
 # The documentation site (mkdocs.yml: docs/ and the API reference from the docstrings) into
 # site/, offline, every warning (a broken link or anchor, a page left out of the nav) an error.

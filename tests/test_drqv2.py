@@ -564,6 +564,7 @@ def test_bfloat16_channels_last_match_fp32_numerically() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.learning
 def test_learns_a_synthetic_pixel_task() -> None:
     # Random actions score about 0.33 per step, the best policy 1.0.
     model = tiny_model(

@@ -192,6 +192,7 @@ def test_a_shared_cnn_features_extractor_is_refused() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.learning
 def test_vpg_learns_cartpole() -> None:
     # The reach tasks are where VPG's learning is the open question (results/), so the
     # algorithm itself is checked on a task it is known to solve: CartPole-v1, random policy ~22,
