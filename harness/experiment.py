@@ -44,7 +44,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback,
 from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
-from harness import normalization, run_record
+from harness import normalization, run_record, threads, tracking
 from harness.config import ResolvedHyperparams, constructor_defaults, materialize
 from harness.errors import ConfigError
 from harness.resolved import ResolvedRun
@@ -450,3 +450,41 @@ class Experiment(ExperimentManager):
         run_record.write_yaml(Path(self.params_path) / "run.yml", record)
         if self.tracked is not None:
             self.tracked.config.update({"run": record}, allow_val_change=True)
+
+
+def build_experiment(run: ResolvedRun, **experiment_kwargs: Any) -> tuple[Any, Experiment]:
+    """The model and :class:`~harness.experiment.Experiment` of one resolved run.
+
+    Sets torch's threads (``--num-threads`` > 0) and the global seed, starts W&B tracking
+    (``--track``), then lets the Experiment build env and model (:meth:`Experiment.build_model`).
+    ``train``, the sweep worker and the benchmarks all come through here, so a benchmark
+    measures the model a run trains.
+
+    :param run: :func:`harness.resolved.resolve`'s result.
+    :param experiment_kwargs: extra Experiment arguments (the sweep's run folder and record).
+    """
+    from stable_baselines3.common.utils import set_random_seed
+
+    threads.apply(run.args.num_threads, run.task)
+    set_random_seed(run.seed)
+    experiment = Experiment(run, **experiment_kwargs)
+    if run.args.track:
+        # Before the model exists: W&B's TensorBoard sync patches the writer SB3 creates.
+        experiment.tracked = tracking.start(
+            run.args,
+            Path(experiment.save_path),
+            tracking.run_name(run.algo.name, run.task.name, run.seed),
+            {
+                "algo": run.algo.name,
+                "task": run.task.name,
+                "seed": run.seed,
+                "protocol": run.resolved.protocol,
+                "n_timesteps": run.n_timesteps,
+                "hyperparams": run.hyperparams,
+                "env_kwargs": run.resolved.env_kwargs,
+                "hyperparams_file": run_record.project_path(run.resolved.source),
+            },
+            params_folder=Path(experiment.params_path),
+        )
+    model, _ = experiment.build_model()
+    return model, experiment

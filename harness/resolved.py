@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers
-from harness import registry, run_record, threads, tracking, tuning
+from harness import registry, run_record, threads, tracking, tuning_flags
 from harness.cli_args import from_namespace
 from harness.config import PROTOCOLS, ResolvedHyperparams, constructor_defaults, resolve_hyperparams, resolve_recorded
 from harness.devices import check_device
@@ -114,7 +114,7 @@ class TrainArgs:
 
     def to_argv(self) -> list[str]:
         """The command-line arguments that parse back to these flags (those off their defaults)."""
-        from harness.train import build_parser
+        from harness.train_flags import build_parser
 
         argv: list[str] = []
         for action in build_parser()._actions:
@@ -225,7 +225,7 @@ def _check_flags(args: TrainArgs, spec: AlgoSpec) -> None:
         if path.suffix != ".zip" or not path.is_file():
             raise ConfigError(f"-i/--trained-agent must be an existing .zip model, got {args.trained_agent!r}")
         check_model_zip(path, spec)
-    tuning.check_arguments(args)
+    tuning_flags.check_arguments(args)
 
 
 def check_model_zip(path: Path, algo: str | AlgoSpec) -> None:
@@ -301,7 +301,7 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     _check_flags(args, spec)
     params, env_kwargs = _parsed_overrides(args)
     # A tuned trial's entry, with -params still on top (rl-zoo's order).
-    overrides = {**tuning.trial_hyperparams(args, task.name), **params} if args.trial_id is not None else params
+    overrides = {**tuning_flags.trial_hyperparams(args, task.name), **params} if args.trial_id is not None else params
     recorded = recorded_config(Path(args.trained_agent), task.name) if args.trained_agent else None
     if recorded is not None and args.conf_file:
         raise ConfigError(f"-i {args.trained_agent} continues with its run's {recorded[0]}; -conf cannot replace it")

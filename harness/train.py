@@ -12,100 +12,21 @@ seed) that training, tuning trials, the sweep worker and the benchmarks build fr
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers  # noqa: F401  (first: MUJOCO_GL and the torch/dm_control import order)
-from harness import registry, run_record, threads, tracking, tuning
-from harness.cli_args import HelpFormatter
-from harness.config import PROTOCOLS
+from harness import tracking, tuning
 from harness.errors import run_cli
+from harness.experiment import build_experiment as build_experiment  # re-exported: benchmarks import it here
 from harness.resolved import ResolvedRun, TrainArgs, resolve
 from harness.signals import sigterm_as_interrupt
+from harness.train_flags import build_parser as build_parser  # re-exported: the flags live in train_flags
 
 if TYPE_CHECKING:
-    from harness.experiment import Experiment
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The CLI, flag for flag as ``rl_zoo3.train`` where they overlap."""
-    p = argparse.ArgumentParser(
-        prog="python -m harness.train",
-        description=__doc__.splitlines()[0],
-        formatter_class=HelpFormatter,
-    )
-    p.add_argument("--algo", required=True, help=f"one of: {', '.join(registry.names())}")
-    p.add_argument("--env", required=True, help="task name (reach_site, reach_site_features, ...) or gym id")
-    p.add_argument("--protocol", default="default", help=f"bundled hyperparameter set: {', '.join(PROTOCOLS)}")
-    p.add_argument("-tb", "--tensorboard-log", default="", help="TensorBoard log dir")
-    p.add_argument("-i", "--trained-agent", default="", help="continue training from this .zip")
-    p.add_argument(
-        "-n", "--n-timesteps", type=int, default=-1, help="budget in agent steps (-1: the entry's n_timesteps)"
-    )
-    threads.add_argument(p)
-    p.add_argument("--log-interval", type=int, default=-1, help="-1: algorithm default, -2: none")
-    p.add_argument("--eval-freq", type=int, default=25000, help="evaluate every N steps (<= 0: never)")
-    p.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation")
-    p.add_argument("--n-eval-envs", type=int, default=1, help="number of evaluation envs")
-    p.add_argument("--save-freq", type=int, default=-1, help="checkpoint every N steps (<= 0: never)")
-    p.add_argument("--save-replay-buffer", action="store_true", help="save the replay buffer at the end")
-    p.add_argument("-f", "--log-folder", default="logs", help="root of the run folders")
-    p.add_argument("--seed", type=int, default=-1, help="random seed (< 0: draw one and record it)")
-    p.add_argument("--vec-env", default="dummy", choices=["dummy", "subproc"], help="VecEnv type")
-    p.add_argument("--device", default="auto", help="torch device: auto, cpu, cuda, cuda:1")
-    p.add_argument("--verbose", type=int, default=1, help="0, 1 or 2")
-    p.add_argument("--env-kwargs", nargs="+", help="env options, key:value (merged over the YAML's)")
-    p.add_argument("--eval-env-kwargs", nargs="+", help="options for the evaluation env only, key:value")
-    p.add_argument("-params", "--hyperparams", nargs="+", help="override hyperparameters, key:value")
-    p.add_argument("-conf", "--conf-file", default=None, help="custom hyperparameter YAML file")
-    p.add_argument("-uuid", "--uuid", action="store_true", help="append a uuid to the run folder name")
-    p.add_argument("-P", "--progress", action="store_true", help="show a progress bar")
-    tuning.add_arguments(p)
-    tracking.add_arguments(p)
-    return p
-
-
-def build_experiment(run: ResolvedRun, **experiment_kwargs: Any) -> tuple[Any, Experiment]:
-    """The model and :class:`~harness.experiment.Experiment` of one resolved run.
-
-    Sets torch's threads (``--num-threads`` > 0) and the global seed, starts W&B tracking
-    (``--track``), then lets the Experiment build env and model (:meth:`Experiment.build_model`).
-    ``train``, the sweep worker and the benchmarks all come through here, so a benchmark
-    measures the model a run trains.
-
-    :param run: :func:`harness.resolved.resolve`'s result.
-    :param experiment_kwargs: extra Experiment arguments (the sweep's run folder and record).
-    """
-    from stable_baselines3.common.utils import set_random_seed
-
-    from harness.experiment import Experiment
-
-    threads.apply(run.args.num_threads, run.task)
-    set_random_seed(run.seed)
-    experiment = Experiment(run, **experiment_kwargs)
-    if run.args.track:
-        # Before the model exists: W&B's TensorBoard sync patches the writer SB3 creates.
-        experiment.tracked = tracking.start(
-            run.args,
-            Path(experiment.save_path),
-            tracking.run_name(run.algo.name, run.task.name, run.seed),
-            {
-                "algo": run.algo.name,
-                "task": run.task.name,
-                "seed": run.seed,
-                "protocol": run.resolved.protocol,
-                "n_timesteps": run.n_timesteps,
-                "hyperparams": run.hyperparams,
-                "env_kwargs": run.resolved.env_kwargs,
-                "hyperparams_file": run_record.project_path(run.resolved.source),
-            },
-            params_folder=Path(experiment.params_path),
-        )
-    model, _ = experiment.build_model()
-    return model, experiment
+    pass
 
 
 def train(run: ResolvedRun) -> str:

@@ -32,7 +32,6 @@ Watch a study live with optuna-dashboard (not a dependency): ``optuna-dashboard 
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import socket
@@ -56,20 +55,28 @@ from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
 from harness import run_record, threads, tracking
 from harness.config import ResolvedHyperparams, resolve_hyperparams
-from harness.errors import ConfigError, check_int, choice_error
+from harness.errors import ConfigError
 from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
 from harness.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
 
-if TYPE_CHECKING:
-    from harness.resolved import ResolvedRun, TrainArgs
+# The flags, their checks and a trial's replay live below the resolved run (harness.tuning_flags);
+# re-exported here, where callers and plug-ins have imported them from.
+from harness.tuning_flags import PRUNERS as PRUNERS
+from harness.tuning_flags import SAMPLERS as SAMPLERS
+from harness.tuning_flags import SETUP_ATTR as SETUP_ATTR
+from harness.tuning_flags import add_arguments as add_arguments
+from harness.tuning_flags import check_arguments as check_arguments
+from harness.tuning_flags import check_choice
+from harness.tuning_flags import storage_url as storage_url
+from harness.tuning_flags import study_name as study_name
+from harness.tuning_flags import trial_hyperparams as trial_hyperparams
 
-SAMPLERS = ("tpe", "random")
-PRUNERS = ("median", "halving", "none")
+if TYPE_CHECKING:
+    from harness.resolved import ResolvedRun
+
 #: User attribute of a trial that was created after ``--max-total-trials`` was reached.
 OVER_BUDGET = "over_max_total_trials"
-#: The study's setup, compared when another worker joins.
-SETUP_ATTR = "setup"
 #: User attribute of a trial stopped by SIGTERM or Ctrl-C (no result; queued again).
 STOPPED = "stopped"
 #: User attribute of a trial that failed by an exception (its type and message; not retried).
@@ -78,81 +85,13 @@ ERROR = "error"
 RETRY_OF = "retry_of"
 
 
-# --------------------------------------------------------------------------- CLI and validation
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the tuning flags (rl-zoo's, plus ``--n-seeds`` and ``--export-best``) to ``parser``."""
-    g = parser.add_argument_group("hyperparameter tuning (-optimize)")
-    g.add_argument("-optimize", "--optimize-hyperparameters", action="store_true", help="tune with Optuna")
-    g.add_argument("--n-trials", type=int, default=500, help="trials of this process")
-    g.add_argument(
-        "--max-total-trials", type=int, default=None, help="trials of the study, all workers (replaces --n-trials)"
-    )
-    g.add_argument("--n-jobs", type=int, default=1, help="trials run in parallel threads of this process")
-    g.add_argument("--sampler", default="tpe", help=f"one of: {', '.join(SAMPLERS)}")
-    g.add_argument("--pruner", default="median", help=f"one of: {', '.join(PRUNERS)}")
-    g.add_argument("--n-startup-trials", type=int, default=10, help="trials before TPE and the median pruner act")
-    g.add_argument("--n-evaluations", type=int, default=None, help="evaluations per trial (default: 1 per 100k steps)")
-    g.add_argument("--n-seeds", type=int, default=1, help="seeds per trial; the objective is their mean")
-    g.add_argument("--storage", default=None, help="Optuna RDB URL or .log journal (default: SQLite in the log folder)")
-    g.add_argument("--study-name", default=None, help="study name (default: <algo>-<task>)")
-    g.add_argument("--trial-id", type=int, default=None, help="train with the hyperparameters of this trial")
-    g.add_argument("--export-best", default=None, help="where to write the best trial's YAML entry ('-': stdout)")
-
-
-def _check_choice(flag: str, value: str, choices: tuple[str, ...]) -> None:
-    if value not in choices:
-        raise choice_error(flag, value, choices)
-
-
-def check_arguments(args: TrainArgs) -> None:
-    """Validate the tuning flags (cheap checks only; nothing is opened or written).
-
-    :raises ConfigError: naming the first bad flag.
-    """
-    _check_choice("--sampler", args.sampler, SAMPLERS)
-    _check_choice("--pruner", args.pruner, PRUNERS)
-    for flag, value, minimum in (
-        ("--n-trials", args.n_trials, 0),
-        ("--max-total-trials", args.max_total_trials, 1),
-        ("--n-jobs", args.n_jobs, 1),
-        ("--n-startup-trials", args.n_startup_trials, 0),
-        ("--n-evaluations", args.n_evaluations, 1),
-        ("--n-seeds", args.n_seeds, 1),
-        ("--trial-id", args.trial_id, 0),
-    ):
-        if value is not None:
-            check_int(flag, value, minimum)
-    if args.optimize_hyperparameters and args.trial_id is not None:
-        raise ConfigError("--trial-id trains with a trial's hyperparameters; it cannot be combined with -optimize")
-    if args.optimize_hyperparameters and args.trained_agent:
-        raise ConfigError("-i/--trained-agent cannot be combined with -optimize: every trial trains from scratch")
-    if args.optimize_hyperparameters and args.track and args.n_jobs > 1:
-        raise ConfigError("--track tracks one trial at a time per worker: use --n-jobs 1 (start more workers instead)")
-    if args.export_best not in (None, "-") and Path(args.export_best).suffix not in (".yml", ".yaml"):
-        raise ConfigError(f"--export-best takes a .yml/.yaml path, got {args.export_best!r}")
-
-
-def study_name(args: TrainArgs, task: str) -> str:
-    """``--study-name``, or ``<algo>-<task>``."""
-    return str(args.study_name or f"{args.algo}-{task}")
-
-
-def storage_url(args: TrainArgs, task: str) -> str:
-    """``--storage``, or the SQLite file ``<log folder>/<algo>/<study>.db``."""
-    if args.storage:
-        return str(args.storage)
-    return f"sqlite:///{Path(args.log_folder) / args.algo / study_name(args, task)}.db"
-
-
 def create_sampler(name: str, seed: int, n_startup_trials: int) -> BaseSampler:
     """rl-zoo's samplers: ``random`` or multivariate ``tpe``.
 
     Kept here rather than reused: rl-zoo's are private methods of ``ExperimentManager`` that read
     the seed and counts from a fully built manager (and ``auto`` would need ``optunahub``).
     """
-    _check_choice("--sampler", name, SAMPLERS)
+    check_choice("--sampler", name, SAMPLERS)
     if name == "random":
         return RandomSampler(seed=seed)
     return TPESampler(n_startup_trials=n_startup_trials, seed=seed, multivariate=True)
@@ -163,7 +102,7 @@ def create_pruner(name: str, n_startup_trials: int, n_evaluations: int) -> BaseP
 
     A copy of ``ExperimentManager._create_pruner``, a private method needing a built manager.
     """
-    _check_choice("--pruner", name, PRUNERS)
+    check_choice("--pruner", name, PRUNERS)
     if name == "halving":
         return SuccessiveHalvingPruner(min_resource=1, reduction_factor=4, min_early_stopping_rate=0)
     if name == "median":
@@ -671,35 +610,6 @@ def export_best(study: optuna.Study, trial: FrozenTrial, path: Path, task: str) 
         return
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
-
-
-def trial_hyperparams(args: TrainArgs, task: str) -> dict[str, Any]:
-    """The full hyperparameter entry trial ``--trial-id`` trained with (for replaying it).
-
-    :raises ConfigError: for a missing storage, study or trial, or a trial of another algorithm.
-    """
-    url = storage_url(args, task)
-    name = study_name(args, task)
-    storage = open_storage(url, create=False)
-    try:
-        study = optuna.load_study(study_name=name, storage=storage)
-    except KeyError:
-        known = optuna.get_all_study_names(storage)
-        raise choice_error(f"--study-name in {redacted_url(url)}", name, known) from None
-    trials = study.get_trials(deepcopy=False)
-    if args.trial_id is None:
-        raise ConfigError("internal: trial_hyperparams without --trial-id")
-    if args.trial_id >= len(trials):
-        raise ConfigError(f"study {name!r} has trials 0..{len(trials) - 1}, got --trial-id {args.trial_id}")
-    trial = trials[args.trial_id]
-    setup = study.user_attrs.get(SETUP_ATTR, {})
-    if setup.get("algo") not in (None, args.algo):
-        raise ConfigError(f"study {name!r} tunes {setup['algo']}, not {args.algo}")
-    if "hyperparams" not in trial.user_attrs:
-        raise ConfigError(f"trial {args.trial_id} of study {name!r} has no hyperparameters (state {trial.state.name})")
-    hyperparams: dict[str, Any] = dict(trial.user_attrs["hyperparams"])
-    print(f"Hyperparameters of trial {args.trial_id} ({trial.state.name}) of study {name!r}")
-    return hyperparams
 
 
 def optimize(run: ResolvedRun) -> str:

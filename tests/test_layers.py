@@ -101,3 +101,32 @@ def test_importing_every_module_loads_no_forbidden_package(package: str) -> None
     )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]", f"importing {package} loaded {result.stdout.strip()}"
+
+
+#: Inside the harness: modules that may not import the ones named (any import, lazy ones too).
+#: The run is resolved below the commands and the tuner: resolving never imports the CLI module,
+#: the tuner or the experiment that trains it, and a sweep worker builds runs without the CLI.
+HARNESS_BELOW: dict[str, tuple[str, ...]] = {
+    "harness.resolved": ("harness.train", "harness.tuning", "harness.experiment", "harness.sweep"),
+    "harness.tuning_flags": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
+    "harness.train_flags": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
+    "harness.config": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
+    "harness.sweeps.worker": ("harness.train", "harness.sweep"),
+}
+
+
+@pytest.mark.parametrize("module", sorted(HARNESS_BELOW))
+def test_no_harness_module_imports_what_sits_above_it(module: str) -> None:
+    # Issue 40: resolved imported train (build_parser) and tuning, which import resolved: a circle.
+    path = ROOT / Path(*module.split(".")).with_suffix(".py")
+    tree = ast.parse(path.read_text(), str(path))
+    # Imports for type annotations only (``if TYPE_CHECKING:``) never run: no arrow.
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING":
+            node.body = []
+    bad = [
+        f"{module}:{line} imports {name}"
+        for line, name in _imported_names(tree, module)
+        if any(name == above or name.startswith(above + ".") for above in HARNESS_BELOW[module])
+    ]
+    assert not bad, "; ".join(bad)

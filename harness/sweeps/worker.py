@@ -121,7 +121,7 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int, t
 
 def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int, track: bool) -> int:
     import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
-    from harness.train import build_experiment
+    from harness.experiment import build_experiment
 
     if early_stop.requested():
         # Stopped while starting: nothing trained, nothing written; the last checkpoint stays.
