@@ -96,7 +96,8 @@ def main() -> None:
 
         index = run_record.read_mapping(args.out / "index.yml")
         for entry in index["folders"]:
-            print(f"wrote {rewrite_card(args.out / entry['folder'], args.org + '/' + entry['folder'])}")
+            folder, repo = args.out / entry["folder"], args.org + "/" + entry["folder"]
+            print(f"wrote {rewrite_card(folder, repo, selection_text(entry, index))}")
         return
 
     sweep = load_sweep(args.sweep)
@@ -165,6 +166,24 @@ def main() -> None:
     }
     run_record.write_yaml(args.out / "index.yml", index)
     print(f"wrote {args.out / 'index.yml'}")
+    from harness.push_to_hub import rewrite_card
+
+    for entry in entries:  # each card says why its seed was published, and against what
+        rewrite_card(args.out / entry["folder"], args.org + "/" + entry["folder"], selection_text(entry, index))
+
+
+def selection_text(entry: dict[str, Any], index: dict[str, Any]) -> str:
+    """The card's sentence on why this seed was published: the rule, every seed's figure, the verdict."""
+    finals = ", ".join(f"seed {s}: {v:.1f}" for s, v in entry["final_eval_return_by_seed"].items())
+    verdict = "; ".join(
+        f"{'beats' if entry.get(f'beats_{p}') else 'does not beat'} the {p} policy" for p in ("random", "zero")
+    )
+    return (
+        f"Why this seed: of the sweep's seeds it has the {entry['chosen_by']} (the sweep's last "
+        f"evaluations: {finals}), so it is one seed's result, not the benchmark's. On the {index['episodes']} "
+        f"episodes above it {verdict} (95% Student-t intervals over the same episodes: "
+        f"`index.yml` beside this folder)."
+    )
 
 
 def _chosen_folders(

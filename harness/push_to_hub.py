@@ -93,7 +93,9 @@ def card_metadata(source: AgentSource, results: dict[str, Any]) -> dict[str, Any
     }
 
 
-def model_card_body(source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any]) -> str:
+def model_card_body(
+    source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any], selection: str = ""
+) -> str:
     """The Markdown of the model card below its YAML header: what was trained, how to load it, provenance."""
     record = source.record
     mean, std = results["mean_return"], results["std_return"]
@@ -114,7 +116,7 @@ Evaluation of this one agent (seed {record.get("seed")}): {results["n_episodes"]
 benchmark table reports something else: the mean over seeds of each seed's final evaluation.
 Recorded on {eval_cpu}; a replay matches these returns episode for episode only on that kind of
 CPU, elsewhere the distribution of returns agrees (contact dynamics amplify last-bit differences).
-
+{selection_paragraph(selection)}
 ## Use
 
 From this folder, as shipped (no hub needed):
@@ -152,20 +154,39 @@ Commit `{git.get("commit")}`{" (uncommitted changes)" if git.get("dirty") else "
     return body
 
 
+def selection_paragraph(selection: str) -> str:
+    """The card's paragraph on why this agent was published (empty without one), wrapped at 96."""
+    if not selection:
+        return ""
+    import textwrap
+
+    return "\n" + textwrap.fill(selection, width=96) + "\n"
+
+
 def write_model_card(
-    path: Path, source: AgentSource, repo_id: str, results: dict[str, Any], hyperparams: dict[str, Any]
+    path: Path,
+    source: AgentSource,
+    repo_id: str,
+    results: dict[str, Any],
+    hyperparams: dict[str, Any],
+    selection: str = "",
 ) -> None:
-    """Write the repository's ``README.md``: the body, then the header with ``huggingface_hub.metadata_save``."""
+    """Write the repository's ``README.md``: the body, then the header with ``huggingface_hub.metadata_save``.
+
+    :param selection: why this agent was published (the rule that chose it), said on the card.
+    """
     from huggingface_hub import metadata_save
 
-    path.write_text(model_card_body(source, repo_id, results, hyperparams))
+    path.write_text(model_card_body(source, repo_id, results, hyperparams, selection))
     metadata_save(path, card_metadata(source, results))
 
 
-def rewrite_card(folder: Path, repo_id: str) -> Path:
+def rewrite_card(folder: Path, repo_id: str, selection: str = "") -> Path:
     """Write a hub folder's ``README.md`` again from the files it holds (no new evaluation).
 
     For a card whose wording changed: the numbers are those of its ``results.json``.
+
+    :param selection: why this agent was published (see :func:`write_model_card`).
     """
     from harness.agents import from_model_file
 
@@ -175,7 +196,7 @@ def rewrite_card(folder: Path, repo_id: str) -> Path:
     source = from_model_file(models[0])
     results = run_record.read_mapping(folder / "results.json")
     hyperparams = run_record.read_mapping(folder / "config.yml", missing_ok=True)
-    write_model_card(folder / "README.md", source, repo_id, results, hyperparams)
+    write_model_card(folder / "README.md", source, repo_id, results, hyperparams, selection)
     return folder / "README.md"
 
 
