@@ -51,7 +51,7 @@ demo: setup
 	@echo "== 4/4 the published TD3 agent and the two baselines on the same 10 episodes. The agent is seed 1 of"
 	@echo "   results/cpu_features (100k agent steps; the seed whose last evaluation was highest, index.yml says so)."
 	@echo "   Rewards per control step lie in [0, 1], so a return is at most 250 (125 agent steps x action repeat 2):"
-	@echo "   episodes where the arm reaches the site and stays score tens to 200, those where it misses score near 0."
+	@echo "   episodes where the arm reaches the site and stays there score tens to over 200, those where it misses near 0."
 	$(PY) -m harness.evaluate --model results/cpu_features/hub/td3-reach_site_features/td3-reach_site_features.zip \
 	  -n 10 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
 	$(PY) -m harness.evaluate --algo random --env reach_site_features -n 10
