@@ -4,3 +4,8 @@ segments:
   commit: 51e2b339df4444debc4832f801204e619deb7539
   host: vm
   pid: 3399
+- started_at: '2026-12-24T14:47:47+00:00'
+  from_step: 8746
+  commit: 5d55493ab57300c6319ba68996d9b72b62d722a6
+  host: vm
+  pid: 8344
