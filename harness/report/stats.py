@@ -236,11 +236,8 @@ def task_rows(budgets: dict[str, int | None], algos_by_row: dict[str, Iterable[s
     }
 
 
-def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, int, int]]:
-    """Per algorithm: MER averaged over the tasks it has, the std of its task means, tasks, runs.
-
-    A task with several rows for the algorithm counts once, by :func:`task_rows`'s row.
-    """
+def _one_cell_per_task(mer: dict[str, dict[str, Cell]]) -> dict[str, list[Cell]]:
+    # Each algorithm's MER cells, one per task: of a task's several rows, task_rows's row.
     budgets = {row: max((max(c.steps) for c in cells.values() if c.steps), default=None) for row, cells in mer.items()}
     chosen = task_rows(budgets, {row: list(cells) for row, cells in mer.items()})
     per_algo: dict[str, list[Cell]] = defaultdict(list)
@@ -248,6 +245,15 @@ def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float,
         for algo, c in cells.items():
             if chosen.get((algo, row_task(row)), row) == row:
                 per_algo[algo].append(c)
+    return per_algo
+
+
+def algo_means(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float, int, int]]:
+    """Per algorithm: MER averaged over the tasks it has, the std of its task means, tasks, runs.
+
+    A task with several rows for the algorithm counts once, by :func:`task_rows`'s row.
+    """
+    per_algo = _one_cell_per_task(mer)
     out = {}
     for algo in sorted(per_algo, key=algo_key):
         means = np.array([c.mean for c in per_algo[algo]])
@@ -261,13 +267,7 @@ def algo_spread(mer: dict[str, dict[str, Cell]]) -> dict[str, tuple[float, float
     The range of its per-task means over two or more tasks; over one task, the range of that
     task's seeds. A range never leaves the values it spans (a std bar could go below 0).
     """
-    budgets = {row: max((max(c.steps) for c in cells.values() if c.steps), default=None) for row, cells in mer.items()}
-    chosen = task_rows(budgets, {row: list(cells) for row, cells in mer.items()})
-    per_algo: dict[str, list[Cell]] = defaultdict(list)
-    for row, cells in mer.items():
-        for algo, c in cells.items():
-            if chosen.get((algo, row_task(row)), row) == row:
-                per_algo[algo].append(c)
+    per_algo = _one_cell_per_task(mer)
     out = {}
     for algo, kept in per_algo.items():
         if len(kept) > 1:
