@@ -36,10 +36,13 @@ RESOLVERS: tuple[Callable[..., Any], ...] = (
 )
 
 
-def forbid_resolving(
-    monkeypatch: pytest.MonkeyPatch, resolvers: tuple[Callable[..., Any], ...] = RESOLVERS
+def patch_resolvers(
+    monkeypatch: pytest.MonkeyPatch, resolvers: tuple[Callable[..., Any], ...], forbid: bool
 ) -> list[str]:
-    """Replace every resolver, wherever a module of the project imported it, by one that records its call."""
+    """Replace every resolver, wherever a module of the project imported it, by one that records its call.
+
+    ``forbid``: the call raises; otherwise the real resolver runs.
+    """
     calls: list[str] = []
     for module in list(sys.modules.values()):
         name = getattr(module, "__name__", "")
@@ -49,12 +52,21 @@ def forbid_resolving(
             for resolver in resolvers:
                 if value is resolver:
 
-                    def called(*args: Any, _name: str = resolver.__name__, **kwargs: Any) -> Any:
-                        calls.append(_name)
-                        raise AssertionError(f"{_name} called after the run was resolved")
+                    def replaced(*args: Any, _real: Callable[..., Any] = resolver, **kwargs: Any) -> Any:
+                        calls.append(_real.__name__)
+                        if forbid:
+                            raise AssertionError(f"{_real.__name__} called after the run was resolved")
+                        return _real(*args, **kwargs)
 
-                    monkeypatch.setattr(module, attr, called)
+                    monkeypatch.setattr(module, attr, replaced)
     return calls
+
+
+def forbid_resolving(
+    monkeypatch: pytest.MonkeyPatch, resolvers: tuple[Callable[..., Any], ...] = RESOLVERS
+) -> list[str]:
+    """Every resolver raises, and its call is recorded (nothing may resolve again)."""
+    return patch_resolvers(monkeypatch, resolvers, forbid=True)
 
 
 def test_train_args_defaults_are_the_parsers() -> None:
@@ -203,21 +215,7 @@ def test_the_sweep_worker_warns_of_a_short_budget(tmp_path: Path) -> None:
 
 def count_resolving(monkeypatch: pytest.MonkeyPatch, resolvers: tuple[Callable[..., Any], ...]) -> list[str]:
     """Like :func:`forbid_resolving`, but each resolver runs and its call is recorded."""
-    calls: list[str] = []
-    for module in list(sys.modules.values()):
-        name = getattr(module, "__name__", "")
-        if name.split(".")[0] not in ("harness", "wrappers", "drqv2", "vpg"):
-            continue
-        for attr, value in list(vars(module).items()):
-            for resolver in resolvers:
-                if value is resolver:
-
-                    def counted(*args: Any, _real: Callable[..., Any] = resolver, **kwargs: Any) -> Any:
-                        calls.append(_real.__name__)
-                        return _real(*args, **kwargs)
-
-                    monkeypatch.setattr(module, attr, counted)
-    return calls
+    return patch_resolvers(monkeypatch, resolvers, forbid=False)
 
 
 @pytest.mark.parametrize(
