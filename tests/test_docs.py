@@ -116,18 +116,18 @@ def test_the_fresh_shell_check_can_fail() -> None:
     assert "ModuleNotFoundError" in probe.stderr or "not found" in probe.stderr, probe.stderr[-2000:]
 
 
+def _build_site(project: Path, out: Path) -> subprocess.CompletedProcess[str]:
+    # make docs' build (mkdocs.yml of ``project``), into ``out``.
+    import sys
+
+    command = [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(out)]
+    return subprocess.run(command, cwd=project, capture_output=True, text=True, timeout=300)
+
+
 def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
     # make docs: every page in the nav, every internal link and anchor resolving, the API
     # reference rendered from the docstrings; mkdocs --strict turns each warning into a failure.
-    import sys
-
-    result = subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(tmp_path / "site")],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    result = _build_site(ROOT, tmp_path / "site")
     assert result.returncode == 0, result.stderr[-3000:]
     api = (tmp_path / "site" / "api" / "harness" / "index.html").read_text()
     assert "harness.resolved.resolve" in api and "harness.registry.AlgoSpec" in api
@@ -136,7 +136,6 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
 def test_the_site_check_can_fail(tmp_path: Path) -> None:
     # A copy of the site's sources with one broken link: the strict build must refuse it.
     import shutil
-    import sys
 
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
     shutil.copy(ROOT / "mkdocs.yml", tmp_path / "mkdocs.yml")
@@ -144,11 +143,5 @@ def test_the_site_check_can_fail(tmp_path: Path) -> None:
     page.write_text(page.read_text() + "\nSee [the missing page](no_such_page.md).\n")
     config = (tmp_path / "mkdocs.yml").read_text().replace("paths: [.]", f"paths: [{ROOT}]")
     (tmp_path / "mkdocs.yml").write_text(config)
-    result = subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(tmp_path / "site")],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    result = _build_site(tmp_path, tmp_path / "site")
     assert result.returncode != 0 and "no_such_page.md" in result.stderr
