@@ -1,10 +1,11 @@
-"""argparse's result, once, as a typed frozen arguments object (CleanRL's ``Args`` dataclass).
+"""One declaration per flag: a CLI's frozen arguments dataclass is its parser (CleanRL's ``Args``).
 
-Each CLI (``harness.evaluate``, ``harness.push_to_hub``, ``harness.report``, ``harness.sweep``)
-keeps its ``build_parser`` (flags, defaults, help) and declares a ``@dataclass(frozen=True)``
-with one typed field per flag, checked in its ``__post_init__``; :func:`from_namespace` joins
-the two, and :func:`parse_args` is what each ``main`` calls. ``harness.train`` keeps its
-``Namespace``: rl-zoo's ``ExperimentManager`` takes one.
+Each CLI declares a ``@dataclass(frozen=True)`` whose fields are its flags, each field made by
+:func:`flag` (its option strings, help text and argparse extras such as ``choices``); the field's
+annotation gives the type and its default the default. :func:`add_flags` turns the fields into
+``argparse`` arguments, in field order and grouped as declared, and :func:`parse_args` parses a
+command line into the dataclass, whose ``__post_init__`` checks the values. Nothing is written
+twice: there is no parser to keep in step with the dataclass.
 """
 
 from __future__ import annotations
@@ -12,8 +13,11 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import re
-from collections.abc import Iterable
-from typing import TYPE_CHECKING, TypeVar
+import types
+import typing
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TypeVar
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -25,6 +29,8 @@ else:
 
 #: A help text that states its flag's default itself: "(default: SQLite in the log folder)".
 _OWN_DEFAULT = re.compile(r"\(default\b|\bdefault:")
+#: The metadata key under which a field keeps its :class:`Flag`.
+_KEY = "harness.flag"
 
 
 class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
@@ -44,20 +50,150 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
         return super()._get_help_string(action)
 
 
+@dataclass(frozen=True)
+class Flag:
+    """How one dataclass field appears on the command line.
+
+    :param names: option strings (``("-n", "--n-timesteps")``); empty for a positional argument.
+    :param help: the help text, or a function returning it (for texts that list registered
+        names: those are read when the parser is built, not when the module is imported).
+    :param group: the title of the argument group the flag is listed under (``None``: options).
+    :param exclusive: the name of a mutually exclusive group the flag belongs to.
+    :param exclusive_required: one flag of that group must be given.
+    :param extra: further ``add_argument`` keywords (``choices``, ``action``, ``nargs``, ``metavar``).
+    """
+
+    names: tuple[str, ...]
+    help: str | Callable[[], str] | None
+    group: str | None
+    exclusive: str | None
+    exclusive_required: bool
+    extra: dict[str, Any]
+
+
+def flag(
+    *names: str,
+    default: Any = dataclasses.MISSING,
+    help: str | Callable[[], str] | None = None,
+    group: str | None = None,
+    exclusive: str | None = None,
+    exclusive_required: bool = False,
+    **extra: Any,
+) -> Any:
+    """A dataclass field that is a command-line flag; no ``names``: a positional argument.
+
+    Without ``default`` the flag is required (an option) or positional. The field's type sets
+    argparse's: ``bool`` a switch (``store_true``), ``int``/``float`` their ``type``, ``list[...]``
+    ``nargs="+"``; ``extra`` overrides any of these.
+    """
+    spec = Flag(tuple(names), help, group, exclusive, exclusive_required, dict(extra))
+    metadata = {_KEY: spec}
+    if isinstance(default, list):
+        copy = list(default)
+        return dataclasses.field(default_factory=lambda: list(copy), metadata=metadata)
+    return dataclasses.field(default=default, metadata=metadata)
+
+
+def _default(f: dataclasses.Field[Any]) -> Any:
+    if f.default is not dataclasses.MISSING:
+        return f.default
+    if f.default_factory is not dataclasses.MISSING:
+        return f.default_factory()
+    return dataclasses.MISSING
+
+
+def _base_type(hint: Any) -> Any:
+    # int | None -> int; list[str] | None -> list[str]
+    if isinstance(hint, types.UnionType) or typing.get_origin(hint) is typing.Union:
+        others = [a for a in typing.get_args(hint) if a is not type(None)]
+        return others[0] if len(others) == 1 else hint
+    return hint
+
+
+def _argparse_kwargs(f: dataclasses.Field[Any], hint: Any, spec: Flag) -> dict[str, Any]:
+    base = _base_type(hint)
+    default = _default(f)
+    kwargs: dict[str, Any] = {}
+    if "action" not in spec.extra:
+        if base is bool:
+            kwargs["action"] = "store_true"
+        elif base in (int, float):
+            kwargs["type"] = base
+        elif typing.get_origin(base) is list:
+            kwargs["nargs"] = "+"
+            (item,) = typing.get_args(base)
+            if item in (int, float):
+                kwargs["type"] = item
+    if spec.names:
+        kwargs["dest"] = f.name
+        if default is dataclasses.MISSING:
+            kwargs["required"] = True
+    if default is not dataclasses.MISSING:
+        kwargs["default"] = default
+    text = spec.help() if callable(spec.help) else spec.help
+    if text is not None:
+        kwargs["help"] = text
+    return {**kwargs, **spec.extra}
+
+
+def flags_of(cls: type[Any]) -> list[tuple[dataclasses.Field[Any], Flag]]:
+    """The fields of the arguments dataclass ``cls`` that are flags, in declaration order."""
+    return [(f, f.metadata[_KEY]) for f in dataclasses.fields(cls) if _KEY in f.metadata]
+
+
+def add_flags(parser: argparse.ArgumentParser, cls: type[Any]) -> argparse.ArgumentParser:
+    """Add one argument per flag field of ``cls`` to ``parser`` (groups as the fields declare them)."""
+    hints = typing.get_type_hints(cls)
+    groups: dict[str, argparse._ArgumentGroup] = {}
+    exclusives: dict[str, argparse._MutuallyExclusiveGroup] = {}
+    for f, spec in flags_of(cls):
+        container: Any = parser
+        if spec.group is not None:
+            container = groups.setdefault(spec.group, parser.add_argument_group(spec.group))
+        if spec.exclusive is not None:
+            if spec.exclusive not in exclusives:
+                exclusives[spec.exclusive] = container.add_mutually_exclusive_group(required=spec.exclusive_required)
+            container = exclusives[spec.exclusive]
+        names = spec.names or (f.name,)
+        container.add_argument(*names, **_argparse_kwargs(f, hints[f.name], spec))
+    return parser
+
+
+def build_parser(cls: type[Any], prog: str | None, description: str) -> argparse.ArgumentParser:
+    """The parser of the arguments dataclass ``cls``, with :class:`HelpFormatter`."""
+    parser = argparse.ArgumentParser(prog=prog, description=description, formatter_class=HelpFormatter)
+    return add_flags(parser, cls)
+
+
+def to_argv(args: DataclassInstance) -> list[str]:
+    """The command-line arguments that parse back to ``args`` (the flags off their defaults)."""
+    argv: list[str] = []
+    for f, spec in flags_of(type(args)):
+        value = getattr(args, f.name)
+        if not spec.names:
+            argv.append(str(value))
+            continue
+        if value == _default(f):
+            continue
+        name = spec.names[0]
+        if value is True:
+            argv.append(name)
+        elif isinstance(value, list):
+            argv += [name, *map(str, value)]
+        else:
+            argv += [name, str(value)]
+    return argv
+
+
 def from_namespace(cls: type[ArgsT], namespace: argparse.Namespace, exclude: Iterable[str] = ()) -> ArgsT:
     """Build the arguments dataclass ``cls`` from ``namespace``; its ``__post_init__`` checks the values.
 
-    :param cls: a dataclass with one field per flag, named as argparse names the flag's ``dest``.
-    :param namespace: what ``build_parser().parse_args(argv)`` returned.
-    :param exclude: namespace entries that are not flags of ``cls`` (a subcommand's name).
-    :raises TypeError: when the parser and the dataclass disagree on the flags (a bug, not bad input).
+    :param cls: a dataclass whose flag fields made the parser (:func:`add_flags`).
+    :param namespace: what that parser's ``parse_args(argv)`` returned.
+    :param exclude: namespace entries that are not fields of ``cls`` (a subcommand's name).
     :raises HarnessError: from ``cls``'s checks, for a bad value.
     """
     values = {k: v for k, v in vars(namespace).items() if k not in set(exclude)}
-    names = {f.name for f in dataclasses.fields(cls)}
-    if set(values) != names:
-        # Caught by the CLI tests: a flag added to the parser but not to the dataclass, or the reverse.
-        raise TypeError(f"{cls.__name__} and its parser disagree: {sorted(set(values) ^ names)}")
     return cls(**values)
 
 

@@ -6,24 +6,30 @@ Usage: ``python -m harness.demo [--task reach_site] [--seed 0] [--render-quality
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
+from dataclasses import dataclass
 
 import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
+from harness import cli_args
 from harness.baselines import run_baseline
-from harness.cli_args import HelpFormatter
+from harness.cli_args import flag
 from harness.errors import run_cli
 
 
-def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+@dataclass(frozen=True)
+class Args:
+    """The demo's flags: each field is one flag."""
+
+    task: str = flag("--task", default="reach_site", help="task to play an episode of")
+    seed: int = flag("--seed", default=0)
+    render_quality: str = flag("--render-quality", default="default", choices=["default", "fast"])
+    skip_build_all: bool = flag("--skip-build-all", default=False, help="only play the episode")
+
+
+def parse_args(argv: list[str] | None = None) -> Args:
     """Parse the demo's flags."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], formatter_class=HelpFormatter)
-    parser.add_argument("--task", default="reach_site", help="task to play an episode of")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--render-quality", default="default", choices=["default", "fast"])
-    parser.add_argument("--skip-build-all", action="store_true", help="only play the episode")
-    return parser.parse_args(argv)
+    return cli_args.parse_args(Args, cli_args.build_parser(Args, None, __doc__.splitlines()[0]), argv)
 
 
 def build_all() -> None:

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from harness import registry, threads
+from harness import cli_args, registry, threads
 from harness.agents import (
     AgentSource,
     baseline_source,
@@ -41,7 +41,7 @@ from harness.agents import (
     make_env,
 )
 from harness.baselines import BASELINES, baseline_policy
-from harness.cli_args import HelpFormatter, parse_args
+from harness.cli_args import flag, parse_args
 from harness.devices import check_device
 from harness.errors import ConfigError, check_int, check_output_file, choice_error, run_cli
 from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
@@ -150,68 +150,46 @@ def evaluate(
     return Evaluation(source, stats, seed, deterministic, env_kwargs, video_path, frames, bool(env_overrides), given)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The CLI flags (rl-zoo's ``enjoy`` names where they exist)."""
-    p = argparse.ArgumentParser(
-        prog="python -m harness.evaluate",
-        description=__doc__.splitlines()[0],
-        formatter_class=HelpFormatter,
-    )
-    p.add_argument("--algo", help=f"one of: {', '.join([*registry.names(), *BASELINES])}")
-    p.add_argument("--env", help="task name (required with -f or --algo random/zero)")
-    p.add_argument("-f", "--folder", default=None, help="log folder of runs (rl-zoo layout)")
-    p.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
-    which = p.add_mutually_exclusive_group()
-    which.add_argument("--load-best", action="store_true", help="the best model kept by evaluation")
-    which.add_argument("--load-checkpoint", type=int, default=None, help="the checkpoint at K steps")
-    which.add_argument("--load-last-checkpoint", action="store_true", help="the latest checkpoint")
-    p.add_argument("--model", default=None, help="a model zip (its run.yml is read when beside it)")
-    p.add_argument("--repo-id", default=None, help="a hub repository ORG/NAME (downloaded or from the cache)")
-    p.add_argument("--revision", default=None, help="hub revision (branch, tag or commit)")
-    p.add_argument("--trust-pickles", action="store_true", help="allow loading a model downloaded from the hub")
-    p.add_argument("-n", "--n-episodes", type=int, default=10, help="number of episodes")
-    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first episode")
-    p.add_argument("--stochastic", action="store_true", help="sample actions instead of the policy's mode")
-    p.add_argument("--env-kwargs", nargs="+", help="env options, key:value, over the run's")
-    p.add_argument("--device", default="auto", help="torch device")
-    threads.add_argument(p)
-    p.add_argument("--json", default=None, help="write the result as JSON to this file ('-': standard output)")
-    p.add_argument("--video", default=None, help="write the first episodes as .mp4 or .gif")
-    p.add_argument("--video-episodes", type=int, default=1, help="episodes to film")
-    p.add_argument("--video-size", type=int, default=256, help="video frame height and width")
-    p.add_argument("--fps", type=int, default=25, help="video frames per second")
-    return p
+def _algo_help() -> str:
+    # Read when the parser is built: plug-ins register algorithms after this module is imported.
+    return f"one of: {', '.join([*registry.names(), *BASELINES])}"
 
 
 @dataclass(frozen=True)
 class Args:
-    """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
+    """The flags, typed and checked: each field is one flag (rl-zoo's ``enjoy`` names where they exist).
 
     ``None`` means the flag was not given; ``load_checkpoint`` is a step count.
     """
 
-    algo: str | None
-    env: str | None
-    folder: str | None
-    exp_id: int
-    load_best: bool
-    load_checkpoint: int | None
-    load_last_checkpoint: bool
-    model: str | None
-    repo_id: str | None
-    revision: str | None
-    trust_pickles: bool
-    n_episodes: int
-    seed: int
-    stochastic: bool
-    env_kwargs: list[str] | None
-    device: str
-    num_threads: int
-    json: str | None
-    video: str | None
-    video_episodes: int
-    video_size: int
-    fps: int
+    algo: str | None = flag("--algo", default=None, help=_algo_help)
+    env: str | None = flag("--env", default=None, help="task name (required with -f or --algo random/zero)")
+    folder: str | None = flag("-f", "--folder", default=None, help="log folder of runs (rl-zoo layout)")
+    exp_id: int = flag("--exp-id", default=0, help="run number (0: the latest)")
+    load_best: bool = flag("--load-best", default=False, exclusive="which", help="the best model kept by evaluation")
+    load_checkpoint: int | None = flag(
+        "--load-checkpoint", default=None, exclusive="which", help="the checkpoint at K steps"
+    )
+    load_last_checkpoint: bool = flag(
+        "--load-last-checkpoint", default=False, exclusive="which", help="the latest checkpoint"
+    )
+    model: str | None = flag("--model", default=None, help="a model zip (its run.yml is read when beside it)")
+    repo_id: str | None = flag(
+        "--repo-id", default=None, help="a hub repository ORG/NAME (downloaded or from the cache)"
+    )
+    revision: str | None = flag("--revision", default=None, help="hub revision (branch, tag or commit)")
+    trust_pickles: bool = flag("--trust-pickles", default=False, help="allow loading a model downloaded from the hub")
+    n_episodes: int = flag("-n", "--n-episodes", default=10, help="number of episodes")
+    seed: int = flag("--seed", default=DEFAULT_SEED, help="seed of the first episode")
+    stochastic: bool = flag("--stochastic", default=False, help="sample actions instead of the policy's mode")
+    env_kwargs: list[str] | None = flag("--env-kwargs", default=None, help="env options, key:value, over the run's")
+    device: str = flag("--device", default="auto", help="torch device")
+    num_threads: int = threads.flag()
+    json: str | None = flag("--json", default=None, help="write the result as JSON to this file ('-': standard output)")
+    video: str | None = flag("--video", default=None, help="write the first episodes as .mp4 or .gif")
+    video_episodes: int = flag("--video-episodes", default=1, help="episodes to film")
+    video_size: int = flag("--video-size", default=256, help="video frame height and width")
+    fps: int = flag("--fps", default=25, help="video frames per second")
 
     def __post_init__(self) -> None:
         """Check the values no other flag decides (those are checked by :func:`source_from_args`)."""
@@ -220,6 +198,11 @@ class Args:
         check_int("--video-episodes", self.video_episodes)
         check_int("--video-size", self.video_size, 16)
         check_int("--fps", self.fps)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI, generated from :class:`Args`."""
+    return cli_args.build_parser(Args, "python -m harness.evaluate", __doc__.splitlines()[0])
 
 
 def _algo_name(algo: str | None) -> str | None:
@@ -364,9 +347,9 @@ def main(argv: list[str] | None = None) -> int:
 
         args = parse_args(Args, build_parser(), argv)
         # Checked before the episodes are played: otherwise their result is lost at the end.
-        for flag, path in (("--json", args.json), ("--video", args.video)):
+        for name, path in (("--json", args.json), ("--video", args.video)):
             if path is not None and path != "-":
-                check_output_file(flag, path)
+                check_output_file(name, path)
         source = source_from_args(args)
         threads.apply(args.num_threads, source.task)
         result = evaluate(

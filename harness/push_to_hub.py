@@ -29,9 +29,9 @@ from typing import Any
 
 import yaml
 
-from harness import run_record, threads
+from harness import cli_args, run_record, threads
 from harness.agents import AgentSource, check_repo_id, from_run_folder, load_stats
-from harness.cli_args import HelpFormatter, parse_args
+from harness.cli_args import flag, parse_args
 from harness.devices import check_device
 from harness.errors import ConfigError, HarnessError, check_int, run_cli
 from harness.evaluate import DEFAULT_SEED, evaluate
@@ -331,51 +331,27 @@ def upload(folder: Path, repo_id: str, commit_message: str) -> str:
     return f"https://huggingface.co/{repo_id}"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The CLI flags (rl-zoo's ``push_to_hub`` names where they exist)."""
-    p = argparse.ArgumentParser(
-        prog="python -m harness.push_to_hub",
-        description=__doc__.splitlines()[0],
-        formatter_class=HelpFormatter,
-    )
-    p.add_argument("--algo", required=True, help="algorithm of the run")
-    p.add_argument("--env", required=True, help="task of the run")
-    p.add_argument("-f", "--folder", required=True, help="log folder of runs (rl-zoo layout)")
-    p.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
-    p.add_argument("--load-best", action="store_true", help="publish best_model.zip instead of the final model")
-    p.add_argument("--repo-id", required=True, help="hub repository ORG/NAME")
-    p.add_argument("--output-dir", default=None, help="where to write the folder (default: <run>/hub)")
-    p.add_argument("--offline", action="store_true", help="only write the folder")
-    p.add_argument("--n-eval-episodes", type=int, default=10, help="episodes of the evaluation in results.json")
-    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first evaluation episode")
-    p.add_argument("--video-length", type=int, default=250, help="frames of replay.mp4 (0: no video)")
-    p.add_argument("--device", default="auto", help="torch device")
-    threads.add_argument(p)
-    p.add_argument("-m", "--commit-message", default="Upload rmbench-sb3 agent", help="hub commit message")
-    return p
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Args:
-    """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
+    """The flags, typed and checked: each field is one flag (rl-zoo's ``push_to_hub`` names where they exist).
 
     ``output_dir`` ``None``: ``<run>/hub``.
     """
 
-    algo: str
-    env: str
-    folder: str
-    exp_id: int
-    load_best: bool
-    repo_id: str
-    output_dir: str | None
-    offline: bool
-    n_eval_episodes: int
-    seed: int
-    video_length: int
-    device: str
-    num_threads: int
-    commit_message: str
+    algo: str = flag("--algo", help="algorithm of the run")
+    env: str = flag("--env", help="task of the run")
+    folder: str = flag("-f", "--folder", help="log folder of runs (rl-zoo layout)")
+    exp_id: int = flag("--exp-id", default=0, help="run number (0: the latest)")
+    load_best: bool = flag("--load-best", default=False, help="publish best_model.zip instead of the final model")
+    repo_id: str = flag("--repo-id", help="hub repository ORG/NAME")
+    output_dir: str | None = flag("--output-dir", default=None, help="where to write the folder (default: <run>/hub)")
+    offline: bool = flag("--offline", default=False, help="only write the folder")
+    n_eval_episodes: int = flag("--n-eval-episodes", default=10, help="episodes of the evaluation in results.json")
+    seed: int = flag("--seed", default=DEFAULT_SEED, help="seed of the first evaluation episode")
+    video_length: int = flag("--video-length", default=250, help="frames of replay.mp4 (0: no video)")
+    device: str = flag("--device", default="auto", help="torch device")
+    num_threads: int = threads.flag()
+    commit_message: str = flag("-m", "--commit-message", default="Upload rmbench-sb3 agent", help="hub commit message")
 
     def __post_init__(self) -> None:
         """Check the repository id and the counts before any run is read."""
@@ -383,6 +359,11 @@ class Args:
         check_device("--device", self.device)
         check_int("--n-eval-episodes", self.n_eval_episodes)
         check_int("--video-length", self.video_length, 0)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI, generated from :class:`Args`."""
+    return cli_args.build_parser(Args, "python -m harness.push_to_hub", __doc__.splitlines()[0])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -11,7 +11,6 @@ builds from the resolved values and never looks a name up or checks a setting ag
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import sys
@@ -24,11 +23,11 @@ from typing import TYPE_CHECKING, Any
 
 import wrappers
 from harness import registry, run_record, threads, tracking, tuning_flags
-from harness.cli_args import from_namespace
 from harness.config import PROTOCOLS, ResolvedHyperparams, constructor_defaults, resolve_hyperparams, resolve_recorded
 from harness.devices import check_device
 from harness.errors import ConfigError, check_int, choice_error
 from harness.registry import AlgoSpec
+from harness.train_args import TrainArgs as TrainArgs  # re-exported: the flags live in train_args
 from harness.values import parse_key_values
 from wrappers.factory import EnvSettings, check_env_kwargs
 from wrappers.registry import TaskSpec
@@ -47,90 +46,6 @@ class ShortBudgetWarning(UserWarning):
     its evaluations are an (all but) untrained policy's, while run folders and reports name the
     algorithm.
     """
-
-
-@dataclass(frozen=True)
-class TrainArgs:
-    """The flags of ``harness.train`` (``build_parser``'s, same names, same defaults), typed.
-
-    Built from argparse's result by :func:`harness.cli_args.from_namespace`, or directly by
-    code that trains a run without a command line (the sweep worker); the defaults here are
-    the parser's, which ``tests/test_resolved.py`` checks.
-    """
-
-    algo: str
-    env: str
-    protocol: str = "default"
-    tensorboard_log: str = ""
-    trained_agent: str = ""
-    n_timesteps: int = -1
-    num_threads: int = 0
-    log_interval: int = -1
-    eval_freq: int = 25000
-    eval_episodes: int = 5
-    n_eval_envs: int = 1
-    save_freq: int = -1
-    save_replay_buffer: bool = False
-    log_folder: str = "logs"
-    seed: int = -1
-    vec_env: str = "dummy"
-    device: str = "auto"
-    verbose: int = 1
-    env_kwargs: list[str] | None = None
-    eval_env_kwargs: list[str] | None = None
-    hyperparams: list[str] | None = None
-    conf_file: str | None = None
-    uuid: bool = False
-    progress: bool = False
-    # tuning (harness.tuning)
-    optimize_hyperparameters: bool = False
-    n_trials: int = 500
-    max_total_trials: int | None = None
-    n_jobs: int = 1
-    sampler: str = "tpe"
-    pruner: str = "median"
-    n_startup_trials: int = 10
-    n_evaluations: int | None = None
-    n_seeds: int = 1
-    storage: str | None = None
-    study_name: str | None = None
-    trial_id: int | None = None
-    export_best: str | None = None
-    # tracking (harness.tracking)
-    track: bool = False
-    wandb_project_name: str = tracking.DEFAULT_PROJECT
-    wandb_entity: str | None = None
-    wandb_tags: list[str] = field(default_factory=list)
-    wandb_group: str | None = None
-
-    @classmethod
-    def from_namespace(cls, namespace: argparse.Namespace) -> TrainArgs:
-        """The flags argparse parsed (``build_parser().parse_args(argv)``)."""
-        return from_namespace(cls, namespace)
-
-    def as_namespace(self, **changes: Any) -> argparse.Namespace:
-        """The flags as argparse's ``Namespace`` (what rl-zoo's ``ExperimentManager`` keeps)."""
-        return argparse.Namespace(**{**dataclasses.asdict(self), **changes})
-
-    def to_argv(self) -> list[str]:
-        """The command-line arguments that parse back to these flags (those off their defaults)."""
-        from harness.train_flags import build_parser
-
-        argv: list[str] = []
-        for action in build_parser()._actions:
-            if not action.option_strings or action.dest == "help":
-                continue
-            value = getattr(self, action.dest)
-            if value == action.default:
-                continue
-            flag = action.option_strings[0]
-            if isinstance(action, argparse._StoreTrueAction):
-                argv.append(flag)
-            elif isinstance(value, list):
-                argv += [flag, *map(str, value)]
-            else:
-                argv += [flag, str(value)]
-        return argv
 
 
 @dataclass(frozen=True)

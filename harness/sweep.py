@@ -39,7 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from harness import run_record
-from harness.cli_args import HelpFormatter, from_namespace
+from harness.cli_args import HelpFormatter, add_flags, flag, from_namespace
 from harness.errors import check_int, choice_error, run_cli
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select, speed_digest
 from harness.sweeps.state import (
@@ -56,133 +56,70 @@ from harness.values import load_yaml
 SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The CLI with its four subcommands."""
-    p = argparse.ArgumentParser(
-        prog="python -m harness.sweep",
-        description=__doc__.splitlines()[0],
-        formatter_class=HelpFormatter,
-    )
-    sub = p.add_subparsers(dest="command", required=True)
-
-    run = sub.add_parser("run", help="train every run that is not done", formatter_class=HelpFormatter)
-    run.add_argument("sweep", help="sweep file (benchmarks/sweeps/*.yml)")
-    run.add_argument("-f", "--log-folder", default="logs", help="root of sweep folders")
-    run.add_argument("--backend", default="local", choices=["local", "slurm"], help="where runs execute")
-    run.add_argument("--workers", type=int, default=1, help="local: runs at a time")
-    run.add_argument("--threads-per-run", type=int, default=1, help="torch/OpenMP threads of each run")
-    run.add_argument("--track", action="store_true", help="track every run with W&B (as the file's track: true)")
-    run.add_argument("--only", action="append", help="run a subset: algo=td3,task=reach_site,seed=0")
-    run.add_argument("--retry-failed", action="store_true", help="train failed runs again (from their checkpoint)")
-    run.add_argument("--dry-run", action="store_true", help="print what would run, start nothing")
-    run.add_argument("--force-new", action="store_true", help="settings changed: start a new sweep folder <name>-<k>")
-    slurm = run.add_argument_group("slurm backend")
-    slurm.add_argument("--partition", default=None)
-    slurm.add_argument("--time", type=int, default=240, help="job time limit, minutes (jobs requeue at the limit)")
-    slurm.add_argument("--account", default=None)
-    slurm.add_argument("--qos", default=None)
-    slurm.add_argument("--constraint", default=None)
-    slurm.add_argument("--cpus-per-job", type=int, default=None, help="default: runs per job x threads per run")
-    slurm.add_argument("--mem-gb", type=int, default=None)
-    slurm.add_argument("--gpus-per-job", type=int, default=0)
-    slurm.add_argument("--runs-per-job", type=int, default=1, help="runs sharing one job (and its GPU)")
-    slurm.add_argument("--array-parallelism", type=int, default=256, help="array tasks running at once")
-    slurm.add_argument("--wait", action="store_true", help="wait until every submitted run has ended")
-
-    status = sub.add_parser("status", help="what each run of a sweep is doing", formatter_class=HelpFormatter)
-    status.add_argument("sweep")
-    status.add_argument("-f", "--log-folder", default="logs")
-    status.add_argument("--json", action="store_true", help="JSON on stdout")
-
-    plan = sub.add_parser("plan", help="what a sweep costs before launching it", formatter_class=HelpFormatter)
-    plan.add_argument("sweep")
-    plan.add_argument("--device", default="cpu", help=f"speed rows to use: {' or '.join(PLAN_DEVICES)}")
-    plan.add_argument("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
-
-    collect = sub.add_parser(
-        "collect",
-        help="copy finished runs' small files (no models or checkpoints) elsewhere",
-        formatter_class=HelpFormatter,
-    )
-    collect.add_argument("sweep")
-    collect.add_argument("-f", "--log-folder", default="logs")
-    collect.add_argument("--to", required=True, help="destination log folder (the sweep folder is made inside it)")
-    collect.add_argument("--keep-models", action="store_true", help="also copy the final model zips")
-    collect.add_argument(
-        "--include-unfinished",
-        action="store_true",
-        help="also copy the small files of runs still training or interrupted (their evaluations so far; "
-        "the report skips them until they finish)",
-    )
-
-    worker = sub.add_parser("worker", help="(internal) train one run of a sweep", formatter_class=HelpFormatter)
-    worker.add_argument("sweep")
-    worker.add_argument("--run", required=True, help="algo/task/seed")
-    worker.add_argument("--sweep-root", required=True)
-    worker.add_argument("--threads", type=int, default=1)
-    worker.add_argument("--track", action="store_true")
-    return p
-
-
 #: The devices ``plan`` has speed rows for (``harness/data/speeds.yml``).
 PLAN_DEVICES = ("cpu", "cuda")
+_SLURM = "slurm backend"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class RunArgs:
-    """``run``'s flags (same names as in :func:`build_parser`, whose help texts say what they do).
+    """``run``'s flags: each field is one flag.
 
     ``None``: the flag was not given (Slurm's default applies; ``cpus_per_job``: runs per job x threads).
     """
 
-    sweep: str
-    log_folder: str
-    backend: str
-    workers: int
-    threads_per_run: int
-    track: bool
-    only: list[str] | None
-    retry_failed: bool
-    dry_run: bool
-    force_new: bool
-    partition: str | None
-    time: int
-    account: str | None
-    qos: str | None
-    constraint: str | None
-    cpus_per_job: int | None
-    mem_gb: int | None
-    gpus_per_job: int
-    runs_per_job: int
-    array_parallelism: int
-    wait: bool
+    sweep: str = flag(help="sweep file (benchmarks/sweeps/*.yml)")
+    log_folder: str = flag("-f", "--log-folder", default="logs", help="root of sweep folders")
+    backend: str = flag("--backend", default="local", choices=["local", "slurm"], help="where runs execute")
+    workers: int = flag("--workers", default=1, help="local: runs at a time")
+    threads_per_run: int = flag("--threads-per-run", default=1, help="torch/OpenMP threads of each run")
+    track: bool = flag("--track", default=False, help="track every run with W&B (as the file's track: true)")
+    only: list[str] | None = flag(
+        "--only", default=None, action="append", help="run a subset: algo=td3,task=reach_site,seed=0"
+    )
+    retry_failed: bool = flag("--retry-failed", default=False, help="train failed runs again (from their checkpoint)")
+    dry_run: bool = flag("--dry-run", default=False, help="print what would run, start nothing")
+    force_new: bool = flag("--force-new", default=False, help="settings changed: start a new sweep folder <name>-<k>")
+    partition: str | None = flag("--partition", default=None, group=_SLURM)
+    time: int = flag("--time", default=240, group=_SLURM, help="job time limit, minutes (jobs requeue at the limit)")
+    account: str | None = flag("--account", default=None, group=_SLURM)
+    qos: str | None = flag("--qos", default=None, group=_SLURM)
+    constraint: str | None = flag("--constraint", default=None, group=_SLURM)
+    cpus_per_job: int | None = flag(
+        "--cpus-per-job", default=None, group=_SLURM, help="default: runs per job x threads per run"
+    )
+    mem_gb: int | None = flag("--mem-gb", default=None, group=_SLURM)
+    gpus_per_job: int = flag("--gpus-per-job", default=0, group=_SLURM)
+    runs_per_job: int = flag("--runs-per-job", default=1, group=_SLURM, help="runs sharing one job (and its GPU)")
+    array_parallelism: int = flag("--array-parallelism", default=256, group=_SLURM, help="array tasks running at once")
+    wait: bool = flag("--wait", default=False, group=_SLURM, help="wait until every submitted run has ended")
 
     def __post_init__(self) -> None:
         """Check the counts before the sweep file is read."""
-        for flag, value in (
+        for name, value in (
             ("--workers", self.workers),
             ("--threads-per-run", self.threads_per_run),
             ("--runs-per-job", self.runs_per_job),
         ):
-            check_int(flag, value, 1, SweepError)
+            check_int(name, value, 1, SweepError)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class StatusArgs:
     """``status``'s flags: the sweep file, the log folder, and ``--json``."""
 
-    sweep: str
-    log_folder: str
-    json: bool
+    sweep: str = flag()
+    log_folder: str = flag("-f", "--log-folder", default="logs")
+    json: bool = flag("--json", default=False, help="JSON on stdout")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PlanArgs:
     """``plan``'s flags: the sweep file, the device whose speeds to use, and the speeds table."""
 
-    sweep: str
-    device: str
-    speeds: str
+    sweep: str = flag()
+    device: str = flag("--device", default="cpu", help=f"speed rows to use: {' or '.join(PLAN_DEVICES)}")
+    speeds: str = flag("--speeds", default=str(SPEEDS_FILE), help="table of measured speeds")
 
     def __post_init__(self) -> None:
         """Check ``--device`` before the sweep file or the speeds table is read."""
@@ -190,15 +127,20 @@ class PlanArgs:
             raise choice_error("--device", self.device, PLAN_DEVICES, SweepError)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class CollectArgs:
-    """``collect``'s flags: the sweep file, the log folder, the destination and what to copy (see the parser)."""
+    """``collect``'s flags: the sweep file, the log folder, the destination and what to copy."""
 
-    sweep: str
-    log_folder: str
-    to: str
-    keep_models: bool
-    include_unfinished: bool = False
+    sweep: str = flag()
+    log_folder: str = flag("-f", "--log-folder", default="logs")
+    to: str = flag("--to", help="destination log folder (the sweep folder is made inside it)")
+    keep_models: bool = flag("--keep-models", default=False, help="also copy the final model zips")
+    include_unfinished: bool = flag(
+        "--include-unfinished",
+        default=False,
+        help="also copy the small files of runs still training or interrupted (their evaluations so far; "
+        "the report skips them until they finish)",
+    )
 
     def __post_init__(self) -> None:
         """Refuse a log folder that does not exist: a typo would copy nothing and say so quietly."""
@@ -206,15 +148,38 @@ class CollectArgs:
             raise SweepError(f"-f {self.log_folder!r} does not exist")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class WorkerArgs:
     """``worker``'s flags (internal): the sweep file, the run ``algo/task/seed``, the sweep folder, threads."""
 
-    sweep: str
-    run: str
-    sweep_root: str
-    threads: int
-    track: bool
+    sweep: str = flag()
+    run: str = flag("--run", help="algo/task/seed")
+    sweep_root: str = flag("--sweep-root")
+    threads: int = flag("--threads", default=1)
+    track: bool = flag("--track", default=False)
+
+
+#: The subcommands: their arguments dataclass and their one-line help.
+SUBCOMMANDS: dict[str, tuple[type[Any], str]] = {
+    "run": (RunArgs, "train every run that is not done"),
+    "status": (StatusArgs, "what each run of a sweep is doing"),
+    "plan": (PlanArgs, "what a sweep costs before launching it"),
+    "collect": (CollectArgs, "copy finished runs' small files (no models or checkpoints) elsewhere"),
+    "worker": (WorkerArgs, "(internal) train one run of a sweep"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI with its subcommands, each generated from its arguments dataclass."""
+    p = argparse.ArgumentParser(
+        prog="python -m harness.sweep",
+        description=__doc__.splitlines()[0],
+        formatter_class=HelpFormatter,
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+    for name, (cls, text) in SUBCOMMANDS.items():
+        add_flags(sub.add_parser(name, help=text, formatter_class=HelpFormatter), cls)
+    return p
 
 
 def _format_duration(seconds: float | None) -> str:
@@ -604,14 +569,14 @@ def _collected(source: Path, destination: Path, keep_models: bool) -> bool:
 
 def _dispatch(namespace: argparse.Namespace) -> int:
     # One typed arguments object per subcommand; "command" names the subcommand, it is no flag.
-    command = namespace.command
-    if command == "run":
-        return command_run(from_namespace(RunArgs, namespace, exclude=["command"]))
-    if command == "status":
-        return command_status(from_namespace(StatusArgs, namespace, exclude=["command"]))
-    if command == "plan":
-        return command_plan(from_namespace(PlanArgs, namespace, exclude=["command"]))
-    return command_collect(from_namespace(CollectArgs, namespace, exclude=["command"]))
+    args = from_namespace(SUBCOMMANDS[namespace.command][0], namespace, exclude=["command"])
+    if isinstance(args, RunArgs):
+        return command_run(args)
+    if isinstance(args, StatusArgs):
+        return command_status(args)
+    if isinstance(args, PlanArgs):
+        return command_plan(args)
+    return command_collect(args)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -13,9 +13,10 @@ The count used is recorded in ``run.yml`` (``machine.torch_threads``).
 
 from __future__ import annotations
 
-import argparse
+from typing import Any
 
 import wrappers
+from harness import cli_args
 from harness.errors import check_int
 from wrappers.registry import Modality, TaskSpec
 
@@ -24,9 +25,9 @@ TORCH_DEFAULT = -1
 HELP = "torch threads: 0 = auto (1 for _features tasks, torch's default for pixel tasks), -1 = torch's default, N"
 
 
-def add_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
-    """Add ``--num-threads`` (default: auto) to ``parser``."""
-    parser.add_argument("--num-threads", type=int, default=AUTO, help=HELP)
+def flag() -> Any:
+    """The ``--num-threads`` field of a CLI's arguments dataclass (default: auto)."""
+    return cli_args.flag("--num-threads", default=AUTO, help=HELP)
 
 
 def check(value: object) -> int:

@@ -20,7 +20,6 @@ uploads later. ``wandb`` is an optional extra: ``pip install '.[track]'``.
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import secrets
 from pathlib import Path
@@ -28,24 +27,13 @@ from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from harness.errors import ConfigError
+from harness.train_args import DEFAULT_PROJECT as DEFAULT_PROJECT  # the flag's default
 
 if TYPE_CHECKING:
-    from harness.resolved import TrainArgs
+    from harness.train_args import TrainArgs
 
-#: The default W&B project of this benchmark's runs (rl-zoo's is "sb3").
-DEFAULT_PROJECT = "rmbench"
 #: Where a run keeps its W&B run id, inside ``<run>/<task>/``.
 RUN_ID_FILE = "wandb_run_id.txt"
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add rl-zoo's tracking flags (and ``--wandb-group``) to ``parser``."""
-    g = parser.add_argument_group("tracking (Weights & Biases, rl-zoo's flags)")
-    g.add_argument("--track", action="store_true", help="track the run with Weights & Biases")
-    g.add_argument("--wandb-project-name", default=DEFAULT_PROJECT, help="W&B project")
-    g.add_argument("--wandb-entity", default=None, help="W&B team or user (default: your default entity)")
-    g.add_argument("-tags", "--wandb-tags", nargs="*", default=[], help="W&B tags")
-    g.add_argument("--wandb-group", default=None, help="W&B group (a sweep's name; default: none)")
 
 
 def require_wandb() -> ModuleType:

@@ -5,9 +5,10 @@ The flags are rl-baselines3-zoo's, with the same meaning, plus ``--protocol`` (`
 in rl-zoo's layout, with ``run.yml`` recording seed, protocol, versions, commit and machine.
 Invalid input stops before anything is built, with one line on stderr and exit code 2.
 
-The flags become a frozen :class:`~harness.resolved.TrainArgs`, resolved once into a
-:class:`~harness.resolved.ResolvedRun` (task, registry entry, hyperparameters, env settings,
-seed) that training, tuning trials, the sweep worker and the benchmarks build from.
+The flags are declared once, as the fields of the frozen :class:`~harness.train_args.TrainArgs`
+(the parser is generated from them), and resolved once into a :class:`~harness.resolved.ResolvedRun`
+(task, registry entry, hyperparameters, env settings, seed) that training, tuning trials, the
+sweep worker and the benchmarks build from.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from harness.errors import run_cli
 from harness.experiment import build_experiment as build_experiment  # re-exported: benchmarks import it here
 from harness.resolved import ResolvedRun, TrainArgs, resolve
 from harness.signals import sigterm_as_interrupt
-from harness.train_flags import build_parser as build_parser  # re-exported: the flags live in train_flags
+from harness.train_args import build_parser as build_parser  # re-exported: the flags live in train_args
 
 if TYPE_CHECKING:
     pass

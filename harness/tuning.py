@@ -60,12 +60,11 @@ from harness.optuna_storage import open_storage, redacted_url
 from harness.samplers import Space, sample
 from harness.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
 
-# The flags, their checks and a trial's replay live below the resolved run (harness.tuning_flags);
-# re-exported here, where callers and plug-ins have imported them from.
-from harness.tuning_flags import PRUNERS as PRUNERS
-from harness.tuning_flags import SAMPLERS as SAMPLERS
+# The flags (harness.train_args), their checks and a trial's replay (harness.tuning_flags) live
+# below the resolved run; re-exported here, where callers and plug-ins have imported them from.
+from harness.train_args import PRUNERS as PRUNERS
+from harness.train_args import SAMPLERS as SAMPLERS
 from harness.tuning_flags import SETUP_ATTR as SETUP_ATTR
-from harness.tuning_flags import add_arguments as add_arguments
 from harness.tuning_flags import check_arguments as check_arguments
 from harness.tuning_flags import check_choice
 from harness.tuning_flags import storage_url as storage_url

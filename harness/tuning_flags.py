@@ -9,40 +9,18 @@ resolving a run never imports the tuner.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from harness.errors import ConfigError, check_int, choice_error
 from harness.optuna_storage import open_storage, redacted_url
+from harness.train_args import PRUNERS, SAMPLERS
 
 if TYPE_CHECKING:
-    from harness.resolved import TrainArgs
+    from harness.train_args import TrainArgs
 
-SAMPLERS = ("tpe", "random")
-PRUNERS = ("median", "halving", "none")
 #: The study's setup, compared when another worker joins.
 SETUP_ATTR = "setup"
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the tuning flags (rl-zoo's, plus ``--n-seeds`` and ``--export-best``) to ``parser``."""
-    g = parser.add_argument_group("hyperparameter tuning (-optimize)")
-    g.add_argument("-optimize", "--optimize-hyperparameters", action="store_true", help="tune with Optuna")
-    g.add_argument("--n-trials", type=int, default=500, help="trials of this process")
-    g.add_argument(
-        "--max-total-trials", type=int, default=None, help="trials of the study, all workers (replaces --n-trials)"
-    )
-    g.add_argument("--n-jobs", type=int, default=1, help="trials run in parallel threads of this process")
-    g.add_argument("--sampler", default="tpe", help=f"one of: {', '.join(SAMPLERS)}")
-    g.add_argument("--pruner", default="median", help=f"one of: {', '.join(PRUNERS)}")
-    g.add_argument("--n-startup-trials", type=int, default=10, help="trials before TPE and the median pruner act")
-    g.add_argument("--n-evaluations", type=int, default=None, help="evaluations per trial (default: 1 per 100k steps)")
-    g.add_argument("--n-seeds", type=int, default=1, help="seeds per trial; the objective is their mean")
-    g.add_argument("--storage", default=None, help="Optuna RDB URL or .log journal (default: SQLite in the log folder)")
-    g.add_argument("--study-name", default=None, help="study name (default: <algo>-<task>)")
-    g.add_argument("--trial-id", type=int, default=None, help="train with the hyperparameters of this trial")
-    g.add_argument("--export-best", default=None, help="where to write the best trial's YAML entry ('-': stdout)")
 
 
 def check_choice(flag: str, value: str, choices: tuple[str, ...]) -> None:

@@ -109,7 +109,14 @@ def test_importing_every_module_loads_no_forbidden_package(package: str) -> None
 HARNESS_BELOW: dict[str, tuple[str, ...]] = {
     "harness.resolved": ("harness.train", "harness.tuning", "harness.experiment", "harness.sweep"),
     "harness.tuning_flags": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
-    "harness.train_flags": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
+    "harness.train_args": (
+        "harness.train",
+        "harness.tuning",
+        "harness.experiment",
+        "harness.resolved",
+        "harness.tuning_flags",
+        "harness.tracking",
+    ),
     "harness.config": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
     "harness.sweeps.worker": ("harness.train", "harness.sweep"),
 }

@@ -18,7 +18,7 @@ from harness.resolved import ResolvedRun, ShortBudgetWarning, TrainArgs, resolve
 from harness.sweeps import worker
 from harness.sweeps.spec import load_sweep
 from harness.sweeps.state import DONE
-from harness.train import build_experiment, build_parser, parse_args
+from harness.train import build_experiment, parse_args
 from wrappers.errors import EnvConfigError
 from wrappers.factory import check_env_kwargs, resolve_settings
 
@@ -89,12 +89,8 @@ def test_train_args_round_trip_through_the_command_line() -> None:
     )
     assert parse_args(args.to_argv()) == args
     assert parse_args(TrainArgs(algo="sac", env=TASK).to_argv()) == TrainArgs(algo="sac", env=TASK)
-    # A flag added to the parser but not to TrainArgs is caught (here: one too many).
-    parser = build_parser()
-    parser.add_argument("--new-flag", default=1)
-    namespace = parser.parse_args(["--algo", "sac", "--env", TASK])
-    with pytest.raises(TypeError, match="disagree"):
-        TrainArgs.from_namespace(namespace)
+    # rl-zoo's short spellings come first, as the sweep worker's command.txt records them.
+    assert TrainArgs(algo="sac", env=TASK, hyperparams=["gamma:0.9"]).to_argv()[4:] == ["-params", "gamma:0.9"]
 
 
 def test_a_resolved_run_is_frozen_and_draws_its_seed_once(capsys: Any) -> None:

@@ -33,7 +33,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.cli_args import HelpFormatter, parse_args
+from harness import cli_args
+from harness.cli_args import flag, parse_args
 from harness.errors import ConfigError, check_int, run_cli
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
@@ -42,81 +43,61 @@ from harness.report.single import report_run
 from wrappers.registry import resolve_task
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The CLI flags."""
-    p = argparse.ArgumentParser(
-        prog="python -m harness.report",
-        description=__doc__.splitlines()[0],
-        formatter_class=HelpFormatter,
-    )
-    which = p.add_mutually_exclusive_group(required=True)
-    which.add_argument(
-        "-f",
-        "--log-folder",
-        action="append",
-        help="a folder of run folders (a sweep's folder, rl-zoo's logs/); repeat -f to report several together",
-    )
-    which.add_argument(
-        "--run",
-        default=None,
-        help="one run folder (<algo>/<task>_<N>, finished or not): its evaluation and training curves only, "
-        "in seconds (run.png, run.md); baselines only with --baseline-episodes",
-    )
-    p.add_argument("-o", "--output", required=True, help="folder to write the report into")
-    p.add_argument(
-        "--baseline-episodes",
-        type=int,
-        default=None,
-        help="episodes per baseline and task (0: none); default 30, or 0 with --run",
-    )
-    p.add_argument("--baseline-seed", type=int, default=2_000_000, help="seed of the first baseline episode")
-    p.add_argument("--iqm-tasks", nargs="+", default=None, help="aggregate over exactly these tasks")
-    p.add_argument("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
-    p.add_argument(
-        "--curve-style",
-        default="default",
-        choices=CURVE_STYLES,
-        help="training_curves.png: default (every episode, agent steps) or paper (Fig. 2: 2000-control-step blocks)",
-    )
-    p.add_argument(
-        "--final-window",
-        type=int,
-        default=1,
-        help="a seed's final return: the mean of its last K evaluations at or before the matched budget",
-    )
-    p.add_argument(
-        "--refuse-mixed",
-        action="store_true",
-        help="fail when the runs of a cell differ in protocol, env settings or budget (default: split the row)",
-    )
-    p.add_argument(
-        "--duplicates",
-        default="error",
-        choices=DUPLICATE_POLICIES,
-        help="two run folders of one seed with the same settings: refuse, or keep the newer (listed in the report)",
-    )
-    return p
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Args:
-    """The flags of :func:`build_parser`, typed and checked (same names; the help texts are there).
+    """The flags, typed and checked: each field is one flag.
 
     ``iqm_tasks`` ``None``: every task; ``paper_csv`` ``None``: the bundled copy; exactly one of
     ``log_folder`` and ``run``; ``baseline_episodes`` ``None``: 30, or 0 with ``run``.
     """
 
-    log_folder: list[str] | None
-    run: str | None
-    output: str
-    baseline_episodes: int | None
-    baseline_seed: int
-    iqm_tasks: list[str] | None
-    paper_csv: str | None
-    curve_style: str
-    final_window: int
-    refuse_mixed: bool
-    duplicates: str
+    log_folder: list[str] | None = flag(
+        "-f",
+        "--log-folder",
+        default=None,
+        action="append",
+        exclusive="which",
+        exclusive_required=True,
+        help="a folder of run folders (a sweep's folder, rl-zoo's logs/); repeat -f to report several together",
+    )
+    run: str | None = flag(
+        "--run",
+        default=None,
+        exclusive="which",
+        help="one run folder (<algo>/<task>_<N>, finished or not): its evaluation and training curves only, "
+        "in seconds (run.png, run.md); baselines only with --baseline-episodes",
+    )
+    output: str = flag("-o", "--output", help="folder to write the report into")
+    baseline_episodes: int | None = flag(
+        "--baseline-episodes",
+        default=None,
+        help="episodes per baseline and task (0: none); default 30, or 0 with --run",
+    )
+    baseline_seed: int = flag("--baseline-seed", default=2_000_000, help="seed of the first baseline episode")
+    iqm_tasks: list[str] | None = flag("--iqm-tasks", default=None, help="aggregate over exactly these tasks")
+    paper_csv: str | None = flag("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
+    curve_style: str = flag(
+        "--curve-style",
+        default="default",
+        choices=CURVE_STYLES,
+        help="training_curves.png: default (every episode, agent steps) or paper (Fig. 2: 2000-control-step blocks)",
+    )
+    final_window: int = flag(
+        "--final-window",
+        default=1,
+        help="a seed's final return: the mean of its last K evaluations at or before the matched budget",
+    )
+    refuse_mixed: bool = flag(
+        "--refuse-mixed",
+        default=False,
+        help="fail when the runs of a cell differ in protocol, env settings or budget (default: split the row)",
+    )
+    duplicates: str = flag(
+        "--duplicates",
+        default="error",
+        choices=DUPLICATE_POLICIES,
+        help="two run folders of one seed with the same settings: refuse, or keep the newer (listed in the report)",
+    )
 
     def __post_init__(self) -> None:
         """Check every flag before any run folder is read or anything written."""
@@ -135,6 +116,11 @@ class Args:
                 raise ConfigError(f"log folder {folder!r} does not exist")
         if self.run is not None and not Path(self.run).is_dir():
             raise ConfigError(f"--run {self.run!r} does not exist")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI, generated from :class:`Args`."""
+    return cli_args.build_parser(Args, "python -m harness.report", __doc__.splitlines()[0])
 
 
 def main(argv: list[str] | None = None) -> int:
