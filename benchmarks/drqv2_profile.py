@@ -146,7 +146,7 @@ def diff(after: dict[str, Any], before: dict[str, Any]) -> dict[str, Any]:
 
 def build(algo: str, task: str, seed_steps: int, device: str, folder: Path, params: list[str]) -> tuple[Any, Any]:
     """The default-protocol entry changed by ``params``: model and Experiment, as ``harness.train`` builds them."""
-    from harness.resolved import resolve
+    from harness.run.resolved import resolve
     from harness.train import build_experiment, parse_args
 
     argv = ["--algo", algo, "--env", task, "--protocol", "default", "-n", "1000000", "--seed", "0"]
@@ -334,7 +334,7 @@ def main() -> None:
             p.error(f"--algos {entry}: unknown variant {variant!r}; variants: {sorted(VARIANTS)}")
     import torch as th
 
-    from harness import run_record
+    from harness.records import run_record
 
     if args.torch_threads > 0:
         th.set_num_threads(args.torch_threads)

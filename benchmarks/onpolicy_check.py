@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 from harness.report.reference import baseline_cells
 from harness.report.runs import Run, algo_key, load_runs
 from harness.report.stats import Cell, beats, cell_interval, mean_interval

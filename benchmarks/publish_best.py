@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from harness import run_record
 from harness.evaluate import DEFAULT_SEED
+from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
 from harness.sweeps.spec import load_sweep
 
@@ -89,7 +89,7 @@ def main() -> None:
         help="only write each folder's model card again from its files (no evaluation; index.yml unchanged)",
     )
     args = p.parse_args()
-    from harness.baselines import run_baseline
+    from harness.agents.baselines import run_baseline
 
     if args.cards_only:
         from harness.push_to_hub import rewrite_card

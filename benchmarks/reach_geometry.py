@@ -3,7 +3,7 @@
     python benchmarks/reach_geometry.py [--episodes 50] [--action-repeat 2]
 
 For reach_site_features and reach_duplo_features it plays ``--episodes`` episodes of the
-project's random and zero-action baselines (``harness.baselines.baseline_policy``, seeded 0;
+project's random and zero-action baselines (``harness.agents.baselines.baseline_policy``, seeded 0;
 episode ``i`` from ``reset(seed=3_000_000 + i)``), at the entries' action repeat, and
 reads the hand's tool centre point and the target from the physics after every control step.
 Per task and policy it prints:
@@ -36,7 +36,7 @@ import gymnasium as gym
 import numpy as np
 
 import wrappers
-from harness.baselines import BASELINES, baseline_policy
+from harness.agents.baselines import BASELINES, baseline_policy
 
 TASKS = ("reach_site_features", "reach_duplo_features")
 #: Episode seeds apart from the evaluation seeds (2_000_000 + i) and the training seeds.

@@ -25,10 +25,10 @@ import yaml
 from optuna.trial import TrialState
 
 import wrappers
-from harness import run_record
-from harness.config import resolve_hyperparams
-from harness.tuning import trials_table
-from harness.values import load_yaml
+from harness.config.entries import resolve_hyperparams
+from harness.config.values import load_yaml
+from harness.records import run_record
+from harness.tuning.tuner import trials_table
 
 #: The task of the project's studies; ``--task`` names another (the study ``<algo>-<task>``).
 TASK = "reach_site_features"

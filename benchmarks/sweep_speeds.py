@@ -31,7 +31,7 @@ from typing import Any
 
 import yaml
 
-from harness import registry
+from harness.algorithms import registry
 from harness.sweep import KIND_TASKS, row_sources
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -48,7 +48,7 @@ def _task_of(where: str) -> str:
 def _parse_key(key: str) -> tuple[str, str, str]:
     """``protocol/kind-or-task/algo``, checked, with a task given by any of its names made canonical."""
     import wrappers
-    from harness.errors import ConfigError, choice_error
+    from harness.cli.errors import ConfigError, choice_error
 
     parts = key.split("/")
     if len(parts) != 3:
@@ -58,7 +58,7 @@ def _parse_key(key: str) -> tuple[str, str, str]:
         raise choice_error(f"the protocol of --only {key}", protocol, ("default", "paper"))
     registry.get(algo)  # an unknown algorithm is a one-line error with a "did you mean"
     task = _task_of(where)
-    from harness.config import resolve_hyperparams
+    from harness.config.entries import resolve_hyperparams
 
     resolve_hyperparams(algo, wrappers.resolve_task(task), protocol)  # e.g. drqv2 on features
     return protocol, where if where in KIND_TASKS else task, algo
@@ -91,8 +91,8 @@ def measure(protocol: str, where: str, algo: str, window_s: float) -> dict[str, 
     from stable_baselines3.common.callbacks import BaseCallback
 
     import wrappers
-    from harness.config import resolve_hyperparams
-    from harness.resolved import resolve
+    from harness.config.entries import resolve_hyperparams
+    from harness.run.resolved import resolve
     from harness.sweeps.spec import speed_digest
     from harness.train import build_experiment, parse_args
 
@@ -184,7 +184,7 @@ def main() -> None:
         protocol, where, algo = args.child.split("/")
         print(json.dumps(measure(protocol, where, algo, args.window)))
         return
-    from harness import run_record
+    from harness.records import run_record
 
     keys = ["/".join(r) for r in rows(args.only)]
     started = time.time()
@@ -252,6 +252,6 @@ def speeds_report(table: dict[str, Any], device: str) -> str:
 
 
 if __name__ == "__main__":
-    from harness.errors import run_cli
+    from harness.cli.errors import run_cli
 
     sys.exit(run_cli(main))

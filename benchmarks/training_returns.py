@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 from harness.report.plots import step_label
 from harness.report.runs import Run, algo_key, display_name, load_runs
 

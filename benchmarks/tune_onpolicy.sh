@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Tuning study of one on-policy algorithm on reach_site_features, or on $TASK (issue 21):
-#   TPE over the sampler's space (harness/samplers.py: rl-zoo's normalize, n_envs, rollout size,
+#   TPE over the sampler's space (harness/algorithms/samplers.py: rl-zoo's normalize, n_envs, rollout size,
 #   initial log-std, entropy bonus where the algorithm has one, batch size, learning rates,
 #   discounts, GAE lambda, network), median pruner; each trial trains 2 seeds x BUDGET agent
 #   steps, evaluated (10 deterministic episodes per seed) every BUDGET/6 steps; the objective is

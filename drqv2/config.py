@@ -3,7 +3,7 @@
 :data:`HYPERPARAM_CHECKS` maps each DrQ-v2-specific constructor argument to its check; a check
 takes the value as written (in a YAML file or to the constructor) and returns it, or raises
 :class:`~drqv2.errors.DrQV2ConfigError`. :class:`~drqv2.drqv2.DrQV2` runs them on construction and on
-load; ``harness.config`` runs them when it reads a hyperparameter file, before any env is built.
+load; ``harness.config.entries`` runs them when it reads a hyperparameter file, before any env is built.
 The arguments DrQ-v2 shares with SB3's off-policy algorithms (``gamma``, ``buffer_size``, ...)
 are SB3's and checked by the harness like theirs.
 """

@@ -15,7 +15,7 @@ from collections.abc import Iterable
 def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
     """Return a ``" Did you mean: 'a', 'b'?"`` suffix, or ``""`` when nothing is close.
 
-    Not shared with ``harness.errors`` or ``wrappers.errors`` on purpose: ``drqv2`` may import
+    Not shared with ``harness.cli.errors`` or ``wrappers.errors`` on purpose: ``drqv2`` may import
     neither package (``tests/test_layers.py``), and these few lines of difflib are cheaper than a
     fourth package that all three would depend on.
 
@@ -31,7 +31,7 @@ def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
 def check_int(what: str, value: object, minimum: int | None = 1) -> int:
     """Return ``value`` as an int when it is an integer (numpy's too, never a bool) >= ``minimum``.
 
-    The package's one integer check (``harness.errors.check_int`` is the harness's; ``drqv2``
+    The package's one integer check (``harness.cli.errors.check_int`` is the harness's; ``drqv2``
     may not import it).
 
     :param what: names the setting in the message.

@@ -11,10 +11,10 @@ import time
 from dataclasses import dataclass
 
 import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
-from harness import cli_args
-from harness.baselines import run_baseline
-from harness.cli_args import flag
-from harness.errors import run_cli
+from harness.agents.baselines import run_baseline
+from harness.cli import flags as cli_args
+from harness.cli.errors import run_cli
+from harness.cli.flags import flag
 
 
 @dataclass(frozen=True)

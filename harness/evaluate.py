@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from harness import cli_args, registry, threads
-from harness.agents import (
+from harness.agents.baselines import BASELINES, baseline_policy
+from harness.agents.loading import (
     AgentSource,
     baseline_source,
     check_spaces,
@@ -40,11 +40,13 @@ from harness.agents import (
     load_stats,
     make_env,
 )
-from harness.baselines import BASELINES, baseline_policy
-from harness.cli_args import flag, parse_args
-from harness.devices import check_device
-from harness.errors import ConfigError, check_int, check_output_file, choice_error, run_cli
-from harness.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
+from harness.agents.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
+from harness.algorithms import registry
+from harness.cli import flags as cli_args
+from harness.cli import threads
+from harness.cli.devices import check_device
+from harness.cli.errors import ConfigError, check_int, check_output_file, choice_error, run_cli
+from harness.cli.flags import flag, parse_args
 
 #: Default first episode seed: apart from training seeds (small) and training-time evaluation (+1e6).
 DEFAULT_SEED = 2_000_000
@@ -98,7 +100,7 @@ class Evaluation:
 def model_policy(model: Any, stats: Any, deterministic: bool) -> Policy:
     """``model``'s actions for one observation, normalised by its frozen ``VecNormalize`` ``stats`` when given.
 
-    The statistics are the run's own (``harness.agents.load_stats``), so the model sees what
+    The statistics are the run's own (``harness.agents.loading.load_stats``), so the model sees what
     its evaluation callback showed it during training.
     """
     if stats is None:
@@ -134,7 +136,7 @@ def evaluate(
         else:
             check_spaces(model, env, source)
             if stats is not None:
-                from harness import normalization
+                from harness.config import normalization
 
                 normalization.check_matches(stats, model, str(source.stats), source.origin)
             policy = model_policy(model, stats, deterministic)
@@ -293,7 +295,7 @@ def recorded_note(result: Evaluation) -> str | None:
     Replays of the recorded episodes match bitwise only on the kind of CPU that recorded them
     (contact dynamics amplify last-bit differences over an episode), so the note says which.
     """
-    from harness import run_record
+    from harness.records import run_record
 
     folder = result.source.folder
     path = folder / "results.json" if folder is not None else None
@@ -343,7 +345,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: exit code 2 with one line on bad input."""
 
     def body() -> None:
-        from harness.values import parse_key_values
+        from harness.config.values import parse_key_values
 
         args = parse_args(Args, build_parser(), argv)
         # Checked before the episodes are played: otherwise their result is lost at the end.

@@ -29,13 +29,15 @@ from typing import Any
 
 import yaml
 
-from harness import cli_args, run_record, threads
-from harness.agents import AgentSource, check_repo_id, from_run_folder, load_stats
-from harness.cli_args import flag, parse_args
-from harness.devices import check_device
-from harness.errors import ConfigError, HarnessError, check_int, run_cli
+from harness.agents.loading import AgentSource, check_repo_id, from_run_folder, load_stats
+from harness.cli import flags as cli_args
+from harness.cli import threads
+from harness.cli.devices import check_device
+from harness.cli.errors import ConfigError, HarnessError, check_int, run_cli
+from harness.cli.flags import flag, parse_args
+from harness.config.normalization import HUB_STATS_FILE
 from harness.evaluate import DEFAULT_SEED, evaluate
-from harness.normalization import HUB_STATS_FILE
+from harness.records import run_record
 
 #: The files this command writes besides the model zip; earlier copies are removed first so
 #: nothing stale remains (only in a folder this command made: :func:`prepare_output_dir`).
@@ -188,7 +190,7 @@ def rewrite_card(folder: Path, repo_id: str, selection: str = "") -> Path:
 
     :param selection: why this agent was published (see :func:`write_model_card`).
     """
-    from harness.agents import from_model_file
+    from harness.agents.loading import from_model_file
 
     models = sorted(p for p in folder.glob("*.zip") if p.name != "train_eval_metrics.zip")
     if len(models) != 1:

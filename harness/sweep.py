@@ -38,9 +38,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from harness import run_record
-from harness.cli_args import HelpFormatter, add_flags, flag, from_namespace
-from harness.errors import check_int, choice_error, run_cli
+from harness.cli.errors import check_int, choice_error, run_cli
+from harness.cli.flags import HelpFormatter, add_flags, flag, from_namespace
+from harness.config.values import load_yaml
+from harness.records import run_record
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select, speed_digest
 from harness.sweeps.state import (
     DONE,
@@ -51,7 +52,6 @@ from harness.sweeps.state import (
     require_folder_free,
     run_state,
 )
-from harness.values import load_yaml
 
 SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
 
@@ -200,13 +200,13 @@ def _root(log_folder: str, sweep: Sweep) -> Path:
 def _check_before_workers(args: RunArgs, runs: list[Any]) -> None:
     """What the workers would each fail on, checked once here: W&B, and the device where they run."""
     if args.track or any(run.track is not None for run in runs):
-        from harness import tracking
+        from harness.run import tracking
 
         tracking.require_wandb()  # one line now, not one failed run per worker
         tracking.check_mode()
     if args.backend == "local":
         # Here, where the workers will run; a Slurm job's node is checked by its worker.
-        from harness.devices import check_device
+        from harness.cli.devices import check_device
 
         for device in sorted({run.device for run in runs}):
             check_device(f"{args.sweep}: device", device)
@@ -411,7 +411,7 @@ def command_plan(args: PlanArgs) -> int:
     observation kind (on reach_site); the last column says whether that measurement trained the
     same task and the same entry (``speed_digest``), since either can change the speed several-fold.
     """
-    from harness.config import resolve_hyperparams
+    from harness.config.entries import resolve_hyperparams
 
     sweep = load_sweep(args.sweep)
     table = load_speeds(Path(args.speeds))

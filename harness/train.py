@@ -5,8 +5,8 @@ The flags are rl-baselines3-zoo's, with the same meaning, plus ``--protocol`` (`
 in rl-zoo's layout, with ``run.yml`` recording seed, protocol, versions, commit and machine.
 Invalid input stops before anything is built, with one line on stderr and exit code 2.
 
-The flags are declared once, as the fields of the frozen :class:`~harness.train_args.TrainArgs`
-(the parser is generated from them), and resolved once into a :class:`~harness.resolved.ResolvedRun`
+The flags are declared once, as the fields of the frozen :class:`~harness.run.args.TrainArgs`
+(the parser is generated from them), and resolved once into a :class:`~harness.run.resolved.ResolvedRun`
 (task, registry entry, hyperparameters, env settings, seed) that training, tuning trials, the
 sweep worker and the benchmarks build from.
 """
@@ -19,12 +19,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers  # noqa: F401  (first: MUJOCO_GL and the torch/dm_control import order)
-from harness import tracking, tuning
-from harness.errors import run_cli
-from harness.experiment import build_experiment as build_experiment  # re-exported: benchmarks import it here
-from harness.resolved import ResolvedRun, TrainArgs, resolve
-from harness.signals import sigterm_as_interrupt
-from harness.train_args import build_parser as build_parser  # re-exported: the flags live in train_args
+from harness.cli.errors import run_cli
+from harness.cli.signals import sigterm_as_interrupt
+from harness.run import tracking
+from harness.run.args import build_parser as build_parser  # re-exported: the flags live in train_args
+from harness.run.experiment import build_experiment as build_experiment  # re-exported: benchmarks import it here
+from harness.run.resolved import ResolvedRun, TrainArgs, resolve
+from harness.tuning import tuner as tuning
 
 if TYPE_CHECKING:
     pass
@@ -88,7 +89,7 @@ def _print_summary(run: Path, steps: int, seconds: float) -> None:
 
 
 def parse_args(argv: list[str] | None = None) -> TrainArgs:
-    """The command line (default: ``sys.argv``) as :class:`~harness.resolved.TrainArgs`."""
+    """The command line (default: ``sys.argv``) as :class:`~harness.run.resolved.TrainArgs`."""
     return TrainArgs.from_namespace(build_parser().parse_args(argv))
 
 

@@ -18,8 +18,8 @@ import runpy
 import sys
 
 import wrappers  # noqa: F401  (registers the tasks with gymnasium; MUJOCO_GL before dm_control)
-from harness.algos import register_with_rl_zoo
-from harness.errors import ConfigError, choice_error, run_cli
+from harness.algorithms.classes import register_with_rl_zoo
+from harness.cli.errors import ConfigError, choice_error, run_cli
 
 TOOLS = ("enjoy", "record_video", "record_training", "push_to_hub")
 

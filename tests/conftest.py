@@ -19,7 +19,7 @@ def pytest_configure(config: pytest.Config) -> None:
     """Each test session (each xdist worker) gets its own empty baseline cache.
 
     Baselines cached by an earlier session or by the user's reports would let a test pass
-    without playing the episodes it means to check (``harness.baselines.cached_baseline``).
+    without playing the episodes it means to check (``harness.agents.baselines.cached_baseline``).
     """
     os.environ["RMBENCH_CACHE_DIR"] = tempfile.mkdtemp(prefix="rmbench-test-cache-")
 

@@ -7,9 +7,9 @@ from typing import Any
 
 import pytest
 
-from harness import baselines
-from harness.baselines import run_baseline
-from harness.errors import ConfigError
+from harness.agents import baselines
+from harness.agents.baselines import run_baseline
+from harness.cli.errors import ConfigError
 
 
 def test_baselines_are_reproducible_and_differ() -> None:

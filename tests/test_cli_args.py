@@ -9,9 +9,11 @@ from typing import Any
 
 import pytest
 
-from harness import cli_args, demo, evaluate, push_to_hub, sweep, train_args
-from harness.cli_args import add_flags, build_parser, flag, flags_of, to_argv
+from harness import demo, evaluate, push_to_hub, sweep
+from harness.cli import flags as cli_args
+from harness.cli.flags import add_flags, build_parser, flag, flags_of, to_argv
 from harness.report import cli as report_cli
+from harness.run import args as train_args
 
 
 @dataclass(frozen=True, kw_only=True)

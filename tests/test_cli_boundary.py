@@ -1,6 +1,6 @@
 """One boundary for every CLI (issue 42, point 3): file-system errors and broken plug-ins are one line.
 
-``harness.errors.run_cli`` turned only the project's own errors into one ``error:`` line and exit
+``harness.cli.errors.run_cli`` turned only the project's own errors into one ``error:`` line and exit
 code 2; an ``OSError`` (an unwritable output, a file where a folder is expected) and anything a
 plug-in's module raises while it is imported came out as tracebacks. Each case here was one.
 """
@@ -17,7 +17,7 @@ import pytest
 import yaml
 
 from harness import evaluate, push_to_hub, sweep, train
-from harness.errors import ConfigError, check_output_file, os_error_line, run_cli
+from harness.cli.errors import ConfigError, check_output_file, os_error_line, run_cli
 from harness.report import cli as report
 from tests.sweep_helpers import ROOT, write_sweep
 from tests.test_no_data_loss import fake_sweep_run, fake_train_run, hashes

@@ -14,9 +14,10 @@ from gymnasium import spaces
 
 from drqv2.config import HYPERPARAM_CHECKS
 from drqv2.errors import DrQV2ConfigError
-from harness import registry
-from harness.algos import get_algo
-from harness.config import (
+from harness.algorithms import registry
+from harness.algorithms.classes import get_algo
+from harness.cli.errors import ConfigError, as_config_error, run_cli
+from harness.config.entries import (
     _CHECKED_AFTER,
     HARNESS_KEYS,
     PROTOCOLS,
@@ -28,7 +29,6 @@ from harness.config import (
     resolve_hyperparams,
     validate_hyperparams,
 )
-from harness.errors import ConfigError, as_config_error, run_cli
 from wrappers import PAPER_TASKS, resolve_task
 from wrappers.errors import EnvConfigError, RenderingUnavailableError
 from wrappers.factory import check_env_kwargs
@@ -365,7 +365,7 @@ def test_as_config_error_keeps_the_message_and_only_converts_bad_values() -> Non
 def test_device_cuda_without_cuda_is_refused_not_silently_cpu(monkeypatch: pytest.MonkeyPatch) -> None:
     import torch
 
-    from harness.devices import check_device
+    from harness.cli.devices import check_device
 
     monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
     with pytest.raises(ConfigError, match=r"^--device cuda: CUDA is not available here \(.*\); use --device cpu"):
@@ -377,7 +377,7 @@ def test_device_cuda_without_cuda_is_refused_not_silently_cpu(monkeypatch: pytes
 def test_device_index_beyond_the_cards_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     import torch
 
-    from harness.devices import check_device
+    from harness.cli.devices import check_device
 
     monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
     monkeypatch.setattr(torch.cuda, "device_count", lambda: 2)
@@ -402,7 +402,7 @@ def test_rl_zoos_own_hyperparameter_file_loads_through_conf(tmp_path: Path) -> N
     # task's entry, parsed without eval.
     import rl_zoo3
 
-    from harness.values import load_yaml
+    from harness.config.values import load_yaml
 
     zoo = load_yaml(Path(rl_zoo3.__file__).parent / "hyperparams" / "ppo.yml")
     entry = dict(zoo["HalfCheetah-v4"])

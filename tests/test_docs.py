@@ -47,8 +47,8 @@ def test_the_check_can_fail() -> None:
 
 
 def test_the_readme_layout_table_matches_the_tree() -> None:
-    # Every top-level folder of the checkout has a row, and every row names a folder (or a
-    # subfolder of one) that exists; harness's row names each of its modules.
+    # Every top-level folder of the checkout and every harness folder has a row, every row names
+    # a folder that exists, and harness's row names each of its commands.
     readme = (ROOT / "README.md").read_text()
     layout = readme.split("## Layout", 1)[1].split("\n## ", 1)[0]
     rows = re.findall(r"^\| `([^`]+)/` \|(.*)$", layout, flags=re.M)
@@ -57,10 +57,12 @@ def test_the_readme_layout_table_matches_the_tree() -> None:
     folders = {line.split("/", 1)[0] for line in tracked.splitlines() if "/" in line and not line.startswith(".")}
     assert folders <= named, f"folders without a Layout row: {sorted(folders - named)}"
     assert all((ROOT / folder).is_dir() for folder in named), "a Layout row names a folder that is gone"
+    inside = {f"harness/{p.parent.name}" for p in (ROOT / "harness").glob("*/__init__.py")}
+    assert inside <= named, f"harness folders without a Layout row: {sorted(inside - named)}"
     harness_row = dict(rows)["harness"]
-    modules = {p.name for p in (ROOT / "harness").glob("*.py") if p.name not in ("__init__.py", "__main__.py")}
-    missing = sorted(m for m in modules if m.removesuffix(".py") not in harness_row)
-    assert not missing, f"harness modules the Layout row does not name: {missing}"
+    commands = {p.stem for p in (ROOT / "harness").glob("*.py") if not p.stem.startswith("_")}
+    missing = sorted(m for m in commands if f"`{m}`" not in harness_row)
+    assert not missing, f"harness commands the Layout row does not name: {missing}"
 
 
 #: A new user's fresh shell: no activated environment, the system's PATH (a login shell adds
@@ -130,7 +132,7 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
     result = _build_site(ROOT, tmp_path / "site")
     assert result.returncode == 0, result.stderr[-3000:]
     api = (tmp_path / "site" / "api" / "harness" / "index.html").read_text()
-    assert "harness.resolved.resolve" in api and "harness.registry.AlgoSpec" in api
+    assert "harness.run.resolved.resolve" in api and "harness.algorithms.registry.AlgoSpec" in api
 
 
 def test_the_site_check_can_fail(tmp_path: Path) -> None:

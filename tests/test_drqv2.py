@@ -32,8 +32,9 @@ from drqv2.errors import DrQV2ConfigError
 from drqv2.policies import DrQV2Encoder, DrQV2Policy, FeaturesLinear, sample_action
 from drqv2.prefetch import BatchPrefetcher
 from drqv2.schedules import ConstantSchedule, LinearSchedule, parse_schedule
-from harness import evaluate, push_to_hub, registry
-from harness.config import resolve_hyperparams
+from harness import evaluate, push_to_hub
+from harness.algorithms import registry
+from harness.config.entries import resolve_hyperparams
 from harness.train import main
 from tests.hub_cache import fill_hub_cache
 from wrappers import PAPER_TASKS, resolve_task

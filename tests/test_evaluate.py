@@ -12,9 +12,11 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from harness import agents, evaluate, push_to_hub, run_record
-from harness.baselines import run_baseline
-from harness.errors import ConfigError
+from harness import evaluate, push_to_hub
+from harness.agents import loading as agents
+from harness.agents.baselines import run_baseline
+from harness.cli.errors import ConfigError
+from harness.records import run_record
 from harness.train import main as train_main
 from tests.hub_cache import fill_hub_cache
 from tests.test_train import tiny_args
@@ -287,7 +289,7 @@ def test_rl_zoo_config_beside_a_bare_model_gives_its_env_settings(logs: Path, tm
 
 
 def test_a_collected_finished_run_without_models_says_so(tmp_path: Path) -> None:
-    from harness.agents import from_run_folder
+    from harness.agents.loading import from_run_folder
 
     runs = Path(__file__).resolve().parent.parent / "results" / "ppo_duplo_500k" / "runs" / "cpu_ppo_duplo_500k"
     with pytest.raises(ConfigError, match=r"the run finished, but its models were not kept here"):

@@ -76,7 +76,7 @@ def test_bfloat16_autocast_on_cuda_is_close_to_fp32() -> None:
 
 @pytest.mark.gpu
 def test_device_cuda_zero_is_accepted() -> None:
-    from harness.devices import check_device
+    from harness.cli.devices import check_device
 
     assert check_device("--device", "cuda:0") == "cuda:0"
 

@@ -8,7 +8,7 @@ import re
 import pytest
 
 from harness import evaluate, train
-from harness.cli_args import HelpFormatter
+from harness.cli.flags import HelpFormatter
 
 
 def _help(parser: argparse.ArgumentParser, monkeypatch: pytest.MonkeyPatch) -> str:

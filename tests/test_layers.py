@@ -78,12 +78,12 @@ def test_no_forbidden_import_statements(package: str) -> None:
 def test_the_static_check_sees_lazy_and_dynamic_imports() -> None:
     # The check above must be able to fail: imports inside functions and by name count too.
     source = (
-        "def f():\n    from harness.errors import ConfigError\n"
+        "def f():\n    from harness.cli.errors import ConfigError\n"
         "def g():\n    import wrappers.factory\n"
-        "def h():\n    importlib.import_module('harness.config')\n"
+        "def h():\n    importlib.import_module('harness.config.entries')\n"
     )
     names = {name for _, name in _imported_names(ast.parse(source), "drqv2.x")}
-    assert names == {"harness.errors", "wrappers.factory", "harness.config"}
+    assert names == {"harness.cli.errors", "wrappers.factory", "harness.config.entries"}
 
 
 @pytest.mark.parametrize("package", sorted(FORBIDDEN))
@@ -107,17 +107,27 @@ def test_importing_every_module_loads_no_forbidden_package(package: str) -> None
 #: The run is resolved below the commands and the tuner: resolving never imports the CLI module,
 #: the tuner or the experiment that trains it, and a sweep worker builds runs without the CLI.
 HARNESS_BELOW: dict[str, tuple[str, ...]] = {
-    "harness.resolved": ("harness.train", "harness.tuning", "harness.experiment", "harness.sweep"),
-    "harness.tuning_flags": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
-    "harness.train_args": (
+    "harness.run.resolved": ("harness.train", "harness.tuning.tuner", "harness.run.experiment", "harness.sweep"),
+    "harness.run.tuning_flags": (
         "harness.train",
-        "harness.tuning",
-        "harness.experiment",
-        "harness.resolved",
-        "harness.tuning_flags",
-        "harness.tracking",
+        "harness.tuning.tuner",
+        "harness.run.experiment",
+        "harness.run.resolved",
     ),
-    "harness.config": ("harness.train", "harness.tuning", "harness.experiment", "harness.resolved"),
+    "harness.run.args": (
+        "harness.train",
+        "harness.tuning.tuner",
+        "harness.run.experiment",
+        "harness.run.resolved",
+        "harness.run.tuning_flags",
+        "harness.run.tracking",
+    ),
+    "harness.config.entries": (
+        "harness.train",
+        "harness.tuning.tuner",
+        "harness.run.experiment",
+        "harness.run.resolved",
+    ),
     "harness.sweeps.worker": ("harness.train", "harness.sweep"),
 }
 
@@ -137,3 +147,47 @@ def test_no_harness_module_imports_what_sits_above_it(module: str) -> None:
         if any(name == above or name.startswith(above + ".") for above in HARNESS_BELOW[module])
     ]
     assert not bad, "; ".join(bad)
+
+
+#: The harness's folders from the bottom up: a module imports only from its own folder or one
+#: below (type-only imports too: they are arrows of the picture a reader sees). The top-level
+#: modules are the commands; ``harness._moved`` keeps the old import paths and imports nothing.
+FOLDERS = ("_moved", "cli", "algorithms", "records", "config", "agents", "run", "tuning", "sweeps", "report")
+COMMANDS = ("train", "evaluate", "push_to_hub", "sweep", "zoo", "demo")
+
+
+def _rank(module: str) -> int:
+    parts = module.split(".")
+    if len(parts) == 1:  # the package itself: its face, which imports only _moved
+        return 0
+    if parts[1] in FOLDERS:
+        return FOLDERS.index(parts[1])
+    if parts[1] in COMMANDS:
+        return len(FOLDERS)
+    raise AssertionError(f"{module}: not in a folder of FOLDERS nor a command of COMMANDS")
+
+
+def test_the_harness_is_folders_by_job_with_the_commands_on_top() -> None:
+    top_level = sorted(p.stem for p in (ROOT / "harness").glob("*.py") if p.stem != "__init__")
+    assert top_level == sorted(("_moved", *COMMANDS)), "a module outside the folders that is no command"
+    folders = sorted(p.parent.name for p in (ROOT / "harness").glob("*/__init__.py"))
+    assert folders == sorted(f for f in FOLDERS if f != "_moved")
+    for folder in folders:
+        doc = ast.get_docstring(ast.parse((ROOT / "harness" / folder / "__init__.py").read_text()))
+        assert doc, f"harness/{folder}/__init__.py says its one job in its docstring"
+
+
+def test_no_import_runs_back_up_the_folders() -> None:
+    bad = []
+    for path in sorted((ROOT / "harness").rglob("*.py")):
+        module = ".".join(path.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__")
+        for line, name in _imported_names(ast.parse(path.read_text(), str(path)), module):
+            if _top_level(name) == "harness" and name != "harness" and _rank(name) > _rank(module):
+                bad.append(f"{path.relative_to(ROOT)}:{line} imports {name}")
+    assert not bad, "; ".join(bad)
+
+
+def test_the_folder_check_can_fail() -> None:
+    tree = ast.parse("def f():\n    from harness.run import resolved\n")
+    (_, name), = _imported_names(tree, "harness.config.entries")
+    assert _rank(name) > _rank("harness.config.entries")

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness.baselines import run_baseline
+from harness.agents.baselines import run_baseline
 from harness.train import main
 
 

@@ -1,4 +1,4 @@
-"""rl-zoo's ``normalize`` (harness.normalization): checks, run files, evaluation, hub folders, rl-zoo's loader.
+"""rl-zoo's ``normalize`` (harness.config.normalization): checks, run files, evaluation, hub folders, rl-zoo's loader.
 
 Exact resume of a normalised run is tested with the other resume cases (tests/test_sweep.py).
 """
@@ -15,10 +15,11 @@ import pytest
 import yaml
 
 import wrappers
-from harness import agents, evaluate, push_to_hub
-from harness.config import resolve_hyperparams
-from harness.errors import ConfigError
-from harness.normalization import normalize_kwargs
+from harness import evaluate, push_to_hub
+from harness.agents import loading as agents
+from harness.cli.errors import ConfigError
+from harness.config.entries import resolve_hyperparams
+from harness.config.normalization import normalize_kwargs
 from harness.train import main as train_main
 
 TASK = "reach_site_features"

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 from tests.test_device_tools import benchmark
 from tests.test_report import make_run
 

@@ -62,7 +62,7 @@ def cli(env: dict[str, str], module: str, *args: str, timeout: float = 900) -> s
 def test_the_example_plugin_works_everywhere_a_builtin_does(plugin_env: dict[str, str], tmp_path: Path) -> None:
     env = plugin_env
     probe = (
-        "import harness.registry as r; s = r.get('drq_sac'); "
+        "import harness.algorithms.registry as r; s = r.get('drq_sac'); "
         "print(s.source, s.display, r.features_extractors()['ImpalaCNN'])"
     )
     out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True).stdout

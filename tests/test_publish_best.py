@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from harness import run_record
+from harness.records import run_record
 from tests.test_device_tools import benchmark
 
 ALGOS = ["vpg", "trpo", "ppo", "td3"]

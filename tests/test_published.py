@@ -35,8 +35,10 @@ import numpy as np
 import pytest
 import yaml
 
-from harness import evaluate, registry, run_record
-from harness.baselines import run_baseline
+from harness import evaluate
+from harness.agents.baselines import run_baseline
+from harness.algorithms import registry
+from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
 from tests.hub_cache import fill_hub_cache
 

@@ -14,17 +14,17 @@ from pathlib import Path
 
 import pytest
 
-from harness import registry
-from harness.config import resolve_hyperparams
-from harness.errors import ConfigError
+from harness.algorithms import registry
+from harness.cli.errors import ConfigError
+from harness.config.entries import resolve_hyperparams
 from wrappers import resolve_task
 
 SPEC_MODULE = """
-from harness.registry import ACTOR_CRITIC, AlgoSpec
+from harness.algorithms.registry import ACTOR_CRITIC, AlgoSpec
 
 SPEC = AlgoSpec(
     name="{name}", algorithm="stable_baselines3:SAC", display="My SAC", family=ACTOR_CRITIC,
-    stochastic=True, off_policy=True, observations=("features",), rules="harness.rules:SAC",
+    stochastic=True, off_policy=True, observations=("features",), rules="harness.algorithms.rules:SAC",
     hyperparams="{package}.hp", sampler=None,
 )
 NOT_A_SPEC = 42
@@ -81,7 +81,7 @@ def test_builtins_in_table_order_with_their_facts() -> None:
 
 def test_reading_the_registry_imports_no_torch() -> None:
     # harness.report reads display names and families; it must not pay for torch.
-    code = "import sys, harness.registry as r; r.algorithms(); r.names(); print('torch' in sys.modules)"
+    code = "import sys, harness.algorithms.registry as r; r.algorithms(); r.names(); print('torch' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
 
@@ -119,7 +119,7 @@ def test_a_name_clash_between_two_plugins_names_both(site: Path) -> None:
 @pytest.mark.parametrize(
     ("value", "message"),
     [
-        ("plugfive.spec_bad:NOT_A_SPEC", "plugfive.spec_bad:NOT_A_SPEC is not a harness.registry.AlgoSpec"),
+        ("plugfive.spec_bad:NOT_A_SPEC", "plugfive.spec_bad:NOT_A_SPEC is not a harness.algorithms.registry.AlgoSpec"),
         ("plugfive.missing:SPEC", "cannot load 'plugfive.missing:SPEC' (ModuleNotFoundError"),
         ("plugfive.spec_bad:SPEC", "registers an AlgoSpec named 'bad'"),
     ],
@@ -233,8 +233,8 @@ def test_the_plugin_docs_name_the_entry_point_groups() -> None:
 def test_algo_names_are_matched_regardless_of_case() -> None:
     # Issue 41: --algo TD3 was "must be one of [...], got 'TD3'" with no suggestion.
     from harness import evaluate
-    from harness.cli_args import parse_args
-    from harness.resolved import resolve
+    from harness.cli.flags import parse_args
+    from harness.run.resolved import resolve
     from harness.train import parse_args as train_args
 
     assert [registry.canonical(n) for n in ("TD3", "DrQv2", "nope")] == ["td3", "drqv2", "nope"]

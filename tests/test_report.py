@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 import yaml
 
-from harness import registry, report
-from harness.errors import ConfigError
+from harness import report
+from harness.algorithms import registry
+from harness.cli.errors import ConfigError
 from harness.report import reference_curves
 from harness.report.build import build_report
 from harness.report.curves import block_returns, moving_average, panel_order, paper_band, seed_band
@@ -277,7 +278,7 @@ def test_report_plays_baselines_with_the_runs_env_settings(tmp_path: Path) -> No
     make_run(logs, "sac", "reach_site_features", 0, [(1.0, 125)], evals=[(125, [1.0])])
     build_report(logs, tmp_path / "out", baseline_episodes=2)
     rows = list(csv.DictReader((tmp_path / "out" / "mer.csv").open()))
-    from harness.baselines import run_baseline
+    from harness.agents.baselines import run_baseline
 
     expected = run_baseline(
         "zero", "reach_site_features", 2, 2_000_000, {"observation": "features", "frame_stack": 1, "action_repeat": 2}
@@ -508,8 +509,8 @@ def test_a_task_at_two_budgets_counts_once_across_tasks(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("task", ["reach_site_features", "reach_site"])
 def test_algos_expected_on_a_task_are_those_with_a_bundled_entry(task: str) -> None:
-    from harness.config import resolve_hyperparams
-    from harness.errors import ConfigError
+    from harness.cli.errors import ConfigError
+    from harness.config.entries import resolve_hyperparams
     from wrappers import resolve_task
 
     with_entry = []

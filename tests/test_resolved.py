@@ -11,10 +11,11 @@ from typing import Any
 import pytest
 
 import wrappers
-from harness import registry, run_record
-from harness.algos import get_algo
-from harness.config import resolve_hyperparams, resolve_recorded, validate_hyperparams
-from harness.resolved import ResolvedRun, ShortBudgetWarning, TrainArgs, resolve
+from harness.algorithms import registry
+from harness.algorithms.classes import get_algo
+from harness.config.entries import resolve_hyperparams, resolve_recorded, validate_hyperparams
+from harness.records import run_record
+from harness.run.resolved import ResolvedRun, ShortBudgetWarning, TrainArgs, resolve
 from harness.sweeps import worker
 from harness.sweeps.spec import load_sweep
 from harness.sweeps.state import DONE

@@ -10,7 +10,7 @@ import weakref
 import pytest
 from stable_baselines3 import PPO
 
-from harness.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
+from harness.cli.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
 
 
 class _Target:

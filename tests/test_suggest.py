@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from harness.config import unknown_hyperparameter
-from harness.suggest import closest, edit_distance, suggestion
+from harness.cli.suggest import closest, edit_distance, suggestion
+from harness.config.entries import unknown_hyperparameter
 
 TD3_KEYS = ["batch_size", "gamma", "learning_rate", "learning_starts", "n_envs", "n_steps", "tau", "train_freq"]
 

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 import yaml
 
-from harness.resume import latest_checkpoint, load_state
+from harness.run.resume import latest_checkpoint, load_state
 from harness.sweep import main
 from harness.sweeps.spec import load_sweep, speed_digest
 from tests.sweep_helpers import (
@@ -88,7 +88,7 @@ def _plan_lines(sweep_file: Path, table: dict[str, Any], tmp_path: Path, capsys:
 def test_plan_prefers_the_task_s_own_speed_and_says_which_task_and_entry_each_estimate_measured(
     tmp_path: Path, capsys: Any
 ) -> None:
-    from harness.config import resolve_hyperparams
+    from harness.config.entries import resolve_hyperparams
 
     tasks = ["reach_site_features", "reach_duplo_features"]
     sweep_file = write_sweep(tmp_path, algos=["ppo", "sac"], tasks=tasks, n_timesteps=36000)
@@ -648,8 +648,8 @@ def test_a_torn_newest_checkpoint_resumes_from_the_previous_one_exactly(tmp_path
 
 
 def test_no_usable_checkpoint_is_an_error_not_a_fresh_start(tmp_path: Path) -> None:
-    from harness.resume import ResumeError, usable_checkpoint
-    from harness.run_record import write_yaml
+    from harness.records.run_record import write_yaml
+    from harness.run.resume import ResumeError, usable_checkpoint
 
     folder = tmp_path / "run"
     only = folder / "resume" / "ckpt-000000000100"
@@ -663,8 +663,8 @@ def test_no_usable_checkpoint_is_an_error_not_a_fresh_start(tmp_path: Path) -> N
 
 
 def test_a_checkpoint_half_written_when_killed_is_ignored_and_cleaned(tmp_path: Path) -> None:
-    from harness.resume import clean_stale_checkpoints
-    from harness.run_record import write_yaml
+    from harness.records.run_record import write_yaml
+    from harness.run.resume import clean_stale_checkpoints
 
     folder = tmp_path / "run"
     complete = folder / "resume" / "ckpt-000000000100"
@@ -717,7 +717,7 @@ def test_a_niced_sweep_lowers_its_workers_sessions_too(tmp_path: Path) -> None:
 
 
 def test_sweep_speeds_keys_name_a_kind_or_a_task_and_a_bad_key_is_a_one_line_error() -> None:
-    from harness.errors import ConfigError
+    from harness.cli.errors import ConfigError
     from tests.test_device_tools import benchmark
 
     tool = benchmark("sweep_speeds")

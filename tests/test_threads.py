@@ -1,4 +1,4 @@
-"""``--num-threads``: one rule for every CLI (harness.threads), shown in ``--help`` and recorded."""
+"""``--num-threads``: one rule for every CLI (harness.cli.threads), shown in ``--help`` and recorded."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import pytest
 import torch
 import yaml
 
-from harness import threads
-from harness.errors import ConfigError
+from harness.cli import threads
+from harness.cli.errors import ConfigError
 from harness.train import build_parser
 from harness.train import main as train_main
 

@@ -12,8 +12,8 @@ import pytest
 import torch
 import yaml
 
-from harness import registry
-from harness.algos import get_algo
+from harness.algorithms import registry
+from harness.algorithms.classes import get_algo
 from harness.train import main
 
 # Tiny settings per algorithm so a CLI run takes seconds on CPU.
@@ -268,7 +268,7 @@ def test_cli_error_has_no_traceback_and_exits_nonzero(tmp_path: Path) -> None:
 
 
 def test_run_record_keeps_the_commit_the_run_started_from(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from harness import run_record
+    from harness.records import run_record
 
     states = iter([{"commit": "a" * 40, "dirty": False}, {"commit": "b" * 40, "dirty": True}])
     monkeypatch.setattr(run_record, "git_state", lambda: next(states))
@@ -373,8 +373,8 @@ def test_sb3_logger_leaves_no_folder_in_the_temp_dir(
 
 
 def test_records_name_hyperparameter_files_without_local_paths(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from harness import run_record
-    from harness.config import hyperparams_file
+    from harness.config.entries import hyperparams_file
+    from harness.records import run_record
 
     assert run_record.project_path(hyperparams_file("td3", "paper")) == "hyperparams/paper/td3.yml"
     monkeypatch.chdir(tmp_path)

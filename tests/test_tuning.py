@@ -29,11 +29,13 @@ import yaml
 from optuna.trial import TrialState
 
 import wrappers
-from harness import optuna_storage, registry, samplers, tuning
-from harness.config import resolve_hyperparams
-from harness.resolved import TrainArgs
+from harness.algorithms import registry, samplers
+from harness.config.entries import resolve_hyperparams
+from harness.config.values import load_yaml
+from harness.records import optuna_storage
+from harness.run.resolved import TrainArgs
 from harness.train import main
-from harness.values import load_yaml
+from harness.tuning import tuner as tuning
 
 TASK = "reach_site_features"
 STUDY = f"sac-{TASK}"

@@ -43,18 +43,28 @@ def _check_params(func: Callable[..., Any] | None, member: str, used_in: str, ex
 
 #: (owner, member, parameters, where the harness relies on it).
 SIGNATURES: list[tuple[type, str, list[str], str]] = [
-    (ExperimentManager, "__init__", [], "harness/experiment.py Experiment.__init__ (keyword arguments below)"),
-    (ExperimentManager, "read_hyperparameters", ["self"], "harness/experiment.py (override)"),
-    (ExperimentManager, "_preprocess_hyperparams", ["self", "hyperparams"], "experiment.py (override), tuning.py"),
+    (ExperimentManager, "__init__", [], "harness/run/experiment.py Experiment.__init__ (keyword arguments below)"),
+    (ExperimentManager, "read_hyperparameters", ["self"], "harness/run/experiment.py (override)"),
+    (
+        ExperimentManager,
+        "_preprocess_hyperparams",
+        ["self", "hyperparams"],
+        "harness/run/experiment.py (override), harness/tuning/tuner.py",
+    ),
     (
         ExperimentManager,
         "_preprocess_action_noise",
         ["self", "hyperparams", "saved_hyperparams", "env"],
-        "harness/tuning.py",
+        "harness/tuning/tuner.py",
     ),
-    (ExperimentManager, "create_envs", ["self", "n_envs", "eval_env", "no_log"], "harness/experiment.py (override)"),
-    (ExperimentManager, "learn", ["self", "model"], "harness/experiment.py (override)"),
-    (ExperimentManager, "_save_config", ["self", "saved_hyperparams"], "harness/experiment.py (override)"),
+    (
+        ExperimentManager,
+        "create_envs",
+        ["self", "n_envs", "eval_env", "no_log"],
+        "harness/run/experiment.py (override)",
+    ),
+    (ExperimentManager, "learn", ["self", "model"], "harness/run/experiment.py (override)"),
+    (ExperimentManager, "_save_config", ["self", "saved_hyperparams"], "harness/run/experiment.py (override)"),
     (ExperimentManager, "setup_experiment", ["self"], "harness/train.py"),
     (ExperimentManager, "save_trained_model", ["self", "model"], "harness/train.py"),
     (BaseAlgorithm, "_wrap_env", ["env", "verbose", "monitor_wrapper"], "harness/evaluate.py check_spaces"),
@@ -62,7 +72,7 @@ SIGNATURES: list[tuple[type, str, list[str], str]] = [
         BaseAlgorithm,
         "_update_current_progress_remaining",
         ["self", "num_timesteps", "total_timesteps"],
-        "harness/tuning.py (schedules over the whole trial budget)",
+        "harness/tuning/tuner.py (schedules over the whole trial budget)",
     ),
     (OffPolicyAlgorithm, "_setup_model", ["self"], "drqv2/drqv2.py (override)"),
 ]
@@ -94,17 +104,20 @@ def manager(tmp_path: Path) -> ExperimentManager:
 
 
 def test_experiment_manager_attributes(manager: ExperimentManager) -> None:
-    # harness/experiment.py and harness/tuning.py read or reassign these instance attributes.
+    # harness/run/experiment.py and harness/tuning/tuner.py read or reassign these instance attributes.
     used = ["env_wrapper", "vec_env_wrapper", "seed", "monitor_kwargs", "continue_training", "log_interval"]
     used += ["callbacks", "trained_agent", "env_kwargs", "eval_env_kwargs", "n_timesteps", "log_path", "n_envs"]
     used += ["tensorboard_log", "device", "verbose", "save_path", "params_path", "env_name", "args", "algo"]
     missing = [name for name in used if not hasattr(manager, name)]
     if missing:
-        _broken("rl_zoo3.exp_manager.ExperimentManager attributes", "harness/experiment.py", f"missing {missing}")
+        _broken("rl_zoo3.exp_manager.ExperimentManager attributes", "harness/run/experiment.py", f"missing {missing}")
 
 
 def test_preprocess_hyperparams_behaviour(manager: ExperimentManager) -> None:
-    member, used_in = "rl_zoo3.exp_manager.ExperimentManager._preprocess_hyperparams", "experiment.py, tuning.py"
+    member, used_in = (
+        "rl_zoo3.exp_manager.ExperimentManager._preprocess_hyperparams",
+        "harness/run/experiment.py, harness/tuning/tuner.py",
+    )
     result: Any = manager._preprocess_hyperparams(
         {"policy": "MlpPolicy", "n_timesteps": 10, "train_freq": [1, "episode"], "learning_rate": "lin_0.001"}
     )
@@ -123,8 +136,10 @@ def test_preprocess_hyperparams_still_evals_strings() -> None:
     # rl-zoo eval()s string policy_kwargs; the harness must hand it mappings only (no eval()).
     source = inspect.getsource(ExperimentManager._preprocess_hyperparams)
     if "eval(" not in source:
-        pytest.skip("rl-zoo no longer eval()s policy_kwargs strings; harness.config.materialize may be simplified")
-    from harness.config import materialize
+        pytest.skip(
+            "rl-zoo no longer eval()s policy_kwargs strings; harness.config.entries.materialize may be simplified"
+        )
+    from harness.config.entries import materialize
 
     out = materialize({"policy_kwargs": {"net_arch": [64, 64]}})
     assert not isinstance(out["policy_kwargs"], str)
@@ -139,7 +154,7 @@ def test_preprocess_action_noise_behaviour(manager: ExperimentManager) -> None:
         env.close()
     noise = out.get("action_noise")
     if not isinstance(noise, NormalActionNoise) or "noise_type" in out or "noise_std" in out:
-        _broken(member, "harness/tuning.py", f"returned {out}, expected action_noise and no noise_* keys")
+        _broken(member, "harness/tuning/tuner.py", f"returned {out}, expected action_noise and no noise_* keys")
 
 
 def test_wrap_env_behaviour() -> None:
@@ -151,11 +166,11 @@ def test_wrap_env_behaviour() -> None:
 
 
 def test_environment_name_gym_id() -> None:
-    # harness/experiment.py TaskName sets _gym_id on a str subclass to spell folders by task name.
+    # harness/run/experiment.py TaskName sets _gym_id on a str subclass to spell folders by task name.
     name = EnvironmentName("rmbench/reach_site-v0")
     if getattr(name, "_gym_id", None) != "rmbench/reach_site-v0" or name.gym_id != name._gym_id:
-        _broken("huggingface_sb3.EnvironmentName._gym_id", "harness/experiment.py TaskName", "attribute changed")
-    from harness.experiment import TaskName
+        _broken("huggingface_sb3.EnvironmentName._gym_id", "harness/run/experiment.py TaskName", "attribute changed")
+    from harness.run.experiment import TaskName
     from wrappers.registry import resolve_task
 
     task = resolve_task("reach_site_features")
@@ -169,18 +184,20 @@ def test_latest_run_id(tmp_path: Path) -> None:
     (tmp_path / "reach_site_features_12").mkdir()
     found = get_latest_run_id(str(tmp_path), EnvironmentName("reach_site_features"))
     if found != 12:
-        _broken("rl_zoo3.utils.get_latest_run_id", "harness/experiment.py", f"returned {found}, expected 12")
+        _broken("rl_zoo3.utils.get_latest_run_id", "harness/run/experiment.py", f"returned {found}, expected 12")
 
 
 def test_sb3_learning_state_attributes() -> None:
-    # harness/resume.py checkpoints and restores these; harness/tuning.py reads _logger;
+    # harness/run/resume.py checkpoints and restores these; harness/tuning/tuner.py reads _logger;
     # drqv2/drqv2.py counts _n_updates and passes _vec_normalize_env to the buffer.
     env = DummyVecEnv([lambda: gym.make("Pendulum-v1")])
     model = TD3("MlpPolicy", env, learning_starts=5, train_freq=1, gradient_steps=1, policy_kwargs={"net_arch": [8]})
     model.learn(10)
     for name in ["_last_obs", "_last_episode_starts", "_last_original_obs", "_episode_num", "_logger"]:
         if not hasattr(model, name):
-            _broken(f"stable_baselines3 OffPolicyAlgorithm.{name}", "harness/resume.py, tuning.py", "attribute gone")
+            _broken(
+                f"stable_baselines3 OffPolicyAlgorithm.{name}", "harness/run/resume.py, tuning.py", "attribute gone"
+            )
     assert isinstance(model._last_obs, np.ndarray)
     starts = model._last_episode_starts
     assert starts is not None
@@ -189,7 +206,7 @@ def test_sb3_learning_state_attributes() -> None:
         if not hasattr(model, name):
             _broken(f"stable_baselines3 OffPolicyAlgorithm.{name}", "drqv2/drqv2.py", "attribute gone")
     if not isinstance(getattr(model._logger, "name_to_value", None), dict):
-        _broken("stable_baselines3 Logger.name_to_value", "harness/tuning.py non_finite", "no longer a dict")
+        _broken("stable_baselines3 Logger.name_to_value", "harness/tuning/tuner.py non_finite", "no longer a dict")
     env.close()
 
 
@@ -200,7 +217,7 @@ def test_update_progress_remaining_behaviour() -> None:
     if model._current_progress_remaining != pytest.approx(0.75):
         _broken(
             "stable_baselines3 BaseAlgorithm._update_current_progress_remaining",
-            "harness/tuning.py",
+            "harness/tuning/tuner.py",
             f"progress after 25 of 100 steps is {model._current_progress_remaining}, expected 0.75",
         )
     env.close()

@@ -11,7 +11,7 @@ import torch as th
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
-from harness.algos import get_algo
+from harness.algorithms.classes import get_algo
 from vpg import VPG, lambda_returns
 
 
@@ -210,7 +210,7 @@ def test_models_of_the_earlier_a2c_based_vpg_still_load() -> None:
     # zip's recorded policy module tells the two apart, so published agents keep loading.
     from stable_baselines3 import A2C
 
-    from harness.algos import class_for_model
+    from harness.algorithms.classes import class_for_model
 
     assert class_for_model("vpg", "stable_baselines3.common.policies") is A2C
     assert class_for_model("vpg", "vpg.policies") is VPG

@@ -15,7 +15,7 @@ from collections.abc import Iterable
 def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
     """Return a ``" Did you mean: 'a', 'b'?"`` suffix, or ``""`` when nothing is close.
 
-    Not shared with ``harness.errors`` or ``drqv2.errors`` on purpose: ``wrappers`` may import
+    Not shared with ``harness.cli.errors`` or ``drqv2.errors`` on purpose: ``wrappers`` may import
     neither package (``tests/test_layers.py``), and these few lines of difflib are cheaper than a
     fourth package that all three would depend on.
 

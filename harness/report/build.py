@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from harness import run_record
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
+from harness.records import run_record
 from harness.report import reference_check
 from harness.report.plots import plot_algo_bars, plot_bars, plot_curves, plot_eval_curves
 from harness.report.reference import baseline_cells, load_paper

@@ -33,9 +33,9 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness import cli_args
-from harness.cli_args import flag, parse_args
-from harness.errors import ConfigError, check_int, run_cli
+from harness.cli import flags as cli_args
+from harness.cli.errors import ConfigError, check_int, run_cli
+from harness.cli.flags import flag, parse_args
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
 from harness.report.runs import DUPLICATE_POLICIES

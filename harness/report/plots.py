@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from harness import registry
+from harness.algorithms import registry
 from harness.report.curves import (
     MOVING_AVERAGE,
     PAPER_BLOCK,

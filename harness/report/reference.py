@@ -7,7 +7,7 @@ from collections import Counter, defaultdict
 from importlib import resources
 from pathlib import Path
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 from harness.report.runs import Run, row_task
 from harness.report.stats import Cell, cell
 
@@ -37,11 +37,11 @@ def baseline_cells(
 ) -> tuple[dict[str, dict[str, Cell]], list[str]]:
     """Random and zero-action returns per task, played with the env settings of its runs.
 
-    Played once per inputs and env code (:func:`harness.baselines.cached_baseline`): a report
+    Played once per inputs and env code (:func:`harness.agents.baselines.cached_baseline`): a report
     regenerated from the same runs replays nothing.
     """
-    from harness.agents import wrapper_kwargs
-    from harness.baselines import cached_baseline
+    from harness.agents.baselines import cached_baseline
+    from harness.agents.loading import wrapper_kwargs
 
     out: dict[str, dict[str, Cell]] = {}
     notes: list[str] = []

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from harness import run_record
+from harness.records import run_record
 from harness.report.runs import Run, row_task
 
 #: The reference's settings as this project writes them: hyperparameters (``config.yml``) ...

@@ -11,8 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from harness import registry, run_record
-from harness.errors import ConfigError
+from harness.algorithms import registry
+from harness.cli.errors import ConfigError
+from harness.records import run_record
 
 #: The paper's seven algorithms in its column order (the columns of its table).
 PAPER_ALGOS = tuple(spec.name for spec in registry.BUILTINS if spec.in_paper)
@@ -213,7 +214,7 @@ def unique_runs(runs: Iterable[Run], policy: str = "error") -> tuple[list[Run], 
     :raises ConfigError: for duplicates under ``error``, or an unknown policy.
     """
     if policy not in DUPLICATE_POLICIES:
-        from harness.errors import choice_error
+        from harness.cli.errors import choice_error
 
         raise choice_error("--duplicates", policy, DUPLICATE_POLICIES)
     by_key: dict[tuple[str, str, int, str], list[Run]] = defaultdict(list)

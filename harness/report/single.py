@@ -7,7 +7,7 @@ paper's evaluation; right: every training episode's return and a trailing mean) 
 ``run.md`` (status, steps, each evaluation, and where a published reference curve applies, this
 seed against the reference's seeds at the same frame). The x axes count agent steps (what ``-n``
 counts); frames (agent steps x action repeat) are given beside. Baselines are played only when
-asked (``--baseline-episodes N``), through the cache (:func:`harness.baselines.cached_baseline`).
+asked (``--baseline-episodes N``), through the cache (:func:`harness.agents.baselines.cached_baseline`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 from harness.report.curves import MOVING_AVERAGE, moving_average
 from harness.report.reference import BASELINE_ROWS
 from harness.report.reference_check import reference_points
@@ -33,8 +33,8 @@ def _reference_for(run: Run) -> ReferenceCurve | None:
 
 
 def _baselines(run: Run, episodes: int, seed: int) -> dict[str, float]:
-    from harness.agents import wrapper_kwargs
-    from harness.baselines import cached_baseline
+    from harness.agents.baselines import cached_baseline
+    from harness.agents.loading import wrapper_kwargs
 
     if episodes <= 0:
         return {}

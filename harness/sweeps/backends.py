@@ -21,7 +21,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from harness.errors import check_int
+from harness.cli.errors import check_int
 from harness.sweeps.spec import RunSpec, SweepError
 from harness.sweeps.state import CONSOLE
 
@@ -391,7 +391,7 @@ def submit_slurm(
             lines = [line for line in str(exc).splitlines() if line.strip()] or ["no output"]
             raise SweepError(f"sbatch refused the sweep's jobs: {lines[-1].strip()}") from None
     # Which job trains which run (for scancel, and for reading a job's log).
-    from harness.run_record import read_mapping, write_yaml
+    from harness.records.run_record import read_mapping, write_yaml
 
     index = sweep_root / "slurm" / "jobs.yml"
     known = read_mapping(index, missing_ok=True).get("runs", {})

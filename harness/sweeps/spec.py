@@ -2,7 +2,7 @@
 
 A sweep file is checked like a hyperparameter file: an unknown key gets a "did you mean", a
 wrong type or range is one line naming it, and every run's hyperparameters are resolved and
-validated (``harness.config``) before anything starts. Format::
+validated (``harness.config.entries``) before anything starts. Format::
 
     name: cpu_features            # the sweep folder: <log folder>/<name>/
     protocol: default             # default | paper (the bundled hyperparameter set)
@@ -33,11 +33,12 @@ from pathlib import Path
 from typing import Any
 
 import wrappers
-from harness import registry, tracking
-from harness.config import PROTOCOLS, ResolvedHyperparams, resolve_hyperparams
-from harness.errors import ConfigError, check_int, choice_error
-from harness.resolved import MAX_SEED, ResolvedRun, TrainArgs, from_hyperparams
-from harness.values import load_yaml
+from harness.algorithms import registry
+from harness.cli.errors import ConfigError, check_int, choice_error
+from harness.config.entries import PROTOCOLS, ResolvedHyperparams, resolve_hyperparams
+from harness.config.values import load_yaml
+from harness.run import tracking
+from harness.run.resolved import MAX_SEED, ResolvedRun, TrainArgs, from_hyperparams
 
 #: Keys of a sweep file and what they hold.
 KEYS = {

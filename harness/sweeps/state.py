@@ -7,7 +7,7 @@ The files, all inside the run folder, all written atomically:
 - ``lock``: held (``flock``) by the worker training the run; the kernel drops it when the
   worker dies, even by kill -9;
 - ``progress.yml``: step count, speed and time of the last heartbeat;
-- ``resume/``: the last checkpoint (see ``harness.resume``);
+- ``resume/``: the last checkpoint (see ``harness.run.resume``);
 - ``error.txt``: the traceback of a failed attempt;
 - ``done.yml``: the completion record, written last: a run with one is never trained again.
 
@@ -25,8 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from harness import run_record
-from harness.resume import LATEST, RESUME_DIR
+from harness.records import run_record
+from harness.run.resume import LATEST, RESUME_DIR
 from harness.sweeps.spec import RunSpec, SweepError
 
 DONE = "done.yml"
@@ -199,7 +199,7 @@ def check_fingerprints(runs: list[RunSpec], sweep_root: Path) -> None:
             )
 
 
-#: The harness's own keys (``harness.config.HARNESS_KEYS``) and the values that mean "not set".
+#: The harness's own keys (``harness.config.entries.HARNESS_KEYS``) and the values that mean "not set".
 _HARNESS_UNSET: dict[str, tuple[Any, ...]] = {"n_envs": (1,), "normalize": (None, False), "normalize_kwargs": (None,)}
 
 
@@ -212,8 +212,8 @@ def _without_defaults(algo: str, fingerprint: dict[str, Any]) -> dict[str, Any]:
     hyperparams = fingerprint.get("hyperparams")
     if not isinstance(hyperparams, dict):
         return fingerprint
-    from harness.algos import get_algo
-    from harness.config import constructor_defaults
+    from harness.algorithms.classes import get_algo
+    from harness.config.entries import constructor_defaults
 
     defaults = constructor_defaults(get_algo(algo))
     kept = {

@@ -21,8 +21,10 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from harness import run_record, tracking
-from harness.resume import (
+from harness.records import run_record
+from harness.records.run_record import atomic_write_bytes, write_yaml
+from harness.run import tracking
+from harness.run.resume import (
     LATEST,
     RESUME_DIR,
     ResumeCallback,
@@ -31,7 +33,6 @@ from harness.resume import (
     restore_run_files,
     usable_checkpoint,
 )
-from harness.run_record import atomic_write_bytes, write_yaml
 from harness.sweeps import early_stop
 from harness.sweeps.spec import RunSpec, SweepError, load_sweep
 from harness.sweeps.state import CONSOLE, DONE, ERROR, FINGERPRINT, LOCK, RunLock, check_fingerprints
@@ -121,7 +122,7 @@ def train_run(spec: RunSpec, sweep_file: Path, sweep_root: Path, threads: int, t
 
 def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, threads: int, track: bool) -> int:
     import wrappers  # noqa: F401  (MUJOCO_GL and import order, before dm_control)
-    from harness.experiment import build_experiment
+    from harness.run.experiment import build_experiment
 
     if early_stop.requested():
         # Stopped while starting: nothing trained, nothing written; the last checkpoint stays.
@@ -142,7 +143,7 @@ def _train(spec: RunSpec, sweep_file: Path, folder: Path, sweep_root: Path, thre
         from_step = int(state["num_timesteps"])
         restore_run_files(folder, state)
     # The run its sweep file resolved, handed on as it is (no command line in between); a
-    # resumed run continues its W&B run: the id is kept in the run folder (harness.tracking).
+    # resumed run continues its W&B run: the id is kept in the run folder (harness.run.tracking).
     run = spec.train_run(
         sweep_root, threads, track, checkpoint / "model.zip" if checkpoint else None, from_step=from_step
     )

@@ -1,13 +1,13 @@
 """The registry entry of ``--algo drq_sac`` (entry point group ``rmbench.algorithms``).
 
 Kept light on purpose: ``harness.report`` reads every entry without importing torch, so this
-module imports nothing but :mod:`harness.registry`; the class, rules and sampler it names are
+module imports nothing but :mod:`harness.algorithms.registry`; the class, rules and sampler it names are
 imported only when a run needs them.
 """
 
 from __future__ import annotations
 
-from harness import registry
+from harness.algorithms import registry
 
 SPEC = registry.AlgoSpec(
     name="drq_sac",

@@ -31,10 +31,10 @@ from stable_baselines3.common.type_aliases import ReplayBufferSamples
 
 from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.errors import DrQV2ConfigError
-from harness import registry
-from harness.config import materialize, validate_hyperparams
-from harness.errors import ConfigError
-from harness.samplers import Space
+from harness.algorithms import registry
+from harness.algorithms.samplers import Space
+from harness.cli.errors import ConfigError
+from harness.config.entries import materialize, validate_hyperparams
 from wrappers import resolve_task
 from wrappers.registry import Modality
 
@@ -407,7 +407,7 @@ def test_the_entry_points_resolve_to_this_distribution() -> None:
 
 
 def test_reading_the_registry_still_imports_no_torch() -> None:
-    code = "import sys, harness.registry as r; r.get('drq_sac'); print('torch' in sys.modules)"
+    code = "import sys, harness.algorithms.registry as r; r.get('drq_sac'); print('torch' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
 
@@ -447,7 +447,7 @@ def test_bad_augmentation_settings_are_refused(key: str, value: Any) -> None:
 
 
 def test_features_tasks_are_refused() -> None:
-    from harness.config import resolve_hyperparams
+    from harness.config.entries import resolve_hyperparams
 
     with pytest.raises(ConfigError, match="learns from pixels only"):
         resolve_hyperparams("drq_sac", resolve_task("reach_site_features"))

@@ -3,7 +3,7 @@
 What a study needs from its storage and Optuna leaves to the caller: SQLite files that several
 workers share (a write timeout instead of "database is locked"), a connect timeout for database
 servers, workers that race to create the schema on a new database, heartbeats so the trials of
-a dead worker are marked failed, and one-line :class:`~harness.errors.ConfigError` messages
+a dead worker are marked failed, and one-line :class:`~harness.cli.errors.ConfigError` messages
 (with the password hidden) for malformed URLs, missing drivers or files, and unreachable servers.
 Messages name the ``--storage`` flag, the only way a user passes a storage.
 """
@@ -19,7 +19,7 @@ import optuna
 from optuna.storages import BaseStorage
 from optuna.storages.journal import JournalFileBackend
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 
 
 def redacted_url(url: str) -> str:

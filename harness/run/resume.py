@@ -47,9 +47,9 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize, VecTransposeImage
 
-from harness import normalization
-from harness.errors import HarnessError
-from harness.run_record import atomic_write_bytes, fsync_dir, read_mapping, write_yaml
+from harness.cli.errors import HarnessError
+from harness.config import normalization
+from harness.records.run_record import atomic_write_bytes, fsync_dir, read_mapping, write_yaml
 
 RESUME_DIR = "resume"
 LATEST = "latest.yml"

@@ -2,9 +2,9 @@
 
 :class:`Experiment` subclasses ``rl_zoo3.exp_manager.ExperimentManager`` and overrides only:
 
-- ``__init__``: built from one :class:`~harness.resolved.ResolvedRun` (flags, registry entry,
-  hyperparameters, env settings, seed: resolved once, by :func:`harness.resolved.resolve`);
-- ``read_hyperparameters``: the entry was already loaded and validated by ``harness.config``
+- ``__init__``: built from one :class:`~harness.run.resolved.ResolvedRun` (flags, registry entry,
+  hyperparameters, env settings, seed: resolved once, by :func:`harness.run.resolved.resolve`);
+- ``read_hyperparameters``: the entry was already loaded and validated by ``harness.config.entries``
   (no ``eval``, unknown keys rejected before anything is built), and the envs are built from
   the resolved settings;
 - ``setup_experiment`` (:meth:`Experiment.build_model`, the one factory of envs and models,
@@ -12,7 +12,7 @@
   not a name looked up in rl-zoo's table;
 - ``_preprocess_hyperparams``: whitelisted names become classes before rl-zoo sees them, and
   ``normalize``/``normalize_kwargs`` become the checked ``VecNormalize`` arguments
-  (:mod:`harness.normalization`; rl-zoo ``eval``s a string);
+  (:mod:`harness.config.normalization`; rl-zoo ``eval``s a string);
 - ``_maybe_normalize``: statistics are loaded only for a model that continues (rl-zoo also
   loads a ``vecnormalize.pkl`` it finds relative to the working directory), and a continued
   model whose run normalised but whose statistics are missing is an error, not a fresh start;
@@ -44,12 +44,15 @@ from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback,
 from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
-from harness import normalization, run_record, threads, tracking
-from harness.config import ResolvedHyperparams, constructor_defaults, materialize
-from harness.errors import ConfigError
-from harness.resolved import ResolvedRun
-from harness.resume import RecordEpisodes
-from harness.signals import StopOnSignal
+from harness.cli import threads
+from harness.cli.errors import ConfigError
+from harness.cli.signals import StopOnSignal
+from harness.config import normalization
+from harness.config.entries import ResolvedHyperparams, constructor_defaults, materialize
+from harness.records import run_record
+from harness.run import tracking
+from harness.run.resolved import ResolvedRun
+from harness.run.resume import RecordEpisodes
 from wrappers.registry import TaskSpec
 
 #: Flags of ``harness.train`` that name files or folders (recorded without local paths).
@@ -103,7 +106,7 @@ class SaveBestStats(BaseCallback):
 class Experiment(ExperimentManager):
     """One training run in rl-zoo's layout (``<log folder>/<algo>/<task>_<N>/``), or a tuning trial's model.
 
-    :param run: the resolved run (:func:`harness.resolved.resolve`): everything is built from it.
+    :param run: the resolved run (:func:`harness.run.resolved.resolve`): everything is built from it.
     :param run_folder: the run folder (the sweep's); default: rl-zoo's next ``<task>_<N>``.
     :param resuming: continuing the same run folder from a checkpoint (the sweep runner).
     :param extra_record: more keys for ``run.yml`` (the sweep's).
@@ -169,7 +172,7 @@ class Experiment(ExperimentManager):
         elif args.track and not trial:
             # W&B takes a tracked run's metrics from its TensorBoard events (rl-zoo's way).
             self.tensorboard_log = str(Path(self.save_path) / "tensorboard" / self.env_name)
-        #: The W&B run of a tracked run (``harness.tracking``), set by ``harness.train``.
+        #: The W&B run of a tracked run (``harness.run.tracking``), set by ``harness.train``.
         self.tracked: Any = None
         self.started = time.time()
         # Captured once, at the start: the code that runs is the code checked out now, even if
@@ -300,7 +303,7 @@ class Experiment(ExperimentManager):
         return super()._preprocess_hyperparams(hyperparams)
 
     def stats_for_continuing(self) -> Path:
-        """Where the statistics of the ``-i`` model are (:func:`harness.normalization.stats_path`)."""
+        """Where the statistics of the ``-i`` model are (:func:`harness.config.normalization.stats_path`)."""
         return normalization.stats_path(Path(self.trained_agent), self.resolved.task.name)
 
     def _maybe_normalize(self, env: VecEnv, eval_env: bool) -> VecEnv:
@@ -317,7 +320,7 @@ class Experiment(ExperimentManager):
         if eval_env:
             kwargs.update(norm_reward=False, training=False)
         if stats_path is None:
-            # A fresh run, or an exact resume (harness.resume restores the statistics itself).
+            # A fresh run, or an exact resume (harness.run.resume restores the statistics itself).
             return VecNormalize(env, **kwargs)
         stats = normalization.load_stats(stats_path, origin=f"-i {self.trained_agent}")
         stats.set_venv(env)
@@ -347,7 +350,7 @@ class Experiment(ExperimentManager):
     def create_envs(self, n_envs: int, eval_env: bool = False, no_log: bool = False) -> VecEnv:
         """Build the vec env; evaluation envs are seeded apart from the training ones.
 
-        Every env gets an :class:`~harness.resume.EpisodeRecorder` outermost (so a checkpoint can
+        Every env gets an :class:`~harness.run.resume.EpisodeRecorder` outermost (so a checkpoint can
         replay its episode); a resumed run's monitor appends to the file restored beside it.
         """
         user_wrapper, train_seed = self.env_wrapper, self.seed
@@ -402,7 +405,7 @@ class Experiment(ExperimentManager):
             if args.get(key):
                 args[key] = run_record.project_path(args[key])
         if args.get("storage"):
-            from harness.optuna_storage import redacted_url
+            from harness.records.optuna_storage import redacted_url
 
             args["storage"] = redacted_url(args["storage"])
         run_record.write_yaml(params / "args.yml", dict(sorted(args.items())))
@@ -453,14 +456,14 @@ class Experiment(ExperimentManager):
 
 
 def build_experiment(run: ResolvedRun, **experiment_kwargs: Any) -> tuple[Any, Experiment]:
-    """The model and :class:`~harness.experiment.Experiment` of one resolved run.
+    """The model and :class:`~harness.run.experiment.Experiment` of one resolved run.
 
     Sets torch's threads (``--num-threads`` > 0) and the global seed, starts W&B tracking
     (``--track``), then lets the Experiment build env and model (:meth:`Experiment.build_model`).
     ``train``, the sweep worker and the benchmarks all come through here, so a benchmark
     measures the model a run trains.
 
-    :param run: :func:`harness.resolved.resolve`'s result.
+    :param run: :func:`harness.run.resolved.resolve`'s result.
     :param experiment_kwargs: extra Experiment arguments (the sweep's run folder and record).
     """
     from stable_baselines3.common.utils import set_random_seed

@@ -5,7 +5,7 @@ entry and both envs' settings, and draws the seed when none is given, in that or
 there. What it returns, a :class:`ResolvedRun`, is what everything downstream takes:
 ``harness.train``, each tuning trial (:meth:`ResolvedRun.for_trial`), the sweep worker
 (:func:`from_hyperparams`, from the runs its sweep file resolved) and the benchmarks. Their envs
-and models all come from one factory, :meth:`harness.experiment.Experiment.build_model`, which
+and models all come from one factory, :meth:`harness.run.experiment.Experiment.build_model`, which
 builds from the resolved values and never looks a name up or checks a setting again.
 """
 
@@ -22,13 +22,22 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers
-from harness import registry, run_record, threads, tracking, tuning_flags
-from harness.config import PROTOCOLS, ResolvedHyperparams, constructor_defaults, resolve_hyperparams, resolve_recorded
-from harness.devices import check_device
-from harness.errors import ConfigError, check_int, choice_error
-from harness.registry import AlgoSpec
-from harness.train_args import TrainArgs as TrainArgs  # re-exported: the flags live in train_args
-from harness.values import parse_key_values
+from harness.algorithms import registry
+from harness.algorithms.registry import AlgoSpec
+from harness.cli import threads
+from harness.cli.devices import check_device
+from harness.cli.errors import ConfigError, check_int, choice_error
+from harness.config.entries import (
+    PROTOCOLS,
+    ResolvedHyperparams,
+    constructor_defaults,
+    resolve_hyperparams,
+    resolve_recorded,
+)
+from harness.config.values import parse_key_values
+from harness.records import run_record
+from harness.run import tracking, tuning_flags
+from harness.run.args import TrainArgs as TrainArgs  # re-exported: the flags live in train_args
 from wrappers.factory import EnvSettings, check_env_kwargs
 from wrappers.registry import TaskSpec
 

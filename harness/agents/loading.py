@@ -18,10 +18,11 @@ from pathlib import Path
 from typing import Any
 
 import wrappers
-from harness import registry, run_record
-from harness.algos import class_for_model, get_algo
-from harness.baselines import check_baseline
-from harness.errors import ConfigError, check_int
+from harness.agents.baselines import check_baseline
+from harness.algorithms import registry
+from harness.algorithms.classes import class_for_model, get_algo
+from harness.cli.errors import ConfigError, check_int
+from harness.records import run_record
 
 #: Env kwargs that select the wrappers (render options are chosen per evaluation).
 WRAPPER_KWARGS = ("observation", "frame_stack", "action_repeat", "render_quality")
@@ -42,7 +43,7 @@ class AgentSource:
     :param settings_source: where ``env_kwargs`` come from: ``run.yml``, rl-zoo's
         ``env_kwargs.yml``/``config.yml``, ``protocol`` (baselines), or ``""`` (nothing recorded).
     :param stats: the ``VecNormalize`` statistics the model needs, when its run normalised
-        (``harness.normalization``; the file may be missing, which :func:`load_stats` refuses).
+        (``harness.config.normalization``; the file may be missing, which :func:`load_stats` refuses).
     """
 
     algo: str
@@ -64,7 +65,7 @@ def wrapper_kwargs(settings: dict[str, Any]) -> dict[str, Any]:
 
 def protocol_env_kwargs(task: str, protocol: str = "default") -> dict[str, Any]:
     """The env settings every algorithm of ``protocol`` trains ``task`` with (for baselines)."""
-    from harness.config import resolve_hyperparams
+    from harness.config.entries import resolve_hyperparams
 
     spec = wrappers.resolve_task(task)
     # Every algorithm of a protocol shares the env settings of a task; SAC has pixel and
@@ -173,7 +174,7 @@ def _with_stats(source: AgentSource) -> AgentSource:
     """``source`` with the path of its normalisation statistics, when its run normalised."""
     from dataclasses import replace
 
-    from harness import normalization
+    from harness.config import normalization
 
     if source.model_path is None:
         return source
@@ -211,7 +212,7 @@ def load_stats(source: AgentSource) -> Any:
 
     :raises ConfigError: when its run normalised and the file is missing or unreadable.
     """
-    from harness import normalization
+    from harness.config import normalization
 
     if source.stats is None:
         return None

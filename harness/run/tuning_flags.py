@@ -2,8 +2,8 @@
 
 ``-optimize`` and its options (rl-zoo's, plus ``--n-seeds`` and ``--export-best``), their
 cheap checks, the study's name and storage, and ``--trial-id``'s replay of a trial's entry:
-what :func:`harness.resolved.resolve` needs. The study itself (trials, pruning, export) is
-:mod:`harness.tuning`, which builds on resolved runs; this module sits below them both, so
+what :func:`harness.run.resolved.resolve` needs. The study itself (trials, pruning, export) is
+:mod:`harness.tuning.tuner`, which builds on resolved runs; this module sits below them both, so
 resolving a run never imports the tuner.
 """
 
@@ -12,12 +12,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from harness.errors import ConfigError, check_int, choice_error
-from harness.optuna_storage import open_storage, redacted_url
-from harness.train_args import PRUNERS, SAMPLERS
+from harness.cli.errors import ConfigError, check_int, choice_error
+from harness.records.optuna_storage import open_storage, redacted_url
+from harness.run.args import PRUNERS, SAMPLERS
 
 if TYPE_CHECKING:
-    from harness.train_args import TrainArgs
+    from harness.run.args import TrainArgs
 
 #: The study's setup, compared when another worker joins.
 SETUP_ATTR = "setup"

@@ -3,7 +3,7 @@
 :func:`closest` ranks the allowed names by Damerau-Levenshtein distance (insertions, deletions,
 substitutions and swaps of two neighbours each count one; case ignored), so an error can put
 its suggestion first, before a long list of what is allowed. ``difflib``'s ratio (what
-``harness.errors.did_you_mean`` uses) rewards long shared runs of letters: it offers ``n_steps``
+``harness.cli.errors.did_you_mean`` uses) rewards long shared runs of letters: it offers ``n_steps``
 for ``n_epochs`` (4 edits apart) and misses swaps in short names (``tua`` for ``tau``).
 
 Imports nothing heavy: the sweep loader and reports may use it without torch.

@@ -53,26 +53,28 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
-from harness import run_record, threads, tracking
-from harness.config import ResolvedHyperparams, resolve_hyperparams
-from harness.errors import ConfigError
-from harness.optuna_storage import open_storage, redacted_url
-from harness.samplers import Space, sample
-from harness.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
+from harness.algorithms.samplers import Space, sample
+from harness.cli import threads
+from harness.cli.errors import ConfigError
+from harness.cli.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
+from harness.config.entries import ResolvedHyperparams, resolve_hyperparams
+from harness.records import run_record
+from harness.records.optuna_storage import open_storage, redacted_url
+from harness.run import tracking
 
-# The flags (harness.train_args), their checks and a trial's replay (harness.tuning_flags) live
+# The flags (harness.run.args), their checks and a trial's replay (harness.run.tuning_flags) live
 # below the resolved run; re-exported here, where callers and plug-ins have imported them from.
-from harness.train_args import PRUNERS as PRUNERS
-from harness.train_args import SAMPLERS as SAMPLERS
-from harness.tuning_flags import SETUP_ATTR as SETUP_ATTR
-from harness.tuning_flags import check_arguments as check_arguments
-from harness.tuning_flags import check_choice
-from harness.tuning_flags import storage_url as storage_url
-from harness.tuning_flags import study_name as study_name
-from harness.tuning_flags import trial_hyperparams as trial_hyperparams
+from harness.run.args import PRUNERS as PRUNERS
+from harness.run.args import SAMPLERS as SAMPLERS
+from harness.run.tuning_flags import SETUP_ATTR as SETUP_ATTR
+from harness.run.tuning_flags import check_arguments as check_arguments
+from harness.run.tuning_flags import check_choice
+from harness.run.tuning_flags import storage_url as storage_url
+from harness.run.tuning_flags import study_name as study_name
+from harness.run.tuning_flags import trial_hyperparams as trial_hyperparams
 
 if TYPE_CHECKING:
-    from harness.resolved import ResolvedRun
+    from harness.run.resolved import ResolvedRun
 
 #: User attribute of a trial that was created after ``--max-total-trials`` was reached.
 OVER_BUDGET = "over_max_total_trials"
@@ -219,8 +221,8 @@ def requeue_stopped(study: optuna.Study) -> list[int]:
 class Tuner:
     """Runs the Optuna study for one algorithm and task.
 
-    :param run: the resolved run of the base entry (:func:`harness.resolved.resolve`); each
-        trial trains :meth:`~harness.resolved.ResolvedRun.for_trial` of it.
+    :param run: the resolved run of the base entry (:func:`harness.run.resolved.resolve`); each
+        trial trains :meth:`~harness.run.resolved.ResolvedRun.for_trial` of it.
     """
 
     #: The W&B run of the trial in progress (``--track``); one at a time (``--n-jobs 1``).
@@ -320,7 +322,7 @@ class Tuner:
     # ------------------------------------------------------------------ one trial
 
     def _build(self, resolved: ResolvedHyperparams, seed: int, trial_number: int) -> _Run:
-        from harness.experiment import Experiment, sb3_logger
+        from harness.run.experiment import Experiment, sb3_logger
 
         # The factory of every run (Experiment.build_model), in its trial form: no files.
         experiment = Experiment(self.base_run.for_trial(resolved, seed), trial=True, verbose=self.trial_verbose)
@@ -595,7 +597,7 @@ def export_best(study: optuna.Study, trial: FrozenTrial, path: Path, task: str) 
     entry = trial.user_attrs["hyperparams"]
     setup = study.user_attrs.get(SETUP_ATTR, {})
     header = [
-        f"# Best trial ({trial.number}) of Optuna study {study.study_name!r}, exported by harness.tuning.",
+        f"# Best trial ({trial.number}) of Optuna study {study.study_name!r}, exported by harness.tuning.tuner.",
         f"# Objective: mean over seeds {trial.user_attrs.get('seeds')} of the final evaluation return "
         f"({setup.get('eval_episodes')} deterministic episodes each): {trial.value:.3f}, "
         f"std over seeds {trial.user_attrs.get('std', float('nan')):.3f}.",

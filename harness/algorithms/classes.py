@@ -1,4 +1,4 @@
-"""Algorithm classes behind the ``--algo`` names (the entries are :mod:`harness.registry`'s).
+"""Algorithm classes behind the ``--algo`` names (the entries are :mod:`harness.algorithms.registry`'s).
 
 ``vpg`` is this project's VPG (``vpg/``): the paper's (Spinning Up's) vanilla policy gradient,
 one policy step per rollout with its own optimizer and the value function fitted by a second
@@ -13,7 +13,7 @@ import functools
 from stable_baselines3 import A2C
 from stable_baselines3.common.base_class import BaseAlgorithm
 
-from harness import registry
+from harness.algorithms import registry
 
 
 @functools.cache

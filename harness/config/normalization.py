@@ -33,7 +33,7 @@ import pickle
 from pathlib import Path
 from typing import Any
 
-from harness.errors import ConfigError, choice_error
+from harness.cli.errors import ConfigError, choice_error
 
 #: rl-zoo's file in ``<run>/<task>/``: the statistics at the end of training.
 STATS_FILE = "vecnormalize.pkl"
@@ -51,7 +51,7 @@ _POSITIVE_KEYS = ("clip_obs", "clip_reward", "epsilon")
 
 def _as_mapping(key: str, value: Any) -> dict[str, Any]:
     if isinstance(value, str):
-        from harness.values import parse_value  # the one parser of rl-zoo's dict(...) strings
+        from harness.config.values import parse_value  # the one parser of rl-zoo's dict(...) strings
 
         value = parse_value(value)
     if not isinstance(value, dict):

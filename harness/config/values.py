@@ -14,8 +14,8 @@ from typing import Any
 
 import yaml
 
-from harness.errors import ConfigError
-from harness.run_record import read_yaml
+from harness.cli.errors import ConfigError
+from harness.records.run_record import read_yaml
 
 
 class Loader(yaml.SafeLoader):
@@ -37,7 +37,7 @@ Loader.add_implicit_resolver(
 
 
 def load_yaml(path: Path) -> Any:
-    """Read a hyperparameter or sweep file: :func:`harness.run_record.read_yaml` with the float-friendly loader.
+    """Read a hyperparameter or sweep file: :func:`harness.records.run_record.read_yaml` with the float-friendly loader.
 
     :raises ConfigError: naming the file when it is missing or not valid YAML.
     """

@@ -14,13 +14,15 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from harness import cli_args, registry, threads
-from harness.cli_args import flag
-from harness.config import PROTOCOLS
+from harness.algorithms import registry
+from harness.cli import flags as cli_args
+from harness.cli import threads
+from harness.cli.flags import flag
+from harness.config.entries import PROTOCOLS
 
 #: The command's one-line description (its --help and the module docstring of harness.train).
 DESCRIPTION = "Train an agent: ``python -m harness.train --algo sac --env reach_site``."
-#: ``--sampler`` and ``--pruner`` values (harness.tuning builds them).
+#: ``--sampler`` and ``--pruner`` values (harness.tuning.tuner builds them).
 SAMPLERS = ("tpe", "random")
 PRUNERS = ("median", "halving", "none")
 #: The default W&B project of this benchmark's runs (rl-zoo's is "sb3").
@@ -39,7 +41,7 @@ def _algo_help() -> str:
 class TrainArgs:
     """The flags of ``harness.train``, typed: each field is one flag (rl-zoo's name and default).
 
-    Tuning flags are :mod:`harness.tuning`'s, tracking flags :mod:`harness.tracking`'s; both
+    Tuning flags are :mod:`harness.tuning.tuner`'s, tracking flags :mod:`harness.run.tracking`'s; both
     check their values themselves, when the run is resolved.
     """
 
@@ -75,7 +77,7 @@ class TrainArgs:
     conf_file: str | None = flag("-conf", "--conf-file", default=None, help="custom hyperparameter YAML file")
     uuid: bool = flag("-uuid", "--uuid", default=False, help="append a uuid to the run folder name")
     progress: bool = flag("-P", "--progress", default=False, help="show a progress bar")
-    # tuning (harness.tuning)
+    # tuning (harness.tuning.tuner)
     optimize_hyperparameters: bool = flag(
         "-optimize", "--optimize-hyperparameters", default=False, group=_TUNING, help="tune with Optuna"
     )
@@ -111,7 +113,7 @@ class TrainArgs:
     export_best: str | None = flag(
         "--export-best", default=None, group=_TUNING, help="where to write the best trial's YAML entry ('-': stdout)"
     )
-    # tracking (harness.tracking)
+    # tracking (harness.run.tracking)
     track: bool = flag("--track", default=False, group=_TRACKING, help="track the run with Weights & Biases")
     wandb_project_name: str = flag("--wandb-project-name", default=DEFAULT_PROJECT, group=_TRACKING, help="W&B project")
     wandb_entity: str | None = flag(

@@ -1,11 +1,11 @@
 """Hyperparameter entries: finding a task's entry, validating it, and handing it to SB3.
 
 The format is rl-baselines3-zoo's (one YAML per algorithm, one entry per task, a ``default``
-entry), with these fixes: no ``eval()`` (``harness.values`` parses rl-zoo's ``"dict(...)"``
+entry), with these fixes: no ``eval()`` (``harness.config.values`` parses rl-zoo's ``"dict(...)"``
 strings as literals); every key is checked against the algorithm's constructor (with "did you
-mean"), and types and ranges by its rules (``harness.rules``) before any env is built or folder
+mean"), and types and ranges by its rules (``harness.algorithms.rules``) before any env is built or folder
 written; classes are named, never imported by path, and resolved through whitelists and the
-registry (``harness.registry``).
+registry (``harness.algorithms.registry``).
 """
 
 from __future__ import annotations
@@ -20,13 +20,14 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 
 from drqv2 import DrQV2
 from drqv2.buffers import check_buffer_kwargs
-from harness import normalization, registry
-from harness.algos import get_algo
-from harness.errors import ConfigError, as_config_error, choice_error
-from harness.rules import REPLAY_BUFFER_CLASSES, ROLLOUT_BUFFER_CLASSES, as_float, as_int
-from harness.run_record import read_yaml
-from harness.suggest import suggestion
-from harness.values import Loader, load_yaml, parse_value
+from harness.algorithms import registry
+from harness.algorithms.classes import get_algo
+from harness.algorithms.rules import REPLAY_BUFFER_CLASSES, ROLLOUT_BUFFER_CLASSES, as_float, as_int
+from harness.cli.errors import ConfigError, as_config_error, choice_error
+from harness.cli.suggest import suggestion
+from harness.config import normalization
+from harness.config.values import Loader, load_yaml, parse_value
+from harness.records.run_record import read_yaml
 from wrappers.factory import EnvSettings, check_env_kwargs
 from wrappers.registry import Modality, TaskSpec
 
@@ -67,7 +68,7 @@ OPTIMIZERS = ("Adam", "AdamW", "RMSprop", "SGD")
 def _generic(key: str, value: Any, default: Any) -> Any:
     # Keys without a rule are checked against the type of the constructor's default.
     if default is None:
-        # None gives no type to check against; every such key needs a rule (harness.rules).
+        # None gives no type to check against; every such key needs a rule (harness.algorithms.rules).
         raise ConfigError(f"hyperparameter {key} cannot be set from a hyperparameter file (no check for it)")
     if isinstance(default, bool):
         if not isinstance(value, bool):
@@ -245,7 +246,7 @@ def unknown_hyperparameter(algo: str, key: str, allowed: Iterable[str]) -> Confi
 
     A key another registered algorithm takes (``n_epochs`` on ``td3``) says which ones take it
     (and that they learn on-policy when ``algo`` does not, or the reverse); any other key gets the
-    allowed keys nearest by edit distance (:func:`harness.suggest.closest`), when one is near.
+    allowed keys nearest by edit distance (:func:`harness.cli.suggest.closest`), when one is near.
     The allowed keys come last: the list runs to hundreds of characters.
 
     :param algo: the ``--algo`` name.
@@ -282,7 +283,7 @@ def _algorithms_taking(key: str, algo: str) -> list[registry.AlgoSpec]:
 
 
 def _check_normalize(out: dict[str, Any], observation: str, default_gamma: Any) -> None:
-    # rl-zoo's normalize (harness.normalization); its string form becomes the mapping it spells.
+    # rl-zoo's normalize (harness.config.normalization); its string form becomes the mapping it spells.
     if "normalize" not in out and "normalize_kwargs" not in out:
         return
     gamma = out.get("gamma", default_gamma)

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from harness.errors import ConfigError, choice_error
+from harness.cli.errors import ConfigError, choice_error
 
 #: Entry-point groups this project reads.
 ALGORITHMS_GROUP = "rmbench.algorithms"
@@ -100,11 +100,11 @@ class AlgoSpec:
     :param stochastic: whether it acts by sampling a stochastic policy (hatched bars).
     :param off_policy: whether it learns from a replay buffer.
     :param observations: the observation kinds it takes, a subset of :data:`OBSERVATIONS`.
-    :param rules: ``"module:MAPPING"`` of hyperparameter key to rule (``harness.rules``); keys
+    :param rules: ``"module:MAPPING"`` of hyperparameter key to rule (``harness.algorithms.rules``); keys
         without a rule are checked against the type of the constructor's default.
     :param hyperparams: the package holding ``<protocol>/<name>.yml`` (``"hyperparams"`` for
         the built-ins; a plug-in ships its own files in its package).
-    :param sampler: ``"module:function"`` of its Optuna sampler (``harness.samplers``), or None
+    :param sampler: ``"module:function"`` of its Optuna sampler (``harness.algorithms.samplers``), or None
         when it cannot be tuned.
     :param in_paper: one of the RMBench paper's seven algorithms.
     :param source: the distribution that registered it (filled in when the registry loads).
@@ -210,9 +210,9 @@ def _builtin(
         stochastic=stochastic,
         off_policy=off_policy,
         observations=kw.pop("observations", OBSERVATIONS),
-        rules=f"harness.rules:{name.upper()}",
+        rules=f"harness.algorithms.rules:{name.upper()}",
         hyperparams="hyperparams",
-        sampler=f"harness.samplers:sample_{name}",
+        sampler=f"harness.algorithms.samplers:sample_{name}",
         **kw,
     )
 
@@ -278,7 +278,7 @@ def _load_spec(ep: importlib.metadata.EntryPoint, source: str) -> AlgoSpec:
         message = " ".join(str(exc).split())
         raise RegistryError(f"{what}: importing {ep.value!r} raised {type(exc).__name__}: {message}") from None
     if not isinstance(spec, AlgoSpec):
-        raise RegistryError(f"{what}: {ep.value} is not a harness.registry.AlgoSpec")
+        raise RegistryError(f"{what}: {ep.value} is not a harness.algorithms.registry.AlgoSpec")
     if spec.name != ep.name:
         raise RegistryError(f"{what} registers an AlgoSpec named {spec.name!r}")
     return spec

@@ -2,7 +2,7 @@
 
 Also the one place YAML files are read and records written: :func:`write_yaml` writes plain YAML,
 :func:`read_yaml` reads it back (and every other YAML file: ``done.yml``, ``latest.yml``, a run's
-``config.yml``, and, with ``harness.config``'s loader, hyperparameter and sweep files),
+``config.yml``, and, with ``harness.config.entries``'s loader, hyperparameter and sweep files),
 :func:`read_zoo_yaml` reads rl-zoo's Python-tagged ``config.yml``.
 """
 
@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from harness.errors import ConfigError
+from harness.cli.errors import ConfigError
 
 #: Distributions whose versions decide a result.
 VERSIONED = (
@@ -112,7 +112,7 @@ def project_path(path: str | Path) -> str:
     wherever it is installed; another file in the project is relative to it; any other file (a
     user's ``-conf``) is relative to the working directory.
     """
-    from harness import registry
+    from harness.algorithms import registry
 
     resolved = Path(path).resolve()
     packages = {spec.hyperparams for spec in registry.algorithms().values()}

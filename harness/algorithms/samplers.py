@@ -3,7 +3,7 @@
 A sampler writes hyperparameters in this project's YAML format (``gamma: 0.98``,
 ``policy_kwargs: {net_arch: [64, 64]}``, ``noise_type: normal``), never raw Optuna values like
 rl-zoo's ``one_minus_gamma`` or ``batch_size_pow``: what a trial trained with is exactly what
-``harness.config`` validates, what the exported YAML holds and what ``--trial-id`` replays.
+``harness.config.entries`` validates, what the exported YAML holds and what ``--trial-id`` replays.
 
 Keys given with ``-params`` are *pinned*: they are not searched (no Optuna parameter is
 suggested for them) and keep the given value. ``-params policy_kwargs:...`` pins the whole
@@ -123,7 +123,7 @@ ON_POLICY_NETS = {
     "big": {"pi": [400, 300], "vf": [400, 300]},
 }
 #: rl-zoo's ``normalize`` (VecNormalize) choices: state vectors may normalise observations,
-#: camera images never (harness.normalization), so pixel tasks choose reward scaling only.
+#: camera images never (harness.config.normalization), so pixel tasks choose reward scaling only.
 NORMALIZE_FEATURES: dict[str, Any] = {
     "off": False,
     "obs": {"norm_obs": True, "norm_reward": False},
@@ -284,7 +284,7 @@ def sample(algo: str, space: Space) -> dict[str, Any]:
 
     :raises ConfigError: for an algorithm without a sampler (its registry entry has none).
     """
-    from harness import registry
+    from harness.algorithms import registry
 
     registry.get(algo).load_sampler()(space)
     return space.values

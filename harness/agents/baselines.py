@@ -17,9 +17,9 @@ import gymnasium as gym
 import numpy as np
 
 import wrappers
-from harness.errors import choice_error
-from harness.rollout import EpisodeStats, FrameRecorder, Policy, play_episodes
-from harness.run_record import atomic_write_bytes
+from harness.agents.rollout import EpisodeStats, FrameRecorder, Policy, play_episodes
+from harness.cli.errors import choice_error
+from harness.records.run_record import atomic_write_bytes
 
 BASELINES = ("random", "zero")
 #: Where :func:`cached_baseline` keeps its files: ``$RMBENCH_CACHE_DIR/baselines``, else
@@ -93,7 +93,7 @@ def cache_dir() -> Path:
 def code_digest() -> str:
     """A digest of what a baseline's episodes depend on: the env wrappers, the episode loop and the simulator.
 
-    The source of ``wrappers/`` and of this module and ``harness.rollout``, and the installed
+    The source of ``wrappers/`` and of this module and ``harness.agents.rollout``, and the installed
     versions of :data:`_CODE_PACKAGES`; any change gives a new digest, so cached episodes are
     never reused across a change that could alter them.
     """

@@ -166,7 +166,7 @@ def os_error_line(exc: OSError) -> str:
     return f"{shown}: {reason}"
 
 
-#: Entry-point groups of this project's plug-ins (``harness.registry``) all start with this.
+#: Entry-point groups of this project's plug-ins (``harness.algorithms.registry``) all start with this.
 PLUGIN_GROUP_PREFIX = "rmbench."
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from harness.errors import ConfigError, choice_error
+from harness.cli.errors import ConfigError, choice_error
 
 #: ``--device`` values besides ``cuda:<index>``.
 DEVICES = ("auto", "cpu", "cuda")

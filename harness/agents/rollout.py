@@ -14,7 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from harness.errors import ConfigError, check_int, choice_error
+from harness.cli.errors import ConfigError, check_int, choice_error
 
 #: A policy maps one (unbatched) observation to one action.
 Policy = Callable[[Any], np.ndarray]

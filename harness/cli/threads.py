@@ -16,8 +16,8 @@ from __future__ import annotations
 from typing import Any
 
 import wrappers
-from harness import cli_args
-from harness.errors import check_int
+from harness.cli import flags as cli_args
+from harness.cli.errors import check_int
 from wrappers.registry import Modality, TaskSpec
 
 AUTO = 0

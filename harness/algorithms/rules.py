@@ -1,8 +1,8 @@
 """Hyperparameter rules: how each key of an entry is checked, per algorithm.
 
 A :data:`Rule` takes the key and the value as written and returns the value normalised (``4e5``
-to ``400000``) or raises :class:`~harness.errors.ConfigError` naming the key, the value and what
-is allowed. Each algorithm's :class:`~harness.registry.AlgoSpec` names its rule set here (or in
+to ``400000``) or raises :class:`~harness.cli.errors.ConfigError` naming the key, the value and what
+is allowed. Each algorithm's :class:`~harness.algorithms.registry.AlgoSpec` names its rule set here (or in
 its plug-in); a constructor argument without a rule is checked against the type of its default
 (a bool, int, float or string), and one whose default is None must have a rule, as None says
 nothing about the type (``tests/test_config.py`` checks both for every registered algorithm).
@@ -22,7 +22,7 @@ from stable_baselines3.common.buffers import DictRolloutBuffer, ReplayBuffer, Ro
 
 from drqv2.buffers import FrameStackReplayBuffer
 from drqv2.config import HYPERPARAM_CHECKS
-from harness.errors import ConfigError, as_config_error, check_int, choice_error
+from harness.cli.errors import ConfigError, as_config_error, check_int, choice_error
 
 NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
 #: Replay buffers a file may name in ``replay_buffer_class``.

@@ -26,11 +26,11 @@ from pathlib import Path
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
-from harness.errors import ConfigError
-from harness.train_args import DEFAULT_PROJECT as DEFAULT_PROJECT  # the flag's default
+from harness.cli.errors import ConfigError
+from harness.run.args import DEFAULT_PROJECT as DEFAULT_PROJECT  # the flag's default
 
 if TYPE_CHECKING:
-    from harness.train_args import TrainArgs
+    from harness.run.args import TrainArgs
 
 #: Where a run keeps its W&B run id, inside ``<run>/<task>/``.
 RUN_ID_FILE = "wandb_run_id.txt"
@@ -60,7 +60,7 @@ def check_mode() -> None:
 
     mode = os.environ.get("WANDB_MODE")
     if mode is not None and mode not in WANDB_MODES:
-        from harness.errors import choice_error
+        from harness.cli.errors import choice_error
 
         raise choice_error("the environment variable WANDB_MODE", mode, WANDB_MODES)
 
