@@ -138,7 +138,7 @@ DEBS = ("libegl1", "libglvnd0", "libopengl0", "libgl1", "libglx0", "libgles2")
 TRACE = """
 import json, sys, tempfile
 import wrappers, harness.train, harness.evaluate, drqv2, vpg, pytest, xdist
-import tests.test_gpu
+import tests.gpu.test_gpu
 sys.path.insert(0, "benchmarks")
 import drqv2_speed, drqv2_profile
 from harness.train import main
@@ -265,7 +265,17 @@ def check(pack: Path, python312: str, venv: Path) -> None:
     print(out.stdout[-2000:], out.stderr[-3000:], sep="\n")
     if out.returncode != 0:
         raise SystemExit("device_pack --check: the training in the clean Python 3.12 venv failed")
-    tests = [py, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_gpu.py", "tests/test_drqv2.py", "-x"]
+    tests = [
+        py,
+        "-m",
+        "pytest",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "tests/gpu/test_gpu.py",
+        "tests/drqv2/test_drqv2.py",
+        "-x",
+    ]
     # What the GPU check runs records no video, so the pack has no ffmpeg: the hub tests stay out.
     done = subprocess.run([*tests, "-k", "not learns and not hub"], cwd=ROOT, env=env, check=False)
     if done.returncode != 0:

@@ -38,7 +38,7 @@ step() {  # step NAME SECONDS COMMAND...: run one bounded step, its output into 
   tail -3 "$OUT/$name"
 }
 step system.txt 30 bash -c "nvidia-smi; $PY -c 'import torch, os; print(torch.__version__, torch.version.cuda, torch.cuda.get_device_name(0), os.cpu_count(), \"CPUs\")'"
-step gpu_tests.txt 90 $PY -m pytest -q -p no:cacheprovider -m gpu tests/test_gpu.py
+step gpu_tests.txt 90 $PY -m pytest -q -p no:cacheprovider -m gpu tests/gpu/test_gpu.py
 step speed.txt 100 $PY benchmarks/drqv2_speed.py --device cuda --repeats 2 --env-seconds 10
 step profile.txt 100 $PY benchmarks/drqv2_profile.py --device cuda --seed-steps 500 --train-steps 200 \
   --algos drqv2:reference-arithmetic drqv2 drqv2:pinned-prefetch sac

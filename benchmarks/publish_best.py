@@ -11,7 +11,7 @@ baselines). Then it plays the random and zero-action baselines on the same episo
 ``index.yml``: per folder the chosen seed and why, the sweep's final return of every seed, the
 published evaluation, the baselines, and whether the evaluation beats each baseline with
 non-overlapping 95% Student-t intervals over the episodes (the report's rule, one helper).
-``tests/test_published.py`` replays every folder and checks these claims.
+``tests/harness/agents/test_published.py`` replays every folder and checks these claims.
 
 ``--algos`` publishes only some algorithms again (their rows were trained again, say), and
 ``--folders`` only some folders (``<algo>-<task>``; ``--folders`` alone publishes none and only
@@ -151,7 +151,7 @@ def main() -> None:
     for entry in entries:
         for policy, stats in baselines[entry["task"]].items():
             entry[f"beats_{policy}"] = beats_interval(results_by_folder[entry["folder"]], stats["ci_high"])
-    # The CPU kind matters: a replay on another kind diverges (tests/test_published.py).
+    # The CPU kind matters: a replay on another kind diverges (tests/harness/agents/test_published.py).
     machine = run_record.machine()
     index = {
         "command": "python benchmarks/publish_best.py " + " ".join(sys.argv[1:]),

@@ -25,7 +25,7 @@ Numerics that differ from the reference's arithmetic (not its maths): ``compute_
 bfloat16 runs the convolutions under autocast; ``channels_last`` flattens the encoder's output in
 ``(H, W, C)`` order and the trunks read their (reference-ordered) weight in that order
 (:class:`~drqv2.policies.FeaturesLinear`), which changes only float32 summation order (trunk
-outputs within about 1e-6 relative of the reference's, ``tests/test_drqv2.py``).
+outputs within about 1e-6 relative of the reference's, ``tests/drqv2/test_drqv2.py``).
 
 Where SB3's loop differs by construction: the first update comes at agent step 2002 (SB3 trains
 once ``num_timesteps > learning_starts``), the reference's at 2000.

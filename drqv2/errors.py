@@ -16,7 +16,7 @@ def did_you_mean(value: str, choices: Iterable[str], n: int = 3) -> str:
     """Return a ``" Did you mean: 'a', 'b'?"`` suffix, or ``""`` when nothing is close.
 
     Not shared with ``harness.cli.errors`` or ``wrappers.errors`` on purpose: ``drqv2`` may import
-    neither package (``tests/test_layers.py``), and these few lines of difflib are cheaper than a
+    neither package (``tests/repo/test_layers.py``), and these few lines of difflib are cheaper than a
     fourth package that all three would depend on.
 
     :param value: the value the user gave.

@@ -5,7 +5,7 @@ A task is named by its short name: ``reach_site`` is the pixel (``_vision``) var
 gymnasium id (``rmbench/reach_site-v0``) resolve to the same task.
 
 The list is written out here rather than read from ``dm_control.manipulation`` so that it is a
-spec a reader can check; ``tests/test_registry.py`` asserts it equals dm_control's tags.
+spec a reader can check; ``tests/harness/algorithms/test_registry.py`` asserts it equals dm_control's tags.
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ _FEATURES_ONLY_TASKS: tuple[str, ...] = ("stack_3_bricks_random_order",)
 #: reassemble_5_bricks_random_order nondeterministic because it seeds the random state after
 #: the task is built, and that task draws its brick order at construction. We build the task
 #: with the seed (``manipulation.load(name, seed=seed)``), which makes it deterministic;
-#: ``tests/test_tasks.py::test_seeding`` checks every task, across processes too.
+#: ``tests/wrappers/test_tasks.py::test_seeding`` checks every task, across processes too.
 NONDETERMINISTIC_BASES: frozenset[str] = frozenset()
 
 

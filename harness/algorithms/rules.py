@@ -5,7 +5,7 @@ to ``400000``) or raises :class:`~harness.cli.errors.ConfigError` naming the key
 is allowed. Each algorithm's :class:`~harness.algorithms.registry.AlgoSpec` names its rule set here (or in
 its plug-in); a constructor argument without a rule is checked against the type of its default
 (a bool, int, float or string), and one whose default is None must have a rule, as None says
-nothing about the type (``tests/test_config.py`` checks both for every registered algorithm).
+nothing about the type (``tests/harness/config/test_entries.py`` checks both for every registered algorithm).
 
 Plug-in authors build theirs from :data:`COMMON`, :data:`ON_POLICY` or :data:`OFF_POLICY` and
 the rule constructors (:func:`integer`, :func:`number`, :func:`one_of`, :func:`optional`, ...).

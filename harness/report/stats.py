@@ -177,7 +177,7 @@ def t_interval(mean: float, sample_std: float, n: int, level: float = 0.95) -> t
     """Student-t interval of a mean from its sample std (ddof=1) and count (``(mean, mean)`` for n < 2).
 
     The project's one interval rule: the report's tables, the published agents' ``index.yml``
-    and ``tests/test_published.py`` all decide "beats a baseline" with it.
+    and ``tests/harness/agents/test_published.py`` all decide "beats a baseline" with it.
     """
     from scipy import stats
 

@@ -23,7 +23,7 @@ Resuming builds the run as ``-i <ckpt>/model.zip`` would (rl-zoo loads the repla
 it), then :func:`restore` puts back everything else; the random states are set last, in
 ``on_training_start``, after everything ``learn()`` does before its loop. On CPU with one
 thread, a run killed and resumed ends with the same parameters and monitor rows as a run that
-was never interrupted (``tests/test_sweep.py``).
+was never interrupted (``tests/harness/sweeps/test_sweep.py``).
 """
 
 from __future__ import annotations

@@ -222,7 +222,7 @@ class RunSpec:
     ) -> ResolvedRun:
         """This run resolved, from the entry its sweep file resolved (nothing read or checked again).
 
-        The same run as ``harness.train`` with :meth:`flags` (``tests/test_resolved.py``).
+        The same run as ``harness.train`` with :meth:`flags` (``tests/harness/run/test_resolved.py``).
         """
         flags = self.flags(
             sweep_root, num_threads=num_threads, track_all=track_all, continue_from=continue_from, from_step=from_step

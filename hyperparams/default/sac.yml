@@ -4,7 +4,7 @@
 # Replay: FrameStackReplayBuffer stores each 3x84x84 frame once (about 21.9 KB per transition;
 # SB3's buffer stores obs and next_obs, 127 KB), so SAC, TD3 and DDPG keep 800k transitions in
 # about 17.5 GB, as DrQ-v2 does (drqv2.yml), instead of the 50k (6.4 GB) SB3's buffer allowed.
-# Same samples as SB3's buffer (tests/test_frame_buffer.py), one-step returns.
+# Same samples as SB3's buffer (tests/drqv2/test_frame_buffer.py), one-step returns.
 default:
   n_timesteps: 500000
   policy: CnnPolicy

@@ -1,0 +1,1 @@
+"""Tests of the benchmark scripts (benchmarks/), on inputs whose results are known by hand."""

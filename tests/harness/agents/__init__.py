@@ -1,0 +1,1 @@
+"""Tests of harness/agents/ and the evaluate command: loading, playing, baselines, published agents."""

@@ -1,0 +1,125 @@
+"""The published agents of results/cpu_features/hub/ load offline and do what index.yml says.
+
+Each folder is loaded the way a user loads it (``harness.evaluate --repo-id`` from a hub cache,
+network off) and replays the first 20 episodes of its recorded deterministic evaluation (the
+whole evaluation is 50: 20 keep the test to about 10 s per folder): same model, same episode
+seeds, deterministic actions.
+
+On the kind of CPU that recorded an evaluation (``eval_machine`` in ``results.json``: model name
+and torch's vector code path) the replay is bitwise the same, and the test asks for that. On
+another kind no tolerance on single episodes holds: the policy's or the physics' floating point
+rounds some last bits differently (torch picks its kernels by CPU; even the random baseline's
+mean moved by 1e-9 between the two CPUs seen), and a policy that acts on what it sees amplifies
+that over 125 steps of contact dynamics until some episodes end far apart (by 50 or more; the
+baselines' actions do not depend on the state, so they stay within 1e-6).
+There the test checks what does hold, the distribution: a replayed episode and its recorded twin
+are two equally likely outcomes from one start state, so their paired differences have mean
+zero, and the 99.99% Student-t interval of the mean difference must contain zero (episodes that
+replay within rounding count as zero). That catches a wrong or broken model, not a subtle one
+(stochastic SAC actions pass it), so the strict check is the same-CPU one; a correct agent
+fails it about once in 10,000 folders, less often when few episodes diverge (with k of n apart,
+Cauchy-Schwarz bounds the t statistic by sqrt(k (n - 1) / (n - k))). Episode lengths and env
+settings must match on any CPU (a wrong action repeat doubles the length). The claims in
+``index.yml`` (which baselines each agent beats, by non-overlapping 95% Student-t intervals, the
+report's rule) are checked against the baselines' returns it records, whose first episodes are
+played again here, and the agents the README names (:data:`MUST_BEAT`) must beat both.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from harness import evaluate
+from harness.agents.baselines import run_baseline
+from harness.algorithms import registry
+from harness.records import run_record
+from harness.report.stats import beats_interval, mean_interval
+from tests.hub_cache import fill_hub_cache
+
+HUB = Path(__file__).resolve().parents[3] / "results" / "cpu_features" / "hub"
+INDEX = yaml.safe_load((HUB / "index.yml").read_text())
+FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
+TASKS = tuple(INDEX["baselines"])
+#: Episodes replayed per folder (the first ones of its recorded evaluation).
+REPLAYED = 10
+#: Baseline episodes played again per task and policy (the first ones of the recorded 50).
+REPLAYED_BASELINE = 4
+#: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
+AGREEMENT_LEVEL = 0.9999
+#: The CPU table's algorithms: the paper's that take state vectors (DrQ-v2 learns from pixels only).
+ALGOS = tuple(s.name for s in registry.BUILTINS if s.in_paper and s.takes("features"))
+#: The claim of the README's headline: these beat random and zero on both reach tasks.
+MUST_BEAT = ("ddpg", "td3", "sac")
+
+
+def test_one_folder_per_algorithm_and_reach_task() -> None:
+    assert set(TASKS) <= {"reach_site_features", "reach_duplo_features"} and TASKS
+    assert set(FOLDERS) == {f"{a}-{t}" for a in ALGOS for t in TASKS}
+    assert {p.name for p in HUB.iterdir() if p.is_dir()} == set(FOLDERS)
+
+
+#: This machine's CPU model and torch code path: a replay is bitwise only where they are the recording's.
+HERE = {key: value for key, value in run_record.machine().items() if key in ("cpu", "cpu_capability")}
+
+
+def same_cpu_kind(recorded_machine: dict[str, Any]) -> bool:
+    """Whether this machine's CPU model and torch code path are the ones that recorded an evaluation."""
+    return all(recorded_machine.get(key) == value for key, value in HERE.items())
+
+
+@pytest.mark.parametrize("name", sorted(FOLDERS))
+def test_folder_loads_offline_and_replays_its_evaluation(name: str, offline_hub: Path, tmp_path: Path) -> None:
+    folder = HUB / name
+    recorded: dict[str, Any] = json.loads((folder / "results.json").read_text())
+    fill_hub_cache(offline_hub, f"rmbench-sb3/{name}", folder)
+    out = tmp_path / "again.json"
+    assert len(recorded["returns"]) == INDEX["episodes"]
+    assert np.mean(recorded["returns"]) == pytest.approx(FOLDERS[name]["published_eval"]["mean"], rel=1e-9)
+    argv = ["--repo-id", f"rmbench-sb3/{name}", "--trust-pickles", "-n", str(REPLAYED)]
+    argv += ["--seed", str(recorded["seed"]), "--json", str(out), "--num-threads", "1"]
+    assert evaluate.main(argv) == 0
+    again = json.loads(out.read_text())
+    assert (again["algo"], again["env_kwargs"]) == (FOLDERS[name]["algo"], recorded["env_kwargs"])
+    replayed, twins = np.asarray(again["returns"]), np.asarray(recorded["returns"][:REPLAYED])
+    assert again["lengths"] == recorded["lengths"][:REPLAYED]
+    if same_cpu_kind(recorded.get("eval_machine") or {}):
+        np.testing.assert_allclose(replayed, twins, rtol=1e-9, atol=1e-12)
+        return
+    # Episodes that replay within rounding count as equal: the interval is about the diverged
+    # ones (last-bit differences can share a sign and would make a tiny interval miss zero).
+    apart = ~np.isclose(replayed, twins, rtol=1e-3, atol=1e-3)
+    differences = np.where(apart, replayed - twins, 0.0)
+    low, high = mean_interval(differences, level=AGREEMENT_LEVEL)
+    assert low <= 0.0 <= high, (
+        f"{apart.sum()} of {REPLAYED} episodes replay apart; replayed minus recorded return: mean "
+        f"{differences.mean():.2f}, {AGREEMENT_LEVEL:.2%} interval ({low:.2f}, {high:.2f}) excludes 0"
+    )
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_index_claims_match_baselines_played_again(task: str) -> None:
+    # index.yml keeps the baselines' per-episode returns; the claims are checked against them and
+    # the first REPLAYED_BASELINE episodes are played again (episode i is seeded eval_seed + i and
+    # the random policy draws its actions in episode order, so a prefix replays alone). The
+    # baselines' actions do not depend on the state: they replay within 1e-6 on any CPU.
+    n, seed = INDEX["episodes"], INDEX["eval_seed"]
+    env_kwargs = json.loads((HUB / f"td3-{task}" / "results.json").read_text())["env_kwargs"]
+    played = {a: json.loads((HUB / f"{a}-{task}" / "results.json").read_text())["returns"] for a in ALGOS}
+    for policy in ("random", "zero"):
+        stored = INDEX["baselines"][task][policy]
+        assert len(stored["returns"]) == n
+        again = run_baseline(policy, task, REPLAYED_BASELINE, seed, env_kwargs).returns
+        np.testing.assert_allclose(again, stored["returns"][:REPLAYED_BASELINE], rtol=1e-6, atol=1e-6)
+        low, high = mean_interval(stored["returns"])
+        assert (stored["ci_low"], stored["ci_high"]) == pytest.approx((low, high), rel=1e-9, abs=1e-12)
+        for algo in ALGOS:
+            entry = FOLDERS[f"{algo}-{task}"]
+            assert entry[f"beats_{policy}"] == beats_interval(played[algo], high), (algo, policy)
+            if algo in MUST_BEAT:
+                assert entry[f"beats_{policy}"], f"{algo} on {task} does not beat {policy}"

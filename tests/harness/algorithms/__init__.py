@@ -1,0 +1,1 @@
+"""Tests of harness/algorithms/: the registry, plug-ins, rules."""

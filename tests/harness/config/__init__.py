@@ -1,0 +1,1 @@
+"""Tests of harness/config/: hyperparameter entries, values, normalisation."""

@@ -1,0 +1,1 @@
+"""Tests of harness/records/: run records, YAML, atomic writes, Optuna storages."""

@@ -1,0 +1,1 @@
+"""Tests of harness/report/: tables, curves, inputs, one run, the reference check."""

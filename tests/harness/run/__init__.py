@@ -1,0 +1,1 @@
+"""Tests of harness/run/ and the train command: resolving, training, tracking, resuming."""

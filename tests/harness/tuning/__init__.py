@@ -1,0 +1,1 @@
+"""Tests of harness/tuning/: the Optuna study of -optimize."""

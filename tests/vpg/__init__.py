@@ -1,0 +1,1 @@
+"""Tests of vpg/: the algorithm against Spinning Up's arithmetic."""
