@@ -32,7 +32,7 @@ from typing import Any
 import yaml
 
 from harness.algorithms import registry
-from harness.sweep import KIND_TASKS, row_sources
+from harness.sweeps.plan import KIND_TASKS, row_sources
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEEDS = ROOT / "harness" / "data" / "speeds.yml"

@@ -40,21 +40,16 @@ from typing import Any
 
 from harness.cli.errors import check_int, choice_error, run_cli
 from harness.cli.flags import HelpFormatter, add_flags, flag, from_namespace
-from harness.config.values import load_yaml
-from harness.records import run_record
+from harness.sweeps.collect import collect
+from harness.sweeps.plan import KIND_TASKS, SPEEDS_FILE, load_speeds, measured_on, row_sources, speed_row
 from harness.sweeps.spec import Sweep, SweepError, load_sweep, parse_only, select, speed_digest
 from harness.sweeps.state import (
-    DONE,
-    FINGERPRINT,
     RunState,
     check_fingerprints,
     new_sweep_root,
     require_folder_free,
     run_state,
 )
-
-SPEEDS_FILE = Path(__file__).resolve().parent / "data" / "speeds.yml"
-
 
 #: The devices ``plan`` has speed rows for (``harness/data/speeds.yml``).
 PLAN_DEVICES = ("cpu", "cuda")
@@ -350,60 +345,6 @@ def _status_row(s: RunState) -> str:
     return f"{s.spec.run_id:<44} {s.status:<12} {steps:>17} {speed:>8} {_format_duration(s.eta_s):>8}  {s.detail}"
 
 
-def load_speeds(path: Path) -> dict[str, Any]:
-    """The measured-speeds table (see ``benchmarks/sweep_speeds.py``)."""
-    data = load_yaml(path)
-    if not isinstance(data, dict) or "speeds" not in data:
-        raise SweepError(f"{path} is not a speeds table (no 'speeds' key)")
-    return data
-
-
-#: The task each observation kind's speed row is measured on (``benchmarks/sweep_speeds.py``).
-KIND_TASKS = {"features": "reach_site_features", "pixels": "reach_site"}
-
-
-def _speed_row(rows: dict[str, Any], protocol: str, task: str, kind: str, algo: str) -> tuple[float | None, str]:
-    """The speed measured for ``task`` itself, else for its observation kind, and that row's middle key."""
-    by_protocol = rows.get(protocol) or {}
-    for where in (task, kind):
-        speed = (by_protocol.get(where) or {}).get(algo)
-        if speed:
-            return float(speed), where
-    return None, ""
-
-
-def row_sources(table: dict[str, Any], device: str) -> dict[str, dict[str, Any]]:
-    """The measurement (a ``sources`` item) behind each row of ``device``, by row key.
-
-    The last measurement of a row wins, as in the table's ``speeds``.
-    """
-    found: dict[str, dict[str, Any]] = {}
-    for source in table.get("sources", []):
-        if source.get("device") == device:
-            for key in source.get("rows", []):
-                found[key] = source
-    return found
-
-
-def _measured_on(row: dict[str, Any], where: str, task: str, digests: set[str], bundled: str) -> tuple[str, bool]:
-    """How far a measured row is from these runs, and whether measuring the bundled entry would help.
-
-    :param row: the row's recorded ``task`` and ``digest`` (empty for rows measured before they were).
-    :param where: the row's middle key: an observation kind or a task.
-    :param digests: the runs' ``speed_digest``.
-    :param bundled: the ``speed_digest`` of the protocol's bundled entry for ``task`` (what
-        ``sweep_speeds.py`` trains): a row that matches it is as close as a measurement gets.
-    """
-    measured_task = row.get("task") or KIND_TASKS.get(where, where)
-    if "digest" not in row:
-        return f"{measured_task}, entry not recorded", True
-    if measured_task == task and digests == {row["digest"]}:
-        return "this task and entry", False
-    if measured_task == task and row["digest"] == bundled:
-        return "this task, bundled entry (this sweep's params differ)", False
-    return f"{measured_task}, {'same' if digests == {row['digest']} else 'other'} entry", True
-
-
 def command_plan(args: PlanArgs) -> int:
     """``plan``: the sweep's size and its cost at measured speeds.
 
@@ -434,7 +375,7 @@ def command_plan(args: PlanArgs) -> int:
         key = f"{protocol}/{kind if KIND_TASKS[kind] == task else task}/{algo}"
         agent = sum(r.n_timesteps for r in runs)
         control = sum(r.n_timesteps * r.action_repeat for r in runs)
-        speed, where = _speed_row(rows, protocol, task, kind, algo)
+        speed, where = speed_row(rows, protocol, task, kind, algo)
         if speed:
             hours = agent / speed / 3600
             total_hours += hours
@@ -444,7 +385,7 @@ def command_plan(args: PlanArgs) -> int:
             row_key = f"{protocol}/{where}/{algo}"
             # What the row trained (task, digest); rows measured before that was recorded have none.
             row = (sources.get(row_key, {}).get("entries") or {}).get(row_key) or {}
-            measured, measure_again = _measured_on(row, where, task, digests, bundled)
+            measured, measure_again = measured_on(row, where, task, digests, bundled)
             if measure_again:
                 to_measure.append(key)
         else:
@@ -473,98 +414,19 @@ def command_plan(args: PlanArgs) -> int:
     return 0
 
 
-#: What ``collect`` leaves behind: models, replay buffers, checkpoints, locks, heartbeats, logs.
-#: Not copied: models and buffers (large), live files, and W&B's local files (logs naming local
-#: paths; `wandb sync` uploads them from the run folder).
-LARGE_OR_LIVE = ("*.zip", "*.pkl", "resume", "lock", "progress.yml", "console.log", "wandb")
-
-
 def command_collect(args: CollectArgs) -> int:
     """``collect``: copy every finished run's records, config, monitor and evaluations."""
-    import shutil
-
     sweep = load_sweep(args.sweep)
-    root = _root(args.log_folder, sweep)
     target = Path(args.to) / sweep.name
-    if target.resolve().is_relative_to(root.resolve()):
-        # A copy inside the sweep folder would be read as more runs of it (a seed counted twice).
-        raise SweepError(f"--to {args.to}: {target} is inside the sweep folder {root}; collect to a folder outside it")
-    ignore = [p for p in LARGE_OR_LIVE if not (args.keep_models and p == "*.zip")]
-    pending: list[tuple[Path, Path]] = []
-    unfinished = 0
-    for state in (run_state(r, root) for r in sweep.runs):
-        if state.status != "done":
-            # A run still training (or stopped) has records, monitor rows and evaluations so
-            # far; its run.yml says so, and the report skips it until it is done.
-            if not (args.include_unfinished and state.status in ("running", "interrupted")):
-                continue
-            unfinished += 1
-        destination = state.spec.folder(target)
-        if _collected(state.folder, destination, args.keep_models):
-            continue
-        # Every destination is checked before anything is copied: a refusal changes nothing.
-        _require_same_run(state.folder, destination, args.to)
-        pending.append((state.folder, destination))
-    copied = 0
-    for source, destination in pending:
-        shutil.copytree(source, destination, ignore=shutil.ignore_patterns(*ignore), dirs_exist_ok=True)
-        for command in destination.glob("*/command.txt"):
-            # Runs started before commands were recorded as "python ..." name the interpreter's path.
-            words = command.read_text().split(" ")
-            if words and Path(words[0]).is_absolute():
-                command.write_text(" ".join(["python", *words[1:]]))
-        copied += 1
+    copied, unfinished = collect(
+        sweep, _root(args.log_folder, sweep), target, args.to, args.keep_models, args.include_unfinished
+    )
     print(
         f"copied {copied - unfinished} finished runs"
         + (f" and {unfinished} unfinished" if unfinished else "")
         + f" to {target}"
     )
     return 0
-
-
-def _run_identity(folder: Path) -> dict[str, Any]:
-    """What names a sweep's run: the sweep, the run and its fingerprint (``sweep_run.yml``), or ``{}``.
-
-    Not the whole file: its ``train_command`` names the log folder, which a moved sweep changes.
-    """
-    record = run_record.read_mapping(folder / FINGERPRINT, missing_ok=True)
-    return {key: record[key] for key in ("sweep", "run", "fingerprint") if key in record}
-
-
-def _require_same_run(source: Path, destination: Path, to: str) -> None:
-    """Refuse to collect ``source`` into a ``destination`` folder that holds another run.
-
-    Copying over it would replace that run's records and keep its models (``collect`` copies
-    none without ``--keep-models``): a folder whose files disagree. Missing, empty, or a copy of
-    this same run (same ``sweep_run.yml`` identity; same ``done.yml`` once it has one) is fine.
-
-    :raises SweepError: naming ``destination`` and what differs.
-    """
-    if not destination.exists():
-        return
-    if not destination.is_dir():
-        raise SweepError(f"--to {to}: {destination} exists and is not a folder")
-    if not any(destination.iterdir()):
-        return
-    theirs = _run_identity(destination)
-    if not theirs:
-        why = f"no {FINGERPRINT}: not a run collected from a sweep"
-    elif theirs != _run_identity(source):
-        why = f"its {FINGERPRINT} names another run or other settings than {source / FINGERPRINT}"
-    elif (destination / DONE).is_file() and (destination / DONE).read_bytes() != (source / DONE).read_bytes():
-        why = f"its {DONE} differs from {source / DONE}: another training of this run"
-    else:
-        return
-    raise SweepError(f"--to {to}: {destination} holds another run ({why}); move it away or collect to another folder")
-
-
-def _collected(source: Path, destination: Path, keep_models: bool) -> bool:
-    """Whether ``destination`` already holds this finished run (and, with ``keep_models``, its models)."""
-    done = destination / "done.yml"
-    if not done.is_file() or done.read_bytes() != (source / "done.yml").read_bytes():
-        return False
-    # Models asked for after the records were collected: copy again.
-    return not keep_models or all((destination / model.name).is_file() for model in source.glob("*.zip"))
 
 
 def _dispatch(namespace: argparse.Namespace) -> int:
