@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from harness.agents import loading as agents
-from harness.evaluate import DEFAULT_SEED
+from harness.agents.evaluation import DEFAULT_SEED
 
 #: Steps at the end of an episode left out of the averages (their targets are mostly bootstrap).
 TAIL = 25

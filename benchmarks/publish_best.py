@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from harness.evaluate import DEFAULT_SEED
+from harness.agents.evaluation import DEFAULT_SEED
 from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
 from harness.sweeps.spec import load_sweep
@@ -92,7 +92,7 @@ def main() -> None:
     from harness.agents.baselines import run_baseline
 
     if args.cards_only:
-        from harness.push_to_hub import rewrite_card
+        from harness.agents.hub import rewrite_card
 
         index = run_record.read_mapping(args.out / "index.yml")
         for entry in index["folders"]:
@@ -166,7 +166,7 @@ def main() -> None:
     }
     run_record.write_yaml(args.out / "index.yml", index)
     print(f"wrote {args.out / 'index.yml'}")
-    from harness.push_to_hub import rewrite_card
+    from harness.agents.hub import rewrite_card
 
     for entry in entries:  # each card says why its seed was published, and against what
         rewrite_card(args.out / entry["folder"], args.org + "/" + entry["folder"], selection_text(entry, index))

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import wrappers  # first: sets MUJOCO_GL and the import order before dm_control loads
 from harness.agents.baselines import run_baseline
-from harness.cli import flags as cli_args
+from harness.cli import flags
 from harness.cli.errors import run_cli
 from harness.cli.flags import flag
 
@@ -29,7 +29,7 @@ class Args:
 
 def parse_args(argv: list[str] | None = None) -> Args:
     """Parse the demo's flags."""
-    return cli_args.parse_args(Args, cli_args.build_parser(Args, None, __doc__.splitlines()[0]), argv)
+    return flags.parse_args(Args, flags.build_parser(Args, None, __doc__.splitlines()[0]), argv)
 
 
 def build_all() -> None:

@@ -16,7 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 import wrappers
-from harness.cli import flags as cli_args
+from harness.cli import flags
 from harness.cli.errors import check_int
 from wrappers.registry import Modality, TaskSpec
 
@@ -27,7 +27,7 @@ HELP = "torch threads: 0 = auto (1 for _features tasks, torch's default for pixe
 
 def flag() -> Any:
     """The ``--num-threads`` field of a CLI's arguments dataclass (default: auto)."""
-    return cli_args.flag("--num-threads", default=AUTO, help=HELP)
+    return flags.flag("--num-threads", default=AUTO, help=HELP)
 
 
 def check(value: object) -> int:

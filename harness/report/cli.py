@@ -33,7 +33,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.cli import flags as cli_args
+from harness.cli import flags
 from harness.cli.errors import ConfigError, check_int, run_cli
 from harness.cli.flags import flag, parse_args
 from harness.report.build import build_report
@@ -120,7 +120,7 @@ class Args:
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI, generated from :class:`Args`."""
-    return cli_args.build_parser(Args, "python -m harness.report", __doc__.splitlines()[0])
+    return flags.build_parser(Args, "python -m harness.report", __doc__.splitlines()[0])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -15,8 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from harness.algorithms import registry
-from harness.cli import flags as cli_args
-from harness.cli import threads
+from harness.cli import flags, threads
 from harness.cli.flags import flag
 from harness.config.entries import PROTOCOLS
 
@@ -127,7 +126,7 @@ class TrainArgs:
     @classmethod
     def from_namespace(cls, namespace: argparse.Namespace) -> TrainArgs:
         """The flags argparse parsed (``build_parser().parse_args(argv)``)."""
-        return cli_args.from_namespace(cls, namespace)
+        return flags.from_namespace(cls, namespace)
 
     def as_namespace(self, **changes: Any) -> argparse.Namespace:
         """The flags as argparse's ``Namespace`` (what rl-zoo's ``ExperimentManager`` keeps)."""
@@ -135,9 +134,9 @@ class TrainArgs:
 
     def to_argv(self) -> list[str]:
         """The command-line arguments that parse back to these flags (those off their defaults)."""
-        return cli_args.to_argv(self)
+        return flags.to_argv(self)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI, generated from :class:`TrainArgs`: flag for flag as ``rl_zoo3.train`` where they overlap."""
-    return cli_args.build_parser(TrainArgs, "python -m harness.train", DESCRIPTION)
+    return flags.build_parser(TrainArgs, "python -m harness.train", DESCRIPTION)

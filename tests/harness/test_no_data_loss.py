@@ -18,6 +18,7 @@ import pytest
 import yaml
 
 from harness import push_to_hub, sweep
+from harness.agents import hub
 from harness.sweeps.spec import load_sweep
 from tests.sweep_helpers import write_sweep
 
@@ -106,16 +107,16 @@ def test_push_to_hub_refuses_a_folder_with_other_files_or_a_file(
 
 def test_a_folder_push_to_hub_wrote_is_rewritten_keeping_what_it_did_not_write(tmp_path: Path) -> None:
     out = tmp_path / "hub"
-    files = ["sac-x.zip", *push_to_hub.HUB_FILES]
-    push_to_hub.prepare_output_dir(out, files)
+    files = ["sac-x.zip", *hub.HUB_FILES]
+    hub.prepare_output_dir(out, files)
     for name in ("sac-x.zip", "results.json", "README.md"):
         (out / name).write_text(name)
     (out / "notes.txt").write_text("the user's")
     # Written again for another algorithm: the earlier model zip goes (two models would be
     # ambiguous), the user's file stays.
-    push_to_hub.prepare_output_dir(out, ["td3-x.zip", *push_to_hub.HUB_FILES])
-    assert sorted(p.name for p in out.iterdir()) == [push_to_hub.MARKER, "notes.txt"]
-    marker = yaml.safe_load((out / push_to_hub.MARKER).read_text())
+    hub.prepare_output_dir(out, ["td3-x.zip", *hub.HUB_FILES])
+    assert sorted(p.name for p in out.iterdir()) == [hub.MARKER, "notes.txt"]
+    marker = yaml.safe_load((out / hub.MARKER).read_text())
     assert marker["files"][0] == "td3-x.zip"
 
 
@@ -125,15 +126,15 @@ def test_a_hub_folder_written_before_the_marker_is_recognised(tmp_path: Path) ->
     out.mkdir()
     for name in ("ddpg-x.zip", "README.md", "results.json", "config.yml", "run.yml", "env_kwargs.yml"):
         (out / name).write_text(name)
-    push_to_hub.prepare_output_dir(out, ["ddpg-x.zip", *push_to_hub.HUB_FILES])
-    assert [p.name for p in out.iterdir()] == [push_to_hub.MARKER]
+    hub.prepare_output_dir(out, ["ddpg-x.zip", *hub.HUB_FILES])
+    assert [p.name for p in out.iterdir()] == [hub.MARKER]
     # With one file more it is not recognisably ours: refused, nothing removed.
     for name in ("ddpg-x.zip", "README.md", "results.json", "0.monitor.csv"):
         (out / name).write_text(name)
-    (out / push_to_hub.MARKER).unlink()
+    (out / hub.MARKER).unlink()
     before = hashes(out)
-    with pytest.raises(push_to_hub.OutputFolderError, match="is a run folder"):
-        push_to_hub.prepare_output_dir(out, ["ddpg-x.zip"])
+    with pytest.raises(hub.OutputFolderError, match="is a run folder"):
+        hub.prepare_output_dir(out, ["ddpg-x.zip"])
     assert hashes(out) == before
 
 

@@ -67,7 +67,7 @@ SIGNATURES: list[tuple[type, str, list[str], str]] = [
     (ExperimentManager, "_save_config", ["self", "saved_hyperparams"], "harness/run/experiment.py (override)"),
     (ExperimentManager, "setup_experiment", ["self"], "harness/train.py"),
     (ExperimentManager, "save_trained_model", ["self", "model"], "harness/train.py"),
-    (BaseAlgorithm, "_wrap_env", ["env", "verbose", "monitor_wrapper"], "harness/evaluate.py check_spaces"),
+    (BaseAlgorithm, "_wrap_env", ["env", "verbose", "monitor_wrapper"], "harness/agents/loading.py check_spaces"),
     (
         BaseAlgorithm,
         "_update_current_progress_remaining",
@@ -161,7 +161,7 @@ def test_wrap_env_behaviour() -> None:
     env = gym.make("Pendulum-v1")
     wrapped = BaseAlgorithm._wrap_env(env, verbose=0, monitor_wrapper=False)
     if not isinstance(wrapped, VecEnv) or wrapped.observation_space != env.observation_space:
-        _broken("stable_baselines3.BaseAlgorithm._wrap_env", "harness/evaluate.py", f"returned {wrapped!r}")
+        _broken("stable_baselines3.BaseAlgorithm._wrap_env", "harness/agents/loading.py", f"returned {wrapped!r}")
     wrapped.close()
 
 

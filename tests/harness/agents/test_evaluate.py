@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from harness import evaluate, push_to_hub
+from harness.agents import evaluation, hub
 from harness.agents import loading as agents
 from harness.agents.baselines import run_baseline
 from harness.cli.errors import ConfigError
@@ -52,16 +53,16 @@ def test_run_folder_paths_load_the_final_best_and_checkpoint_models(logs: Path) 
     assert ckpt.model_path == run_dir(logs) / "rl_model_100_steps.zip"
     last = agents.from_run_folder("td3", TASK, logs, load_last_checkpoint=True)
     assert last.model_path == run_dir(logs) / "rl_model_200_steps.zip"  # 200 > 100, not sorted as text
-    result = evaluate.evaluate(final, 2, seed=5)
+    result = evaluation.evaluate(final, 2, seed=5)
     assert len(result.stats.returns) == 2
     assert result.stats.lengths == (125, 125)
 
 
 def test_evaluation_is_deterministic_and_episode_seeds_are_seed_plus_i(logs: Path) -> None:
     source = agents.from_run_folder("td3", TASK, logs)
-    two = evaluate.evaluate(source, 2, seed=10)
-    again = evaluate.evaluate(source, 2, seed=10)
-    second = evaluate.evaluate(source, 1, seed=11)
+    two = evaluation.evaluate(source, 2, seed=10)
+    again = evaluation.evaluate(source, 2, seed=10)
+    second = evaluation.evaluate(source, 1, seed=11)
     assert two.stats == again.stats
     assert two.stats.returns[1] == second.stats.returns[0]
 
@@ -105,11 +106,11 @@ def test_bare_model_file_needs_algo_and_env(logs: Path, tmp_path: Path, capsys: 
 def test_video_has_one_frame_per_step_plus_the_reset_at_the_requested_size(logs: Path, tmp_path: Path) -> None:
     source = agents.from_run_folder("td3", TASK, logs)
     fast = {"render_quality": "fast"}  # rendering is the cost here; quality does not change the spaces
-    mp4 = evaluate.evaluate(source, 2, env_overrides=fast, video=tmp_path / "a.mp4", video_episodes=1, video_size=64)
+    mp4 = evaluation.evaluate(source, 2, env_overrides=fast, video=tmp_path / "a.mp4", video_episodes=1, video_size=64)
     frames = iio.imread(tmp_path / "a.mp4")
     assert mp4.video_frames == 126 == len(frames)  # 125 steps + the first frame
     assert frames.shape[1:] == (64, 64, 3)
-    gif = evaluate.evaluate(
+    gif = evaluation.evaluate(
         source, 2, env_overrides=fast, video=tmp_path / "b.gif", video_episodes=2, video_size=32, video_max_frames=140
     )
     frames = iio.imread(tmp_path / "b.gif")
@@ -165,25 +166,25 @@ def test_push_to_hub_writes_the_folder_and_evaluate_loads_it_offline(
 
 def test_evaluate_says_when_the_recorded_episodes_differ(logs: Path, tmp_path: Path) -> None:
     source = agents.from_run_folder("td3", TASK, logs)
-    folder = push_to_hub.write_hub_folder(source, "me/x", tmp_path / "hub", n_eval_episodes=2, video_length=0)
+    folder = hub.write_hub_folder(source, "me/x", tmp_path / "hub", n_eval_episodes=2, video_length=0)
     recorded = json.loads((folder / "results.json").read_text())
     recorded["returns"] = [r + 1.0 for r in recorded["returns"]]
     recorded["eval_machine"] = {"cpu": "Some Other CPU", "cpu_capability": "AVX512"}
     (folder / "results.json").write_text(json.dumps(recorded))
-    result = evaluate.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 2)
-    note = evaluate.recorded_note(result)
+    result = evaluation.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 2)
+    note = evaluation.recorded_note(result)
     assert note is not None and "differ from the recorded ones" in note
     assert "Some Other CPU (AVX512), this machine is" in note and "distribution of returns" in note
-    other_seed = evaluate.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 1, seed=5)
-    assert "other episodes" in str(evaluate.recorded_note(other_seed))
+    other_seed = evaluation.evaluate(agents.from_model_file(folder / f"td3-{TASK}.zip"), 1, seed=5)
+    assert "other episodes" in str(evaluation.recorded_note(other_seed))
     # Equal returns are not enough (they are often 0 here): lengths and settings are compared first.
     recorded["returns"] = list(result.stats.returns)
     recorded["lengths"] = [length // 2 for length in result.stats.lengths]
     (folder / "results.json").write_text(json.dumps(recorded))
-    assert "last [125] agent steps here and [62] there" in str(evaluate.recorded_note(result))
+    assert "last [125] agent steps here and [62] there" in str(evaluation.recorded_note(result))
     recorded["env_kwargs"] = {**recorded["env_kwargs"], "action_repeat": 4}
     (folder / "results.json").write_text(json.dumps(recorded))
-    assert "other env settings (action_repeat 4 there, 2 here)" in str(evaluate.recorded_note(result))
+    assert "other env settings (action_repeat 4 there, 2 here)" in str(evaluation.recorded_note(result))
 
 
 def test_load_best_of_a_run_that_never_evaluated_says_why(tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 
 from harness import demo, evaluate, push_to_hub, sweep
-from harness.cli import flags as cli_args
+from harness.cli import flags
 from harness.cli.flags import add_flags, build_parser, flag, flags_of, to_argv
 from harness.report import cli as report_cli
 from harness.run import args as train_args
@@ -55,10 +55,10 @@ def test_the_field_types_and_defaults_make_the_arguments() -> None:
 
 def test_parsing_fills_the_dataclass_and_to_argv_goes_back() -> None:
     parser = build_parser(Example, "prog", "an example")
-    parsed = cli_args.parse_args(Example, parser, ["p", "--name", "n", "-c", "5", "--items", "a", "b", "--left"])
+    parsed = flags.parse_args(Example, parser, ["p", "--name", "n", "-c", "5", "--items", "a", "b", "--left"])
     assert parsed == Example(path="p", name="n", count=5, items=["a", "b"], left=True)
     assert to_argv(parsed) == ["p", "--name", "n", "-c", "5", "--items", "a", "b", "--left"]
-    assert cli_args.parse_args(Example, parser, to_argv(parsed)) == parsed
+    assert flags.parse_args(Example, parser, to_argv(parsed)) == parsed
 
 
 def test_groups_and_exclusive_flags_are_kept(capsys: pytest.CaptureFixture[str]) -> None:

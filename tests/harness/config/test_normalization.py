@@ -15,7 +15,8 @@ import pytest
 import yaml
 
 import wrappers
-from harness import evaluate, push_to_hub
+from harness import evaluate
+from harness.agents import evaluation, hub
 from harness.agents import loading as agents
 from harness.cli.errors import ConfigError
 from harness.config.entries import resolve_hyperparams
@@ -122,8 +123,8 @@ def test_each_model_finds_its_own_statistics(normalised_run: Path) -> None:
 
 def test_evaluation_plays_with_the_frozen_statistics(normalised_run: Path) -> None:
     source = agents.from_run_folder("ppo", TASK, normalised_run.parent.parent)
-    result = evaluate.evaluate(source, 2, seed=7)
-    assert evaluate.evaluate(source, 2, seed=7).stats == result.stats
+    result = evaluation.evaluate(source, 2, seed=7)
+    assert evaluation.evaluate(source, 2, seed=7).stats == result.stats
     stats = agents.load_stats(source)
     assert stats.training is False and stats.norm_reward is False
     # Without the statistics the same model plays other actions: they are really used.
@@ -148,14 +149,14 @@ def test_missing_statistics_are_a_one_line_error(normalised_run: Path, tmp_path:
 
 def test_hub_folder_carries_vec_normalize_and_loads_back(normalised_run: Path, tmp_path: Path) -> None:
     source = agents.from_run_folder("ppo", TASK, normalised_run.parent.parent)
-    out = push_to_hub.write_hub_folder(source, "me/ppo-reach", tmp_path / "hub", n_eval_episodes=2, video_length=0)
+    out = hub.write_hub_folder(source, "me/ppo-reach", tmp_path / "hub", n_eval_episodes=2, video_length=0)
     assert (out / "vec_normalize.pkl").read_bytes() == (normalised_run / TASK / "vecnormalize.pkl").read_bytes()
-    hub = agents.from_model_file(out / f"ppo-{TASK}.zip")
-    assert hub.stats == out / "vec_normalize.pkl"
-    assert evaluate.evaluate(hub, 2, seed=7).stats == evaluate.evaluate(source, 2, seed=7).stats
+    published = agents.from_model_file(out / f"ppo-{TASK}.zip")
+    assert published.stats == out / "vec_normalize.pkl"
+    assert evaluation.evaluate(published, 2, seed=7).stats == evaluation.evaluate(source, 2, seed=7).stats
     (out / "vec_normalize.pkl").unlink()
     with pytest.raises(ConfigError, match=r"vec_normalize\.pkl' is missing"):
-        evaluate.evaluate(agents.from_model_file(out / f"ppo-{TASK}.zip"), 1)
+        evaluation.evaluate(agents.from_model_file(out / f"ppo-{TASK}.zip"), 1)
 
 
 def test_continuing_loads_the_statistics_and_refuses_a_run_without_them(normalised_run: Path, tmp_path: Path) -> None:
@@ -195,7 +196,7 @@ def test_rl_zoos_own_loader_plays_a_normalised_run(normalised_run: Path) -> None
         done = bool(dones[0])
         total += float(infos[0]["episode"]["r"]) if done else 0.0
     env.close()
-    ours = evaluate.evaluate(agents.from_run_folder("ppo", TASK, normalised_run.parent.parent), 1, seed=11)
+    ours = evaluation.evaluate(agents.from_run_folder("ppo", TASK, normalised_run.parent.parent), 1, seed=11)
     assert total == pytest.approx(ours.stats.returns[0], abs=1e-4)
 
 
@@ -217,7 +218,7 @@ def test_statistics_beside_a_model_are_never_silently_dropped(
     assert source.stats == copy / TASK / "vecnormalize.pkl"
     assert "using" in capsys.readouterr().err
     reference = agents.from_run_folder("ppo", TASK, normalised_run.parent.parent)
-    assert evaluate.evaluate(source, 1, seed=7).stats == evaluate.evaluate(reference, 1, seed=7).stats
+    assert evaluation.evaluate(source, 1, seed=7).stats == evaluation.evaluate(reference, 1, seed=7).stats
 
 
 def test_statistics_of_another_shape_are_refused_naming_both(
@@ -229,9 +230,9 @@ def test_statistics_of_another_shape_are_refused_naming_both(
     real = agents.load_stats(source)
     # Another task's statistics: three more observation entries than this model takes.
     other = SimpleNamespace(obs_rms=SimpleNamespace(mean=np.zeros(real.obs_rms.mean.shape[0] + 3)))
-    monkeypatch.setattr(evaluate, "load_stats", lambda _source: other)
+    monkeypatch.setattr(evaluation, "load_stats", lambda _source: other)
     with pytest.raises(ConfigError, match=r"normalises observations of shape \(\d+,\), but .* takes \(\d+,\)"):
-        evaluate.evaluate(source, 1)
+        evaluation.evaluate(source, 1)
 
 
 def test_continuing_with_other_normalize_kwargs_applies_them(normalised_run: Path, tmp_path: Path) -> None:
