@@ -116,7 +116,7 @@ def evaluate(
             if stats is not None:
                 from harness.config import normalization
 
-                normalization.check_matches(stats, model, str(source.stats), source.origin)
+                normalization.check_matches(stats, model, str(source.stats), source.origin, source.task)
             policy = model_policy(model, stats, deterministic)
         recorder = FrameRecorder(video_episodes, video_max_frames) if video_path else None
         stats = play_episodes(env, policy, n_episodes, seed, recorder)

@@ -21,7 +21,10 @@ What differs from rl-zoo, and why:
   ``best_model.zip``; rl-zoo overwrites the best model's copy at the end, its issue #278),
   ``vec_normalize.pkl`` in a hub folder (rl-zoo's hub name), and the exact-resume checkpoints;
 - a model whose run normalised but whose statistics are missing is refused with the path it
-  looked for, never played unnormalised.
+  looked for, never played unnormalised;
+- the statistics name their task (:data:`TASK_ATTR`, kept inside SB3's pickle, so every copy
+  carries it): another task's statistics are refused even where their shape fits the model.
+  Files written before the tag, or by rl-zoo itself, carry none and are checked by shape only.
 
 Monitor files, evaluations and reports always see the env's raw rewards: ``VecNormalize``
 sits outside the monitor, and evaluation envs never normalise rewards.
@@ -41,6 +44,9 @@ STATS_FILE = "vecnormalize.pkl"
 BEST_STATS_FILE = "vecnormalize_best.pkl"
 #: rl-zoo's name in a hub repository.
 HUB_STATS_FILE = "vec_normalize.pkl"
+
+#: The attribute of a ``VecNormalize`` that names the task its statistics were gathered on.
+TASK_ATTR = "rmbench_task"
 
 #: ``VecNormalize`` arguments an entry may set (``gamma`` comes from the entry, ``training``
 #: from the harness: training envs update the statistics, evaluation envs never do).
@@ -171,11 +177,34 @@ def stats_path(model: Path, task: str) -> Path:
     return folder / task / STATS_FILE
 
 
-def check_matches(stats: Any, model: Any, stats_origin: str, model_origin: str) -> None:
-    """Refuse statistics whose observation shape is not the model's (another task's, say).
+def tag(vec_normalize: Any, task: str) -> Any:
+    """Name ``task`` in ``vec_normalize``: every file its statistics are saved to then says whose they are."""
+    setattr(vec_normalize, TASK_ATTR, task)
+    return vec_normalize
 
-    :raises ConfigError: naming both files and both shapes.
+
+def check_task(stats: Any, task: str, stats_origin: str, model_origin: str) -> None:
+    """Refuse statistics gathered on another task than ``task`` (untagged statistics pass).
+
+    :raises ConfigError: naming both files and both tasks.
     """
+    # vars(), not getattr: a VecEnvWrapper looks a missing attribute up in its env, which a
+    # loaded file has none of (SB3 recurses until the interpreter gives up).
+    theirs = vars(stats).get(TASK_ATTR)
+    if theirs is not None and theirs != task:
+        raise ConfigError(
+            f"{stats_origin} holds statistics of {theirs}, but {model_origin} plays {task}: "
+            "these statistics belong to another run"
+        )
+
+
+def check_matches(stats: Any, model: Any, stats_origin: str, model_origin: str, task: str | None = None) -> None:
+    """Refuse statistics of another task (``task``, when given) or another observation shape than the model's.
+
+    :raises ConfigError: naming both files and both tasks or shapes.
+    """
+    if task is not None:
+        check_task(stats, task, stats_origin, model_origin)
     mean = getattr(getattr(stats, "obs_rms", None), "mean", None)
     want = getattr(model.observation_space, "shape", None)
     have = getattr(mean, "shape", None)

@@ -82,6 +82,18 @@ def open_storage(url: str, create: bool = True) -> BaseStorage:
         raise ConfigError(f"cannot open --storage {redacted_url(url)!r}: {reason}") from None
 
 
+def close_storage(storage: BaseStorage) -> None:
+    """Close the database connections of ``storage`` (a journal file holds none).
+
+    A storage dropped without this leaves its pooled connections to the garbage collector, which
+    closes them whenever it runs, each with a ``ResourceWarning`` (psycopg's "deleted while still
+    open") raised in whatever code runs then.
+    """
+    engine = getattr(storage, "engine", None)
+    if engine is not None:
+        engine.dispose()
+
+
 #: What a database says when another worker created Optuna's tables (or their version row) a moment earlier.
 _SCHEMA_RACE = ("already exists", "duplicate key", "UNIQUE constraint failed", "Duplicate entry")
 

@@ -319,10 +319,13 @@ class Experiment(ExperimentManager):
         kwargs = dict(self.normalize_kwargs)
         if eval_env:
             kwargs.update(norm_reward=False, training=False)
+        task = self.resolved.task.name
         if stats_path is None:
             # A fresh run, or an exact resume (harness.run.resume restores the statistics itself).
-            return VecNormalize(env, **kwargs)
+            return cast(VecEnv, normalization.tag(VecNormalize(env, **kwargs), task))
         stats = normalization.load_stats(stats_path, origin=f"-i {self.trained_agent}")
+        normalization.check_task(stats, task, str(stats_path), f"this run (-i {self.trained_agent})")
+        normalization.tag(stats, task)
         stats.set_venv(env)
         # The running statistics continue; the settings are this run's (what config.yml records),
         # not the loaded file's: a changed clip_obs or gamma applies from here on.

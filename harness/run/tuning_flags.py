@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from harness.cli.errors import ConfigError, check_int, choice_error
-from harness.records.optuna_storage import open_storage, redacted_url
+from harness.records.optuna_storage import close_storage, open_storage, redacted_url
 from harness.run.args import PRUNERS, SAMPLERS
 
 if TYPE_CHECKING:
@@ -80,11 +80,14 @@ def trial_hyperparams(args: TrainArgs, task: str) -> dict[str, Any]:
 
     storage = open_storage(url, create=False)
     try:
-        study = optuna.load_study(study_name=name, storage=storage)
-    except KeyError:
-        known = optuna.get_all_study_names(storage)
-        raise choice_error(f"--study-name in {redacted_url(url)}", name, known) from None
-    trials = study.get_trials(deepcopy=False)
+        try:
+            study = optuna.load_study(study_name=name, storage=storage)
+        except KeyError:
+            known = optuna.get_all_study_names(storage)
+            raise choice_error(f"--study-name in {redacted_url(url)}", name, known) from None
+        trials = study.get_trials(deepcopy=False)
+    finally:
+        close_storage(storage)
     if args.trial_id is None:
         raise ConfigError("internal: trial_hyperparams without --trial-id")
     if args.trial_id >= len(trials):

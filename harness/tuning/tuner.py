@@ -47,6 +47,7 @@ import optuna
 import yaml
 from optuna.pruners import BasePruner, MedianPruner, NopPruner, SuccessiveHalvingPruner
 from optuna.samplers import BaseSampler, RandomSampler, TPESampler
+from optuna.storages import BaseStorage
 from optuna.trial import FrozenTrial, TrialState
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
@@ -59,7 +60,7 @@ from harness.cli.errors import ConfigError
 from harness.cli.signals import StopOnSignal, TerminatedError, raise_if_terminated, sigterm_as_interrupt
 from harness.config.entries import ResolvedHyperparams, resolve_hyperparams
 from harness.records import run_record
-from harness.records.optuna_storage import open_storage, redacted_url
+from harness.records.optuna_storage import close_storage, open_storage, redacted_url
 from harness.run import tracking
 
 # The flags (harness.run.args), their checks and a trial's replay (harness.run.tuning_flags) live
@@ -245,6 +246,8 @@ class Tuner:
         self.checkpoints = [round(self.budget * k / self.n_evaluations) for k in range(1, self.n_evaluations + 1)]
         self.study_name = study_name(args, self.task.name)
         self.storage_url = storage_url(args, self.task.name)
+        #: The storages :meth:`open_study` opened, closed by :meth:`close`.
+        self.storages: list[BaseStorage] = []
         self.export_path = Path(args.export_best or Path(args.log_folder) / args.algo / f"{self.study_name}_best.yml")
         self.trial_verbose = args.verbose if args.verbose >= 2 else 0
 
@@ -266,6 +269,11 @@ class Tuner:
             "env_kwargs": _jsonable(self.cli_env_kwargs),
         }
 
+    def close(self) -> None:
+        """Close the database connections of the storages this tuner opened."""
+        while self.storages:
+            close_storage(self.storages.pop())
+
     def open_study(self) -> optuna.Study:
         """Create the study, or join it after checking it was set up the same way.
 
@@ -274,6 +282,7 @@ class Tuner:
         """
         summarise_only = self.args.n_trials == 0 and self.args.max_total_trials is None
         storage = open_storage(self.storage_url, create=False) if summarise_only else open_storage(self.storage_url)
+        self.storages.append(storage)
         if summarise_only and self.study_name not in {s.study_name for s in storage.get_all_studies()}:
             raise ConfigError(
                 f"--n-trials 0: no study {self.study_name!r} in {redacted_url(self.storage_url)} to summarise"
@@ -617,5 +626,8 @@ def optimize(run: ResolvedRun) -> str:
     """The ``-optimize`` path of ``harness.train``: run the study of ``run``, return the export path."""
     threads.apply(run.args.num_threads, run.task)
     tuner = Tuner(run)
-    tuner.run()
+    try:
+        tuner.run()
+    finally:
+        tuner.close()
     return str(tuner.export_path)

@@ -87,7 +87,13 @@ def test_task_builds_passes_checkers_and_steps(name: str, make: Any) -> None:
         if TASKS[name].modality is not Modality.VISION or name in GYM_CHECKED_VISION_TASKS:
             gym_check_env(env, skip_render_check=True)
         sb3_check_env(env, warn=True)
-    unexpected = [str(w.message) for w in caught if not any(e in str(w.message) for e in _EXPECTED_WARNINGS)]
+    # A ResourceWarning is the garbage collector closing some other object (another test's database
+    # connection, say) while the checkers run: not a warning about this env.
+    unexpected = [
+        str(w.message)
+        for w in caught
+        if not issubclass(w.category, ResourceWarning) and not any(e in str(w.message) for e in _EXPECTED_WARNINGS)
+    ]
     assert unexpected == []
     if TASKS[name].modality is Modality.VISION:
         assert env.observation_space.shape == (84, 84, 3)

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
+from stable_baselines3.common.vec_env import DummyVecEnv
 
 import wrappers
 from harness import evaluate
@@ -20,7 +21,7 @@ from harness.agents import evaluation, hub
 from harness.agents import loading as agents
 from harness.cli.errors import ConfigError
 from harness.config.entries import resolve_hyperparams
-from harness.config.normalization import normalize_kwargs
+from harness.config.normalization import TASK_ATTR, normalize_kwargs
 from harness.train import main as train_main
 
 TASK = "reach_site_features"
@@ -246,3 +247,50 @@ def test_continuing_with_other_normalize_kwargs_applies_them(normalised_run: Pat
     assert _stats(normalised_run / TASK / "vecnormalize.pkl").clip_obs == 10.0
     config = yaml.safe_load((tmp_path / "ppo" / f"{TASK}_1" / TASK / "config.yml").read_text())
     assert "clip_obs: 3.0" in str(config["normalize"]) or config["normalize"]["clip_obs"] == 3.0
+
+
+def test_every_statistics_file_of_a_run_names_its_task(normalised_run: Path) -> None:
+    # Issue 42.2: the task travels inside the pickle, so the hub's copy and the checkpoints say it too.
+    for path in (
+        normalised_run / TASK / "vecnormalize.pkl",
+        normalised_run / TASK / "vecnormalize_best.pkl",
+        normalised_run / "rl_model_vecnormalize_128_steps.pkl",
+    ):
+        assert getattr(_stats(path), TASK_ATTR) == TASK, path
+
+
+def test_same_shaped_statistics_of_another_task_are_refused(
+    normalised_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The shape check cannot see them (same observation vector length): the task in the file can.
+    copy = tmp_path / "ppo" / f"{TASK}_1"
+    shutil.copytree(normalised_run, copy)
+    stats_file = copy / TASK / "vecnormalize.pkl"
+    foreign = _stats(stats_file)
+    setattr(foreign, TASK_ATTR, "reach_duplo_features")
+    # SB3 pickles VecNormalize only with an env attached (set_venv), as a training run saves it.
+    foreign.set_venv(DummyVecEnv([lambda: wrappers.make_env(TASK)]))
+    foreign.save(str(stats_file))
+    code = evaluate.main(["--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert "statistics of reach_duplo_features" in err[0] and f"plays {TASK}" in err[0]
+    # Continuing training from it (-i) is refused the same way, before a step is taken.
+    args = ["--algo", "ppo", "--env", TASK, "-n", "64", "-f", str(tmp_path / "more"), "--seed", "1"]
+    args += [
+        "-i",
+        str(copy / f"{TASK}.zip"),
+        "--verbose",
+        "0",
+        "--num-threads",
+        "1",
+        "-params",
+        "normalize:true",
+        *TINY,
+    ]
+    assert train_main(args) == 2
+    assert "statistics of reach_duplo_features" in capsys.readouterr().err
+    # Untagged statistics (rl-zoo's own, or older files) are still checked by shape alone.
+    delattr(foreign, TASK_ATTR)
+    foreign.save(str(stats_file))
+    assert evaluate.main(["--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1"]) == 0

@@ -20,6 +20,7 @@ import time
 from collections.abc import Iterator
 from contextlib import closing
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -451,7 +452,7 @@ def postgres_url() -> Iterator[str]:
         shutil.rmtree(root, ignore_errors=True)
 
 
-def _two_workers(storage: str | None, folder: Path, total: int) -> optuna.Study:
+def _two_workers(storage: str | None, folder: Path, total: int) -> Any:
     """Two processes tune one study at once; return it after both exit."""
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     workers = []
@@ -472,10 +473,17 @@ def _two_workers(storage: str | None, folder: Path, total: int) -> optuna.Study:
     for worker, output in zip(workers, outputs, strict=True):
         assert worker.returncode == 0, output[-3000:]
         assert "Study 'shared' in " in output
-    return optuna.load_study(study_name="shared", storage=storage or f"sqlite:///{folder / 'sac' / 'shared'}.db")
+    # The study's trials and attributes, read once; the storage's connections are closed here,
+    # not left to the garbage collector (a ResourceWarning in whichever test runs then).
+    opened = optuna_storage.open_storage(storage or f"sqlite:///{folder / 'sac' / 'shared'}.db", create=False)
+    try:
+        study = optuna.load_study(study_name="shared", storage=opened)
+        return SimpleNamespace(trials=study.trials, user_attrs=study.user_attrs)
+    finally:
+        optuna_storage.close_storage(opened)
 
 
-def _check_total(study: optuna.Study, total: int) -> None:
+def _check_total(study: Any, total: int) -> None:
     counted = [t for t in study.trials if not t.user_attrs.get(tuning.OVER_BUDGET)]
     assert len(counted) == total, [(t.number, t.state) for t in study.trials]
     assert all(t.state is TrialState.COMPLETE for t in counted)
@@ -599,6 +607,7 @@ def test_a_trial_left_running_by_a_killed_worker_is_failed_and_queued_again(
     tuner.args = TrainArgs(algo="sac", env=TASK, verbose=0, sampler="random", n_startup_trials=1, pruner="none")
     tuner.sampler_seed = 0
     tuner.storage_url, tuner.study_name, tuner.n_evaluations = "sqlite:///x.db", "s", 1
+    tuner.storages = []
     monkeypatch.setattr(tuner, "setup", lambda: {"algo": "sac"})
     opened = tuner.open_study()
     killed, retry = opened.get_trials()
