@@ -74,13 +74,16 @@ type: setup
 # One pytest-xdist worker per core, each with one OpenMP/torch thread (two processes with two
 # threads each slow each other several-fold on 2 cores); PYTEST_WORKERS=0 runs them in one process.
 PYTEST_WORKERS ?= auto
+# make test leaves out the tests marked long (TD3's 6-8 minute learning test): make test-learning
+# runs them, and CI (.ci/run) runs both. A -m in PYTEST_ARGS replaces this selection.
+PYTEST_MARKERS ?= not long
 pytest: setup
-	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(PY) -m pytest -n $(PYTEST_WORKERS) --dist loadgroup $(PYTEST_ARGS)
+	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(PY) -m pytest -n $(PYTEST_WORKERS) --dist loadgroup -m "$(PYTEST_MARKERS)" $(PYTEST_ARGS)
 
 test: lint type pytest
 
 # The learning tests alone (marker learning: TD3 on reach_duplo_features, DrQ-v2 on a synthetic
-# pixel task, VPG on CartPole; about 7 minutes here); make test runs them too.
+# pixel task, VPG on CartPole; 7-9 minutes here); make test runs all but TD3's (marker long).
 test-learning: setup
 	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(PY) -m pytest -n $(PYTEST_WORKERS) -m learning $(PYTEST_ARGS)
 

@@ -14,6 +14,7 @@ from harness.train import main
 
 @pytest.mark.slow
 @pytest.mark.learning
+@pytest.mark.long
 def test_td3_learns_reach_duplo_features(tmp_path: Path) -> None:
     # reach_duplo pays only within ~10 cm of the brick. A random policy averages ~6 per
     # 125-step episode (action repeat 2), most of it from episodes that happen to start near the
