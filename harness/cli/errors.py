@@ -100,6 +100,27 @@ def check_output_file(what: str, path: str | Path, error: type[HarnessError] = C
     return target
 
 
+def check_output_folder(what: str, path: str | Path, error: type[HarnessError] = ConfigError) -> Path:
+    """Return ``path`` as a :class:`~pathlib.Path` when it is, or can be made, a writable folder, else raise.
+
+    For an output folder checked before anything is written into it (``-f``, ``-tb``): a file
+    at the path or among its parents, or a nearest existing folder that may not be written,
+    would otherwise fail only after a run folder was made.
+
+    :param what: names the flag (``"-tb"``).
+    :raises HarnessError: one line naming the path and what is wrong, as ``error``.
+    """
+    target = Path(path)
+    existing = next(p for p in (target, *target.parents) if p.exists() or p == p.parent)
+    if existing == target and not target.is_dir():
+        raise error(f"{what} {str(target)!r} is a file where a folder is expected")
+    if not existing.is_dir():
+        raise error(f"{what} {str(target)!r}: {str(existing)!r} is a file where a folder is expected")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise error(f"{what} {str(target)!r}: {str(existing)!r} is not writable")
+    return target
+
+
 #: The lower packages' error bases, by module: exceptions the user can fix, like HarnessError.
 _LOWER_ERRORS = (("wrappers.errors", "WrappersError"), ("drqv2.errors", "DrQV2Error"))
 

@@ -26,7 +26,7 @@ from harness.algorithms import registry
 from harness.algorithms.registry import AlgoSpec
 from harness.cli import threads
 from harness.cli.devices import check_device
-from harness.cli.errors import ConfigError, check_int, choice_error
+from harness.cli.errors import ConfigError, check_int, check_output_folder, choice_error
 from harness.config.entries import (
     PROTOCOLS,
     ResolvedHyperparams,
@@ -144,6 +144,10 @@ def _check_flags(args: TrainArgs, spec: AlgoSpec) -> None:
         check_int("--log-interval (or -1: default, -2: none)", args.log_interval)
     if args.n_timesteps != -1:  # -1: the hyperparameter file's budget
         check_int("--n-timesteps", args.n_timesteps)
+    # Checked before the run folder is made: a failed start would leave one behind.
+    check_output_folder("-f/--log-folder", args.log_folder)
+    if args.tensorboard_log:
+        check_output_folder("-tb/--tensorboard-log", args.tensorboard_log)
     if args.trained_agent:
         path = Path(args.trained_agent)
         if path.suffix != ".zip" or not path.is_file():

@@ -118,6 +118,22 @@ def test_continuing_a_model_of_another_task_is_one_line_and_leaves_no_run_folder
     assert not list(logs.glob("td3/lift_brick_features_*"))
 
 
+@pytest.mark.parametrize("flag", ["-tb", "-f"])
+def test_an_output_folder_under_a_file_is_one_line_and_leaves_no_run_folder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], flag: str
+) -> None:
+    # Issue 42: -tb under a file failed once the run folder existed, leaving run.yml at "running".
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    logs = tmp_path / "logs"
+    folders = {"-tb": [str(blocker / "tb"), "-f", str(logs)], "-f": [str(blocker / "logs")]}
+    argv = ["--algo", "ppo", "--env", TASK, "-n", "64", "--seed", "0", flag, *folders[flag]]
+    assert train.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith(f"error: {flag}") and "is a file where a folder is expected" in err[-1], err
+    assert not logs.exists() and not (blocker.parent / "logs").exists()
+
+
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_a_worker_signalled_while_starting_stops_cleanly(tmp_path: Path, signum: int) -> None:
     # Issue 42.5: a stop signal during a worker's first seconds (its imports) killed it (exit -15,
