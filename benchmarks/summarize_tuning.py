@@ -28,7 +28,7 @@ import wrappers
 from harness.config.entries import resolve_hyperparams
 from harness.config.values import load_yaml
 from harness.records import run_record
-from harness.tuning.tuner import trials_table
+from harness.tuning.study import trials_table
 
 #: The task of the project's studies; ``--task`` names another (the study ``<algo>-<task>``).
 TASK = "reach_site_features"

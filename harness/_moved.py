@@ -77,15 +77,21 @@ def install() -> None:
         sys.meta_path.append(_MovedFinder())
 
 
-def forward(package: str, module: str) -> Callable[[str], Any]:
-    """A folder's ``__getattr__`` that finds the names of the module the folder was before."""
+def forward(package: str, *modules: str) -> Callable[[str], Any]:
+    """A folder's ``__getattr__`` that finds the names of the module the folder was before.
+
+    :param modules: where those names are now, searched in order.
+    """
 
     def __getattr__(name: str) -> Any:  # noqa: N807 (the module attribute hook's name)
-        if name.startswith("__"):
-            raise AttributeError(name)
-        try:
-            return getattr(importlib.import_module(module), name)
-        except AttributeError:
-            raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
+        if not name.startswith("__"):
+            for module in modules:
+                found = getattr(importlib.import_module(module), name, _MISSING)
+                if found is not _MISSING:
+                    return found
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
 
     return __getattr__
+
+
+_MISSING = object()

@@ -44,9 +44,6 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import optuna
-import yaml
-from optuna.pruners import BasePruner, MedianPruner, NopPruner, SuccessiveHalvingPruner
-from optuna.samplers import BaseSampler, RandomSampler, TPESampler
 from optuna.storages import BaseStorage
 from optuna.trial import FrozenTrial, TrialState
 from stable_baselines3.common.base_class import BaseAlgorithm
@@ -69,48 +66,23 @@ from harness.run.args import PRUNERS as PRUNERS
 from harness.run.args import SAMPLERS as SAMPLERS
 from harness.run.tuning_flags import SETUP_ATTR as SETUP_ATTR
 from harness.run.tuning_flags import check_arguments as check_arguments
-from harness.run.tuning_flags import check_choice
 from harness.run.tuning_flags import storage_url as storage_url
 from harness.run.tuning_flags import study_name as study_name
 from harness.run.tuning_flags import trial_hyperparams as trial_hyperparams
+from harness.tuning.study import (
+    ERROR,
+    OVER_BUDGET,
+    STOPPED,
+    counted,
+    create_pruner,
+    create_sampler,
+    export_best,
+    requeue_stopped,
+    trials_table,
+)
 
 if TYPE_CHECKING:
     from harness.run.resolved import ResolvedRun
-
-#: User attribute of a trial that was created after ``--max-total-trials`` was reached.
-OVER_BUDGET = "over_max_total_trials"
-#: User attribute of a trial stopped by SIGTERM or Ctrl-C (no result; queued again).
-STOPPED = "stopped"
-#: User attribute of a trial that failed by an exception (its type and message; not retried).
-ERROR = "error"
-#: User attribute of a queued retry: the number of the stopped trial it repeats.
-RETRY_OF = "retry_of"
-
-
-def create_sampler(name: str, seed: int, n_startup_trials: int) -> BaseSampler:
-    """rl-zoo's samplers: ``random`` or multivariate ``tpe``.
-
-    Kept here rather than reused: rl-zoo's are private methods of ``ExperimentManager`` that read
-    the seed and counts from a fully built manager (and ``auto`` would need ``optunahub``).
-    """
-    check_choice("--sampler", name, SAMPLERS)
-    if name == "random":
-        return RandomSampler(seed=seed)
-    return TPESampler(n_startup_trials=n_startup_trials, seed=seed, multivariate=True)
-
-
-def create_pruner(name: str, n_startup_trials: int, n_evaluations: int) -> BasePruner:
-    """rl-zoo's pruners: ``median`` (warm-up a third of the evaluations), ``halving``, ``none``.
-
-    A copy of ``ExperimentManager._create_pruner``, a private method needing a built manager.
-    """
-    check_choice("--pruner", name, PRUNERS)
-    if name == "halving":
-        return SuccessiveHalvingPruner(min_resource=1, reduction_factor=4, min_early_stopping_rate=0)
-    if name == "median":
-        return MedianPruner(n_startup_trials=n_startup_trials, n_warmup_steps=n_evaluations // 3)
-    return NopPruner()
-
 
 # --------------------------------------------------------------------------- non-finite training
 
@@ -189,34 +161,6 @@ def _jsonable(value: Any) -> Any:
 
 class _OverBudgetError(Exception):
     """This trial was created after the study reached ``--max-total-trials``; it is not run."""
-
-
-def _was_stopped(trial: FrozenTrial) -> bool:
-    """A FAIL trial that was stopped, not broken: marked so, or (studies older than the mark) no error recorded."""
-    if trial.state != TrialState.FAIL or trial.user_attrs.get(OVER_BUDGET):
-        return False
-    return bool(trial.user_attrs.get(STOPPED)) or ERROR not in trial.user_attrs
-
-
-def _counted(trials: list[FrozenTrial]) -> list[FrozenTrial]:
-    """The trials that count towards ``--max-total-trials``: not over budget, not stopped."""
-    return [t for t in trials if not t.user_attrs.get(OVER_BUDGET) and not _was_stopped(t)]
-
-
-def requeue_stopped(study: optuna.Study) -> list[int]:
-    """Queue the parameters of every stopped trial that has no retry yet; return their numbers.
-
-    A stopped trial (SIGTERM, Ctrl-C) says nothing about its parameters, so TPE would never come
-    back to them; the retry is enqueued once (``retry_of`` on the new trial).
-    """
-    trials = study.get_trials(deepcopy=False)
-    retried = {t.user_attrs.get(RETRY_OF) for t in trials}
-    queued = []
-    for t in trials:
-        if _was_stopped(t) and t.number not in retried and t.params:
-            study.enqueue_trial(t.params, user_attrs={RETRY_OF: t.number})
-            queued.append(t.number)
-    return queued
 
 
 class Tuner:
@@ -501,11 +445,11 @@ class Tuner:
     def _over_budget(self, trial: optuna.Trial) -> bool:
         if self.args.max_total_trials is None:
             return False
-        earlier = [t for t in _counted(trial.study.get_trials(deepcopy=False)) if t.number < trial.number]
+        earlier = [t for t in counted(trial.study.get_trials(deepcopy=False)) if t.number < trial.number]
         return len(earlier) >= int(self.args.max_total_trials)
 
     def _stop_at_budget(self, study: optuna.Study, _trial: FrozenTrial) -> None:
-        if self.args.max_total_trials is not None and len(_counted(study.get_trials(deepcopy=False))) >= (
+        if self.args.max_total_trials is not None and len(counted(study.get_trials(deepcopy=False))) >= (
             self.args.max_total_trials
         ):
             study.stop()
@@ -525,7 +469,7 @@ class Tuner:
         n_trials: int | None = self.args.n_trials
         if self.args.max_total_trials is not None:
             n_trials = None  # rl-zoo: the study's budget replaces the per-process one
-            done = len(_counted(study.get_trials(deepcopy=False)))
+            done = len(counted(study.get_trials(deepcopy=False)))
             if done >= self.args.max_total_trials:
                 print(f"The study has {done} trials already (--max-total-trials {self.args.max_total_trials})")
                 n_trials = 0
@@ -566,60 +510,6 @@ class Tuner:
         if not self.storage_url.endswith(".log"):
             shown = self.storage_url if self.args.storage is None else "<storage URL>"
             print(f"Inspect: optuna-dashboard {shown}", file=out)
-
-
-# --------------------------------------------------------------------------- results
-
-
-def _format(value: Any) -> str:
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return str(value)
-
-
-def trials_table(study: optuna.Study) -> str:
-    """A Markdown table of the study's trials: state, objective, spread, searched values."""
-    lines = ["| trial | state | mean | std | seeds | searched values | note |", "|---|---|---|---|---|---|---|"]
-    for t in study.get_trials(deepcopy=False):
-        value = "" if t.value is None else f"{t.value:.2f}"
-        std = t.user_attrs.get("std")
-        params = ", ".join(f"{k}={_format(v)}" for k, v in sorted(t.params.items()))
-        if t.user_attrs.get(OVER_BUDGET):
-            note = "not run: over --max-total-trials"
-        elif _was_stopped(t):
-            note = "stopped (not counted; queued again)"
-        elif ERROR in t.user_attrs:
-            note = f"error: {t.user_attrs[ERROR]}"
-        else:
-            note = t.user_attrs.get("pruned_reason", "")
-        if RETRY_OF in t.user_attrs:
-            note = f"retry of trial {t.user_attrs[RETRY_OF]}" + (f"; {note}" if note else "")
-        lines.append(
-            f"| {t.number} | {t.state.name} | {value} | {'' if std is None else f'{std:.2f}'} | "
-            f"{t.user_attrs.get('seeds', '')} | {params} | {note} |"
-        )
-    return "\n".join(lines)
-
-
-def export_best(study: optuna.Study, trial: FrozenTrial, path: Path, task: str) -> None:
-    """Write ``trial``'s hyperparameters as a YAML entry for ``task`` that ``-conf`` loads."""
-    entry = trial.user_attrs["hyperparams"]
-    setup = study.user_attrs.get(SETUP_ATTR, {})
-    header = [
-        f"# Best trial ({trial.number}) of Optuna study {study.study_name!r}, exported by harness.tuning.tuner.",
-        f"# Objective: mean over seeds {trial.user_attrs.get('seeds')} of the final evaluation return "
-        f"({setup.get('eval_episodes')} deterministic episodes each): {trial.value:.3f}, "
-        f"std over seeds {trial.user_attrs.get('std', float('nan')):.3f}.",
-        f"# Tuned at n_timesteps {entry.get('n_timesteps')} agent steps per seed (kept below; override with -n).",
-        f"# Train: python -m harness.train --algo {setup.get('algo', '<algo>')} --env {task} -conf {path}",
-    ]
-    body = yaml.safe_dump({task: entry}, sort_keys=False, default_flow_style=None)
-    text = "\n".join(header) + "\n" + body
-    if str(path) == "-":
-        sys.stdout.write(text)  # "-": standard output, as Unix tools do
-        return
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text)
 
 
 def optimize(run: ResolvedRun) -> str:

@@ -36,6 +36,7 @@ from harness.config.values import load_yaml
 from harness.records import optuna_storage
 from harness.run.resolved import TrainArgs
 from harness.train import main
+from harness.tuning import study as tuning_study
 from harness.tuning import tuner as tuning
 
 TASK = "reach_site_features"
@@ -237,12 +238,12 @@ def test_pinned_keys_are_not_searched() -> None:
 
 
 def test_pruner_and_sampler_factories() -> None:
-    assert isinstance(tuning.create_sampler("tpe", 0, 5), optuna.samplers.TPESampler)
-    assert isinstance(tuning.create_sampler("random", 0, 5), optuna.samplers.RandomSampler)
-    median = tuning.create_pruner("median", 5, 6)
+    assert isinstance(tuning_study.create_sampler("tpe", 0, 5), optuna.samplers.TPESampler)
+    assert isinstance(tuning_study.create_sampler("random", 0, 5), optuna.samplers.RandomSampler)
+    median = tuning_study.create_pruner("median", 5, 6)
     assert isinstance(median, optuna.pruners.MedianPruner)
-    assert isinstance(tuning.create_pruner("halving", 5, 6), optuna.pruners.SuccessiveHalvingPruner)
-    assert isinstance(tuning.create_pruner("none", 5, 6), optuna.pruners.NopPruner)
+    assert isinstance(tuning_study.create_pruner("halving", 5, 6), optuna.pruners.SuccessiveHalvingPruner)
+    assert isinstance(tuning_study.create_pruner("none", 5, 6), optuna.pruners.NopPruner)
 
 
 # --------------------------------------------------------------------------- NaN pruning
@@ -290,7 +291,7 @@ def test_a_trial_past_max_total_trials_is_not_run() -> None:
     tuner.args = TrainArgs(algo="sac", env=TASK, max_total_trials=2)
     study.optimize(tuner.objective, n_trials=1, catch=(tuning._OverBudgetError,))
     late = study.trials[2]
-    assert late.state is TrialState.FAIL and late.user_attrs[tuning.OVER_BUDGET] is True
+    assert late.state is TrialState.FAIL and late.user_attrs[tuning_study.OVER_BUDGET] is True
     assert late.params == {}, "nothing was sampled or trained"
     tuner.args = TrainArgs(algo="sac", env=TASK, max_total_trials=4)
     assert not tuner._over_budget(study.ask()), "placeholders do not use up the budget"
@@ -484,11 +485,11 @@ def _two_workers(storage: str | None, folder: Path, total: int) -> Any:
 
 
 def _check_total(study: Any, total: int) -> None:
-    counted = [t for t in study.trials if not t.user_attrs.get(tuning.OVER_BUDGET)]
+    counted = [t for t in study.trials if not t.user_attrs.get(tuning_study.OVER_BUDGET)]
     assert len(counted) == total, [(t.number, t.state) for t in study.trials]
     assert all(t.state is TrialState.COMPLETE for t in counted)
     for t in study.trials:
-        if t.user_attrs.get(tuning.OVER_BUDGET):
+        if t.user_attrs.get(tuning_study.OVER_BUDGET):
             assert t.state is TrialState.FAIL and not t.params, "a trial past the budget never trains"
 
 
@@ -524,7 +525,7 @@ def test_sigterm_marks_the_running_trial_failed_and_prints_the_summary(tmp_path:
     assert "Stopped by signal SIGTERM: finished trials are in the study" in output
     (stopped,) = load(tmp_path).get_trials()
     assert stopped.state is TrialState.FAIL
-    assert stopped.user_attrs[tuning.STOPPED] == "signal SIGTERM"
+    assert stopped.user_attrs[tuning_study.STOPPED] == "signal SIGTERM"
 
 
 def _ended(study: optuna.Study, state: TrialState, **attrs: Any) -> None:
@@ -537,15 +538,15 @@ def _ended(study: optuna.Study, state: TrialState, **attrs: Any) -> None:
 def test_a_stopped_trial_is_queued_again_once_and_not_counted() -> None:
     study = optuna.create_study(direction="maximize")
     _ended(study, TrialState.COMPLETE)
-    _ended(study, TrialState.FAIL, **{tuning.STOPPED: "signal SIGTERM"})
-    _ended(study, TrialState.FAIL, **{tuning.ERROR: "ValueError: broken"})
+    _ended(study, TrialState.FAIL, **{tuning_study.STOPPED: "signal SIGTERM"})
+    _ended(study, TrialState.FAIL, **{tuning_study.ERROR: "ValueError: broken"})
     _ended(study, TrialState.FAIL)  # stopped before the mark existed: no error recorded
-    assert [t.number for t in tuning._counted(study.trials)] == [0, 2], "stopped trials leave the budget"
-    assert tuning.requeue_stopped(study) == [1, 3]
-    assert tuning.requeue_stopped(study) == [], "queued once, not at every restart"
+    assert [t.number for t in tuning_study.counted(study.trials)] == [0, 2], "stopped trials leave the budget"
+    assert tuning_study.requeue_stopped(study) == [1, 3]
+    assert tuning_study.requeue_stopped(study) == [], "queued once, not at every restart"
     retry = study.ask({"lr": optuna.distributions.FloatDistribution(1e-5, 1e-2, log=True)})
     assert retry.params["lr"] == study.trials[1].params["lr"], "the same parameters"
-    assert retry.user_attrs[tuning.RETRY_OF] == 1
+    assert retry.user_attrs[tuning_study.RETRY_OF] == 1
 
 
 def test_a_trial_that_raises_records_its_error(tmp_path: Path) -> None:
@@ -558,8 +559,8 @@ def test_a_trial_that_raises_records_its_error(tmp_path: Path) -> None:
 
     tuner._trial = broken  # type: ignore[method-assign,assignment]
     study.optimize(tuner.objective, n_trials=1, catch=(tuning.ConfigError,))
-    assert study.trials[0].user_attrs[tuning.ERROR] == "ConfigError: bad entry"
-    assert not tuning._was_stopped(study.trials[0]), "an error is not retried"
+    assert study.trials[0].user_attrs[tuning_study.ERROR] == "ConfigError: bad entry"
+    assert not tuning_study.was_stopped(study.trials[0]), "an error is not retried"
 
 
 def test_a_schema_race_between_starting_workers_is_retried(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -611,7 +612,7 @@ def test_a_trial_left_running_by_a_killed_worker_is_failed_and_queued_again(
     monkeypatch.setattr(tuner, "setup", lambda: {"algo": "sac"})
     opened = tuner.open_study()
     killed, retry = opened.get_trials()
-    assert killed.state is TrialState.FAIL and tuning._was_stopped(killed)
-    assert retry.state is TrialState.WAITING and retry.user_attrs[tuning.RETRY_OF] == 0
+    assert killed.state is TrialState.FAIL and tuning_study.was_stopped(killed)
+    assert retry.state is TrialState.WAITING and retry.user_attrs[tuning_study.RETRY_OF] == 0
     assert retry.system_attrs["fixed_params"] == {"lr": killed.params["lr"]}
-    assert tuning._counted(opened.get_trials()) == [retry], "the killed trial leaves the budget"
+    assert tuning_study.counted(opened.get_trials()) == [retry], "the killed trial leaves the budget"
