@@ -9,3 +9,8 @@ segments:
   commit: 5d55493ab57300c6319ba68996d9b72b62d722a6
   host: vm
   pid: 8344
+- started_at: '2026-12-24T15:26:26+00:00'
+  from_step: 9488
+  commit: 20fc94fbb75c5d4be97c633999e597b3e94f96d8
+  host: vm
+  pid: 18370

@@ -8,7 +8,7 @@ hyperparams_entry: default
 seed: 0
 eval_seed: 1000000
 n_timesteps: 150000
-continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000008746/model.zip
+continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000009488/model.zip
 env:
   task: reach_duplo
   observation: pixels
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 5d55493ab57300c6319ba68996d9b72b62d722a6
+  commit: 20fc94fbb75c5d4be97c633999e597b3e94f96d8
   dirty: false
 machine:
   hostname: vm
@@ -44,10 +44,10 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-24T14:47:47+00:00'
+started_at: '2026-12-24T15:26:26+00:00'
 sweep:
   name: cpu_drqv2_pixels
   file: benchmarks/sweeps/cpu_drqv2_pixels.yml
   run: drqv2/reach_duplo/0
-resumed_from_step: 8746
-segments: 2
+resumed_from_step: 9488
+segments: 3
