@@ -6,6 +6,7 @@ Usage: ``python -m harness.demo [--task reach_site] [--seed 0] [--render-quality
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from dataclasses import dataclass
@@ -27,9 +28,14 @@ class Args:
     skip_build_all: bool = flag("--skip-build-all", default=False, help="only play the episode")
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI, generated from :class:`Args`."""
+    return flags.build_parser(Args, None, __doc__.splitlines()[0])
+
+
 def parse_args(argv: list[str] | None = None) -> Args:
     """Parse the demo's flags."""
-    return flags.parse_args(Args, flags.build_parser(Args, None, __doc__.splitlines()[0]), argv)
+    return flags.parse_args(Args, build_parser(), argv)
 
 
 def build_all() -> None:
