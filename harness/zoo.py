@@ -10,16 +10,27 @@ run's ``args.yml`` (``env_kwargs``: the settings the run's envs were built with)
 
 Tools: ``enjoy``, ``record_video``, ``record_training``, ``push_to_hub`` (rl-zoo's own upload;
 this project's ``harness.push_to_hub`` writes the same layout and checks more).
+
+Before a tool runs, the statistics rl-zoo will load beside the model (``<run>/<task>/vecnormalize.pkl``,
+for the final, best and checkpoint models alike: rl-zoo's rule) are checked as ``harness.evaluate``
+checks them: statistics of another task (the task inside the file) or of another observation shape
+than the model's are one line naming both files, not a traceback from inside SB3 or, worse, a
+silently wrong normalisation.
 """
 
 from __future__ import annotations
 
+import argparse
+import contextlib
+import io
 import runpy
 import sys
+from pathlib import Path
 
 import wrappers  # noqa: F401  (registers the tasks with gymnasium; MUJOCO_GL before dm_control)
 from harness.algorithms.classes import register_with_rl_zoo
 from harness.cli.errors import ConfigError, choice_error, run_cli
+from harness.config import normalization
 
 TOOLS = ("enjoy", "record_video", "record_training", "push_to_hub")
 
@@ -33,6 +44,9 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(f"usage: python -m harness.zoo {{{','.join(TOOLS)}}} [rl-zoo's flags]")
         if args[0] not in TOOLS:
             raise choice_error("the rl-zoo tool", args[0], TOOLS)
+        if args[0] == "push_to_hub":
+            check_importable(args[0])
+        check_statistics(args[1:])
 
     code = run_cli(check)
     if code:
@@ -45,6 +59,67 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # argparse's --help and errors, and the tools' own exits
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     return 0
+
+
+def check_importable(tool: str) -> None:
+    """Refuse a tool whose module cannot be imported with the installed packages, naming why.
+
+    rl-zoo3 2.9's ``push_to_hub`` imports ``generate_metadata``, which huggingface_sb3 3.0 (the
+    version SB3's hub package installs with it) renamed: the tool fails before parsing a flag.
+
+    :raises ConfigError: naming the import error and this project's own upload command.
+    """
+    import importlib
+
+    try:
+        importlib.import_module(f"rl_zoo3.{tool}")
+    except ImportError as exc:  # reported, not silenced: the user learns why and what to use
+        raise ConfigError(
+            f"rl-zoo's {tool} cannot be imported with the installed packages ({exc}); "
+            "python -m harness.push_to_hub writes the same hub folder and uploads it"
+        ) from None
+
+
+def check_statistics(tool_args: list[str]) -> None:
+    """Refuse statistics that rl-zoo would load beside the model but that belong to another run.
+
+    Reads only the flags that locate the model (rl-zoo's names and defaults); anything else,
+    including a missing run folder or model, is left to rl-zoo's own messages.
+
+    :raises ConfigError: for statistics of another task or observation shape than the model's.
+    """
+    from huggingface_sb3 import EnvironmentName
+    from rl_zoo3.utils import get_model_path
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    parser = argparse.ArgumentParser(add_help=False)
+    parser.add_argument("--env")
+    parser.add_argument("--algo")
+    parser.add_argument("-f", "--folder", default="rl-trained-agents")
+    parser.add_argument("--exp-id", type=int, default=0)
+    parser.add_argument("--load-best", action="store_true")
+    parser.add_argument("--load-checkpoint")
+    parser.add_argument("--load-last-checkpoint", action="store_true")
+    try:
+        known, _ = parser.parse_known_args(tool_args)
+    except SystemExit:  # a malformed flag: rl-zoo's parser says so in its own words
+        return
+    if not known.env or not known.algo:
+        return
+    env = EnvironmentName(known.env)
+    try:
+        which = (known.load_best, known.load_checkpoint, known.load_last_checkpoint)
+        with contextlib.redirect_stdout(io.StringIO()):  # its "Loading latest experiment": rl-zoo prints it
+            _, model_path, log_path = get_model_path(known.exp_id, known.folder, known.algo, env, *which)
+    except (AssertionError, ValueError):  # no such run or model: rl-zoo reports it
+        return
+    stats_file = Path(log_path) / env / normalization.STATS_FILE
+    if not stats_file.is_file():
+        return
+    stats = normalization.load_stats(stats_file)
+    data, _, _ = load_from_zip_file(model_path, device="cpu")
+    model = argparse.Namespace(observation_space=(data or {}).get("observation_space"))
+    normalization.check_matches(stats, model, str(stats_file), str(model_path), task=str(env))
 
 
 if __name__ == "__main__":

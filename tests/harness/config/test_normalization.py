@@ -16,7 +16,7 @@ import yaml
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 import wrappers
-from harness import evaluate
+from harness import evaluate, zoo
 from harness.agents import evaluation, hub
 from harness.agents import loading as agents
 from harness.cli.errors import ConfigError
@@ -294,3 +294,45 @@ def test_same_shaped_statistics_of_another_task_are_refused(
     delattr(foreign, TASK_ATTR)
     foreign.save(str(stats_file))
     assert evaluate.main(["--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1"]) == 0
+
+
+def test_rl_zoo_tools_refuse_statistics_of_another_run(
+    normalised_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 42: rl-zoo's enjoy loads <run>/<task>/vecnormalize.pkl whatever it holds: another
+    # task's same-shaped statistics silently, another shape with a traceback from inside SB3.
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    copy = tmp_path / "ppo" / f"{TASK}_1"
+    shutil.copytree(normalised_run, copy)
+    stats_file = copy / TASK / "vecnormalize.pkl"
+    enjoy = ["enjoy", "--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1", "--no-render"]
+    foreign = _stats(stats_file)
+    setattr(foreign, TASK_ATTR, "reach_duplo_features")
+    foreign.set_venv(DummyVecEnv([lambda: wrappers.make_env(TASK)]))
+    foreign.save(str(stats_file))
+    for tool in (enjoy, ["record_video", *enjoy[1:7], "-n", "2", "-o", str(tmp_path / "video")]):
+        assert zoo.main(tool) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "statistics of reach_duplo_features" in err[0] and f"plays {TASK}" in err[0], err
+    assert not (tmp_path / "video").exists()
+    # Another observation shape (a 3-dim pendulum's statistics): one line, not SB3's ValueError.
+    VecNormalize(DummyVecEnv([lambda: gym.make("Pendulum-v1")])).save(str(stats_file))
+    assert zoo.main(enjoy) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "normalises observations of shape (3,), but" in err[0], err
+
+
+def test_rl_zoo_push_to_hub_fails_in_one_line_or_runs() -> None:
+    # rl-zoo3 2.9's push_to_hub imports a name huggingface_sb3 3.0 renamed: a traceback before
+    # any flag is read. harness.zoo names the import error and this project's own upload instead.
+    import importlib
+
+    try:
+        importlib.import_module("rl_zoo3.push_to_hub")
+    except ImportError:
+        with pytest.raises(ConfigError, match=r"rl-zoo's push_to_hub cannot be imported .* harness\.push_to_hub"):
+            zoo.check_importable("push_to_hub")
+    else:
+        zoo.check_importable("push_to_hub")
