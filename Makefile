@@ -35,8 +35,9 @@ $(STAMP): pyproject.toml
 # A small real example, each step saying what its numbers mean: one random pixel episode of
 # reach_site; a short TD3 run on reach_site_features (6000 agent steps, about a minute on 2 CPU
 # cores) written to logs/demo/td3/reach_site_features_<N>/ and evaluated with a video; last, the
-# published TD3 agent of results/cpu_features/hub/ (100k steps) against the random and
-# zero-action policies on the same 10 episodes.
+# published TD3 agent of results/cpu_features/hub/ (100k steps) on the 50 episodes of its card,
+# and the random and zero-action policies on the first 30 of them: the baseline estimate every
+# report and card quotes (harness.agents.baselines.ESTIMATE_EPISODES).
 demo: setup
 	@echo "== 1/4 reach_site from pixels, one episode of uniform random actions: what no learning scores"
 	$(PY) -m harness.demo --skip-build-all
@@ -48,17 +49,18 @@ demo: setup
 	@echo "== 3/4 that agent, 5 episodes, a video of the first"
 	$(PY) -m harness.evaluate --algo td3 --env reach_site_features -f logs/demo -n 5 \
 	  --env-kwargs render_quality:fast --video logs/demo/td3-reach_site_features.mp4
-	@echo "== 4/4 the published TD3 agent and the two baselines on the same 10 episodes. The agent is seed 1 of"
-	@echo "   results/cpu_features (100k agent steps; the seed whose last evaluation was highest, index.yml says so)."
+	@echo "== 4/4 the published TD3 agent on its card's 50 episodes, the two baselines on the first 30 of them. The agent"
+	@echo "   is seed 1 of results/cpu_features (100k agent steps; the seed whose last evaluation was highest, index.yml says so)."
 	@echo "   Rewards per control step lie in [0, 1], so a return is at most 250 (125 agent steps x action repeat 2):"
 	@echo "   episodes where the arm reaches the site and stays there score tens to over 200, those where it misses near 0."
 	$(PY) -m harness.evaluate --model results/cpu_features/hub/td3-reach_site_features/td3-reach_site_features.zip \
-	  -n 10 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
-	$(PY) -m harness.evaluate --algo random --env reach_site_features -n 10
-	$(PY) -m harness.evaluate --algo zero --env reach_site_features -n 10
-	@echo "== these are 10 episodes of one seed. Its 50-episode evaluation: its card,"
-	@echo "   results/cpu_features/hub/td3-reach_site_features/README.md (against both baselines: index.yml beside it);"
-	@echo "   the benchmark's figure, the mean over 3 seeds: results/cpu_features/final.md"
+	  -n 50 --env-kwargs render_quality:fast --video logs/demo/published-td3-reach_site_features.mp4
+	$(PY) -m harness.evaluate --algo random --env reach_site_features -n 30
+	$(PY) -m harness.evaluate --algo zero --env reach_site_features -n 30
+	@echo "== the agent's mean is its card's, results/cpu_features/hub/td3-reach_site_features/README.md (results.json"
+	@echo "   beside it; on another CPU kind some episodes round apart); the baselines' are every report's estimate, as in"
+	@echo "   README.md's table and results/cpu_features/final.md, whose figure for TD3 is the mean over 3 seeds."
+	@echo "   Whether the agent beats them (95% intervals): results/cpu_features/hub/index.yml"
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED
 from harness.cli.errors import ConfigError
 from harness.report.reference import baseline_cells
 from harness.report.runs import Run, algo_key, load_runs
@@ -174,8 +175,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("folders", nargs="+", type=Path, help="sweep folders, one per entry")
     parser.add_argument("-o", "--output", type=Path, help="write the markdown here too")
     parser.add_argument("--last", type=int, default=3, help="evaluations averaged per seed (default 3)")
-    parser.add_argument("--baseline-episodes", type=int, default=30)
-    parser.add_argument("--baseline-seed", type=int, default=2_000_000)
+    parser.add_argument("--baseline-episodes", type=int, default=ESTIMATE_EPISODES)
+    parser.add_argument("--baseline-seed", type=int, default=ESTIMATE_SEED)
     args = parser.parse_args(argv)
     try:
         text = check(args.folders, args.last, args.baseline_episodes, args.baseline_seed)

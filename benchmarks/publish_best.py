@@ -7,17 +7,19 @@ For each (algorithm, task) it picks the seed whose last evaluation (``evaluation
 sweep's deterministic evaluation at the end of the budget) is highest, ties to the lower seed,
 and writes its hub folder with ``python -m harness.push_to_hub --offline`` (a fresh deterministic
 evaluation of ``--episodes`` episodes into ``results.json``, from the evaluation seed shared with the report's
-baselines). Then it plays the random and zero-action baselines on the same episodes and writes
-``index.yml``: per folder the chosen seed and why, the sweep's final return of every seed, the
-published evaluation, the baselines, and whether the evaluation beats each baseline with
-non-overlapping 95% Student-t intervals over the episodes (the report's rule, one helper).
+baselines). Then it takes the random and zero-action baselines' estimate, the one every report
+uses (``harness.agents.baselines.estimate``: 30 episodes from the same first seed, so they are
+the evaluation's first 30, played once and cached), and writes ``index.yml``: per folder the
+chosen seed and why, the sweep's final return of every seed, the published evaluation, the
+baselines, and whether the evaluation beats each baseline with non-overlapping 95% Student-t
+intervals (the report's rule, one helper).
 ``tests/harness/agents/test_published.py`` replays every folder and checks these claims.
 
 ``--algos`` publishes only some algorithms again (their rows were trained again, say), and
 ``--folders`` only some folders (``<algo>-<task>``; ``--folders`` alone publishes none and only
-plays the baselines again); the other folders and their ``index.yml``
+takes the baselines again); the other folders and their ``index.yml``
 entries stay as they are. Every entry records the commit that published it, and every claim is
-checked again against the baselines played this time, whose per-episode returns ``index.yml``
+checked again against the baselines taken this time, whose per-episode returns ``index.yml``
 keeps (the test replays a prefix of them instead of all).
 
 Needs the final model zips of the chosen runs (``<task>.zip`` in each run folder): run it where
@@ -35,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from harness.agents.evaluation import DEFAULT_SEED
+from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED
 from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
 from harness.sweeps.spec import load_sweep
@@ -71,7 +73,13 @@ def main() -> None:
     p.add_argument("--org", default="rmbench-sb3", help="hub organisation of the repo ids")
     # Reach returns are nearly all-or-nothing per episode (0 or ~200): 10 episodes left a 95%
     # interval of +-60 around a good agent's mean; 50 cost seconds on a _features task.
-    p.add_argument("--episodes", type=int, default=50, help="evaluation (and baseline) episodes per folder")
+    p.add_argument(
+        "--episodes",
+        type=int,
+        default=50,
+        help=f"evaluation episodes per folder (the baselines are the reports' estimate: {ESTIMATE_EPISODES} episodes "
+        "from the same first seed)",
+    )
     p.add_argument(
         "--algos",
         nargs="+",
@@ -81,7 +89,7 @@ def main() -> None:
         "--folders",
         nargs="*",
         help="publish only these folders (<algo>-<task>); keep the others' folders and index entries "
-        "(with no names: publish none, play the baselines again and check every claim against them)",
+        "(with no names: publish none, take the baselines' estimate again and check every claim against it)",
     )
     p.add_argument(
         "--cards-only",
@@ -89,7 +97,7 @@ def main() -> None:
         help="only write each folder's model card again from its files (no evaluation; index.yml unchanged)",
     )
     args = p.parse_args()
-    from harness.agents.baselines import run_baseline
+    from harness.agents.baselines import estimate
 
     if args.cards_only:
         from harness.agents.hub import rewrite_card
@@ -126,7 +134,7 @@ def main() -> None:
             cmd = [sys.executable, "-m", "harness.push_to_hub", "--algo", algo, "--env", task]
             cmd += ["-f", str(sweep_folder), "--exp-id", str(best + 1), "--repo-id", f"{args.org}/{name}"]
             cmd += ["--output-dir", str(args.out / name), "--offline", "--n-eval-episodes", str(args.episodes)]
-            cmd += ["--seed", str(DEFAULT_SEED), "--num-threads", "1"]
+            cmd += ["--seed", str(ESTIMATE_SEED), "--num-threads", "1"]
             print("+", " ".join(cmd[1:]), flush=True)
             subprocess.run(cmd, check=True, cwd=ROOT)
             results = run_record.read_mapping(args.out / name / "results.json")
@@ -146,7 +154,7 @@ def main() -> None:
             )
         baselines[task] = {}
         for policy in ("random", "zero"):
-            returns = [float(r) for r in run_baseline(policy, task, args.episodes, DEFAULT_SEED, env_kwargs).returns]
+            returns = [float(r) for r in estimate(policy, task, env_kwargs).returns]
             baselines[task][policy] = {**interval(returns), "returns": returns}
     for entry in entries:
         for policy, stats in baselines[entry["task"]].items():
@@ -158,9 +166,11 @@ def main() -> None:
         "commit": commit,
         "machine": {key: machine[key] for key in ("hostname", "cpu", "cpu_capability", "cpus")},
         "episodes": args.episodes,
-        "eval_seed": DEFAULT_SEED,
-        "rule": "beats_<baseline>: the published evaluation's 95% Student-t interval lies above the "
-        "baseline's, both over the same episodes (seeds eval_seed .. eval_seed + episodes - 1)",
+        "baseline_episodes": ESTIMATE_EPISODES,
+        "eval_seed": ESTIMATE_SEED,
+        "rule": "beats_<baseline>: the published evaluation's 95% Student-t interval (its episodes: seeds "
+        "eval_seed .. eval_seed + episodes - 1) lies above the baseline's (the reports' estimate: seeds "
+        "eval_seed .. eval_seed + baseline_episodes - 1, the evaluation's first episodes)",
         "baselines": baselines,
         "folders": entries,
     }
@@ -181,7 +191,8 @@ def selection_text(entry: dict[str, Any], index: dict[str, Any]) -> str:
     return (
         f"Why this seed: of the sweep's seeds it has the {entry['chosen_by']} (the sweep's last "
         f"evaluations: {finals}), so it is one seed's result, not the benchmark's. On the {index['episodes']} "
-        f"episodes above it {verdict} (95% Student-t intervals over the same episodes: "
+        f"episodes above it {verdict} (95% Student-t intervals; the baselines are the reports' estimate, "
+        f"their {index.get('baseline_episodes', index['episodes'])} episodes the first of these: "
         f"`index.yml` beside this folder)."
     )
 

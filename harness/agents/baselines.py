@@ -22,6 +22,14 @@ from harness.cli.errors import choice_error
 from harness.records.run_record import atomic_write_bytes
 
 BASELINES = ("random", "zero")
+#: The one baseline estimate per task that every report, published agent's claim and the demo
+#: quote: this many episodes, episode i seeded ``ESTIMATE_SEED + i``. Thirty keep a report of
+#: pixel tasks affordable; the seeds are the evaluation episodes' (:data:`ESTIMATE_SEED`), so an
+#: agent evaluated from the default seed plays the same episodes first.
+ESTIMATE_EPISODES = 30
+#: The first episode seed of evaluations and of the baseline estimate: apart from training seeds
+#: (small) and from training-time evaluation (seed + 1e6).
+ESTIMATE_SEED = 2_000_000
 #: Where :func:`cached_baseline` keeps its files: ``$RMBENCH_CACHE_DIR/baselines``, else
 #: ``$XDG_CACHE_HOME/rmbench/baselines`` (``~/.cache`` by default).
 CACHE_ENV = "RMBENCH_CACHE_DIR"
@@ -30,12 +38,15 @@ _CODE_PACKAGES = ("dm_control", "mujoco", "numpy", "gymnasium")
 
 __all__ = [
     "BASELINES",
+    "ESTIMATE_EPISODES",
+    "ESTIMATE_SEED",
     "EpisodeStats",
     "baseline_policy",
     "cache_dir",
     "cached_baseline",
     "check_baseline",
     "code_digest",
+    "estimate",
     "run_baseline",
 ]
 
@@ -142,3 +153,14 @@ def cached_baseline(
     record = {"key": key, "returns": list(stats.returns), "lengths": list(stats.lengths)}
     atomic_write_bytes(path, json.dumps(record, default=str).encode())
     return stats
+
+
+def estimate(policy: str, task: str, env_kwargs: dict[str, Any] | None = None) -> EpisodeStats:
+    """The baseline estimate of ``task`` that every report and published claim uses.
+
+    :data:`ESTIMATE_EPISODES` episodes from :data:`ESTIMATE_SEED`, played once and cached
+    (:func:`cached_baseline`).
+
+    :raises ConfigError: for an unknown policy.
+    """
+    return cached_baseline(policy, task, ESTIMATE_EPISODES, ESTIMATE_SEED, env_kwargs)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from harness.agents.baselines import BASELINES, baseline_policy
+from harness.agents.baselines import BASELINES, ESTIMATE_SEED, baseline_policy
 from harness.agents.loading import (
     AgentSource,
     check_spaces,
@@ -26,8 +26,9 @@ from harness.agents.loading import (
 from harness.agents.rollout import EpisodeStats, FrameRecorder, Policy, check_video_path, play_episodes, write_video
 from harness.cli.errors import check_int
 
-#: Default first episode seed: apart from training seeds (small) and training-time evaluation (+1e6).
-DEFAULT_SEED = 2_000_000
+#: Default first episode seed, the baseline estimate's (so an evaluation's first episodes are its
+#: episodes): apart from training seeds (small) and training-time evaluation (+1e6).
+DEFAULT_SEED = ESTIMATE_SEED
 
 
 @dataclass(frozen=True)

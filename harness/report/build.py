@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED
 from harness.cli.errors import ConfigError
 from harness.records import run_record
 from harness.report import reference_check
@@ -58,8 +59,8 @@ def build_report(
     log_folder: Path | Sequence[Path],
     out: Path,
     *,
-    baseline_episodes: int = 30,
-    baseline_seed: int = 2_000_000,
+    baseline_episodes: int = ESTIMATE_EPISODES,
+    baseline_seed: int = ESTIMATE_SEED,
     iqm_tasks: Sequence[str] | None = None,
     paper_csv: Path | None = None,
     command: str = "",

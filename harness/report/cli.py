@@ -33,6 +33,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED
 from harness.cli import flags
 from harness.cli.errors import ConfigError, check_int, run_cli
 from harness.cli.flags import flag, parse_args
@@ -48,7 +49,8 @@ class Args:
     """The flags, typed and checked: each field is one flag.
 
     ``iqm_tasks`` ``None``: every task; ``paper_csv`` ``None``: the bundled copy; exactly one of
-    ``log_folder`` and ``run``; ``baseline_episodes`` ``None``: 30, or 0 with ``run``.
+    ``log_folder`` and ``run``; ``baseline_episodes`` ``None``: the baseline estimate's
+    episode count (:data:`harness.agents.baselines.ESTIMATE_EPISODES`), or 0 with ``run``.
     """
 
     log_folder: list[str] | None = flag(
@@ -73,7 +75,7 @@ class Args:
         default=None,
         help="episodes per baseline and task (0: none); default 30, or 0 with --run",
     )
-    baseline_seed: int = flag("--baseline-seed", default=2_000_000, help="seed of the first baseline episode")
+    baseline_seed: int = flag("--baseline-seed", default=ESTIMATE_SEED, help="seed of the first baseline episode")
     iqm_tasks: list[str] | None = flag("--iqm-tasks", default=None, help="aggregate over exactly these tasks")
     paper_csv: str | None = flag("--paper-csv", default=None, help="the paper's table (default: the bundled copy)")
     curve_style: str = flag(
@@ -136,7 +138,7 @@ def main(argv: list[str] | None = None) -> int:
         path = build_report(
             [Path(f) for f in args.log_folder or []],
             Path(args.output),
-            baseline_episodes=30 if args.baseline_episodes is None else args.baseline_episodes,
+            baseline_episodes=ESTIMATE_EPISODES if args.baseline_episodes is None else args.baseline_episodes,
             baseline_seed=args.baseline_seed,
             iqm_tasks=args.iqm_tasks,
             paper_csv=Path(args.paper_csv) if args.paper_csv else None,

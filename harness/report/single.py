@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from harness.agents.baselines import ESTIMATE_SEED
 from harness.cli.errors import ConfigError
 from harness.report.curves import MOVING_AVERAGE, moving_average
 from harness.report.reference import BASELINE_ROWS
@@ -63,7 +64,7 @@ def _reference_lines(run: Run, curve: ReferenceCurve) -> list[str]:
     return lines
 
 
-def report_run(folder: Path, out: Path, baseline_episodes: int = 0, baseline_seed: int = 2_000_000) -> Path:
+def report_run(folder: Path, out: Path, baseline_episodes: int = 0, baseline_seed: int = ESTIMATE_SEED) -> Path:
     """Write ``run.png`` and ``run.md`` for the run in ``folder`` into ``out``; return ``run.md``'s path.
 
     :raises ConfigError: when ``folder`` is not a run folder or has no finished training episode.

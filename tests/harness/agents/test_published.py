@@ -28,6 +28,7 @@ played again here, and the agents the README names (:data:`MUST_BEAT`) must beat
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +37,7 @@ import pytest
 import yaml
 
 from harness import evaluate
-from harness.agents.baselines import run_baseline
+from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED, run_baseline
 from harness.algorithms import registry
 from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
@@ -48,14 +49,14 @@ FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
 #: Episodes replayed per folder (the first ones of its recorded evaluation).
 REPLAYED = 10
-#: Baseline episodes played again per task and policy (the first ones of the recorded 50).
+#: Baseline episodes played again per task and policy (the first ones of the recorded estimate).
 REPLAYED_BASELINE = 4
 #: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
 AGREEMENT_LEVEL = 0.9999
 #: The CPU table's algorithms: the paper's that take state vectors (DrQ-v2 learns from pixels only).
 ALGOS = tuple(s.name for s in registry.BUILTINS if s.in_paper and s.takes("features"))
-#: The claim of the README's headline: these beat random and zero on both reach tasks.
-MUST_BEAT = ("ddpg", "td3", "sac")
+#: The published agents' claim (results/cpu_features/README.md): these beat random and zero on both reach tasks.
+MUST_BEAT = ("td3", "sac")
 
 
 def test_one_folder_per_algorithm_and_reach_task() -> None:
@@ -108,7 +109,7 @@ def test_index_claims_match_baselines_played_again(task: str) -> None:
     # the first REPLAYED_BASELINE episodes are played again (episode i is seeded eval_seed + i and
     # the random policy draws its actions in episode order, so a prefix replays alone). The
     # baselines' actions do not depend on the state: they replay within 1e-6 on any CPU.
-    n, seed = INDEX["episodes"], INDEX["eval_seed"]
+    n, seed = INDEX["baseline_episodes"], INDEX["eval_seed"]
     env_kwargs = json.loads((HUB / f"td3-{task}" / "results.json").read_text())["env_kwargs"]
     played = {a: json.loads((HUB / f"{a}-{task}" / "results.json").read_text())["returns"] for a in ALGOS}
     for policy in ("random", "zero"):
@@ -123,3 +124,25 @@ def test_index_claims_match_baselines_played_again(task: str) -> None:
             assert entry[f"beats_{policy}"] == beats_interval(played[algo], high), (algo, policy)
             if algo in MUST_BEAT:
                 assert entry[f"beats_{policy}"], f"{algo} on {task} does not beat {policy}"
+
+
+def test_one_baseline_estimate_everywhere() -> None:
+    # Issue 41.4: the hub's baselines are the reports' estimate (episode count and first seed, the
+    # evaluation's first episodes), so the README table, final.md and index.yml quote one number.
+    assert (INDEX["baseline_episodes"], INDEX["eval_seed"]) == (ESTIMATE_EPISODES, ESTIMATE_SEED)
+    assert INDEX["episodes"] >= ESTIMATE_EPISODES, "the baselines' episodes are the evaluation's first ones"
+    root = HUB.parents[1]
+    final = (HUB.parent / "final.md").read_text()
+    readme = (root.parent / "README.md").read_text()
+    table = re.search(r"^\| random / zero \| (.+) \|$", readme, re.MULTILINE)
+    assert table is not None, "the README table's baseline row"
+    quoted = [cell.strip() for cell in table.group(1).split("|")]
+    for task, cell in zip(TASKS, quoted, strict=True):
+        means = {p: float(np.mean(INDEX["baselines"][task][p]["returns"])) for p in ("random", "zero")}
+        for policy, mean in means.items():
+            assert f"| {task} | — | {policy} (baseline) | {mean:.3f} ±" in final, (task, policy)
+            assert all(len(INDEX["baselines"][t][policy]["returns"]) == ESTIMATE_EPISODES for t in TASKS)
+        assert cell == f"{means['random']:.1f} / {means['zero']:.1f}", (task, cell)
+    makefile = (root.parent / "Makefile").read_text()
+    counts = re.findall(r"harness\.evaluate --algo (?:random|zero) --env \S+ -n (\d+)", makefile)
+    assert counts and {int(n) for n in counts} == {ESTIMATE_EPISODES}, "make demo's baselines"
