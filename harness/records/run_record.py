@@ -36,7 +36,8 @@ VERSIONED = (
     "optuna",
 )
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
+#: The checkout's root (``harness/records/`` is two folders below it); ``site-packages`` in a wheel.
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 def package_versions() -> dict[str, str]:

@@ -13,7 +13,8 @@ from harness.records.optuna_storage import open_storage, redacted_url
 ROOT = Path(__file__).resolve().parents[3]
 
 
-def test_a_bundled_hyperparameter_file_is_named_as_in_a_wheel() -> None:
+def test_a_bundled_hyperparameter_file_is_named_as_in_a_wheel(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)  # named from the project's root, not from where the command runs
     assert run_record.project_path(ROOT / "hyperparams" / "default" / "sac.yml") == "hyperparams/default/sac.yml"
     assert run_record.project_path(ROOT / "benchmarks" / "sweeps" / "cpu_features.yml") == (
         "benchmarks/sweeps/cpu_features.yml"
@@ -27,6 +28,16 @@ def test_a_file_outside_the_project_is_relative_to_the_working_directory(
     (tmp_path / "mine.yml").write_text("{}\n")
     assert run_record.project_path(tmp_path / "mine.yml") == "mine.yml"
     assert not run_record.project_path(tmp_path / "mine.yml").startswith("/")
+
+
+def test_a_run_in_a_checkout_records_its_commit() -> None:
+    # After harness/ grew folders, REPO_ROOT pointed at harness/ and every record said commit: null.
+    assert run_record.REPO_ROOT == ROOT
+    if not (ROOT / ".git").exists():
+        pytest.skip("not a git checkout (an exported source tree)")
+    state = run_record.git_state()
+    assert isinstance(state["commit"], str) and len(state["commit"]) == 40, state
+    assert isinstance(state["dirty"], bool)
 
 
 def test_records_round_trip_and_leave_no_temporary_file(tmp_path: Path) -> None:
