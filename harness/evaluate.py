@@ -36,7 +36,7 @@ from harness.agents.loading import (
 from harness.algorithms import registry
 from harness.cli import flags, threads
 from harness.cli.devices import check_device
-from harness.cli.errors import ConfigError, check_int, check_output_file, choice_error, run_cli
+from harness.cli.errors import ConfigError, check_episode_seeds, check_int, check_output_file, choice_error, run_cli
 from harness.cli.flags import flag, parse_args
 
 
@@ -84,6 +84,7 @@ class Args:
     def __post_init__(self) -> None:
         """Check the values no other flag decides (those are checked by :func:`source_from_args`)."""
         check_int("-n/--n-episodes", self.n_episodes)
+        check_episode_seeds("--seed", self.seed, self.n_episodes)
         check_device("--device", self.device)
         check_int("--video-episodes", self.video_episodes)
         check_int("--video-size", self.video_size, 16)

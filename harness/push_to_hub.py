@@ -28,7 +28,7 @@ from harness.agents.hub import upload, write_hub_folder
 from harness.agents.loading import check_repo_id, from_run_folder
 from harness.cli import flags, threads
 from harness.cli.devices import check_device
-from harness.cli.errors import check_int, run_cli
+from harness.cli.errors import check_episode_seeds, check_int, run_cli
 from harness.cli.flags import flag, parse_args
 
 
@@ -59,6 +59,7 @@ class Args:
         check_repo_id(self.repo_id)
         check_device("--device", self.device)
         check_int("--n-eval-episodes", self.n_eval_episodes)
+        check_episode_seeds("--seed", self.seed, self.n_eval_episodes)
         check_int("--video-length", self.video_length, 0)
 
 

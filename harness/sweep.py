@@ -38,7 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from harness.cli.errors import check_int, choice_error, run_cli
+from harness.cli.errors import check_int, check_output_folder, choice_error, run_cli
 from harness.cli.flags import HelpFormatter, add_flags, flag, from_namespace
 from harness.sweeps.collect import collect
 from harness.sweeps.plan import KIND_TASKS, SPEEDS_FILE, load_speeds, measured_on, row_sources, speed_row
@@ -245,6 +245,8 @@ def command_run(args: RunArgs) -> int:
             f"{per_machine} runs x {args.threads_per_run} threads > {cores} cores: runs will slow each other down",
             stacklevel=1,
         )
+    # --dry-run too: "would train" into a folder no run can be written to promises what run refuses.
+    check_output_folder("-f/--log-folder", root, SweepError)
     states = [run_state(r, root) for r in runs]
     todo = [
         s.spec for s in states if s.status in ("pending", "interrupted") or (args.retry_failed and s.status == "failed")

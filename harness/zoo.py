@@ -83,10 +83,11 @@ def check_importable(tool: str) -> None:
 def check_statistics(tool_args: list[str]) -> None:
     """Refuse statistics that rl-zoo would load beside the model but that belong to another run.
 
-    Reads only the flags that locate the model (rl-zoo's names and defaults); anything else,
-    including a missing run folder or model, is left to rl-zoo's own messages.
+    Reads only the flags that locate the model (rl-zoo's names and defaults); anything else is
+    left to rl-zoo's own messages.
 
-    :raises ConfigError: for statistics of another task or observation shape than the model's.
+    :raises ConfigError: for a run folder or model that is not there (rl-zoo's message), and for
+        statistics of another task or observation shape than the model's.
     """
     from huggingface_sb3 import EnvironmentName
     from rl_zoo3.utils import get_model_path
@@ -111,8 +112,10 @@ def check_statistics(tool_args: list[str]) -> None:
         which = (known.load_best, known.load_checkpoint, known.load_last_checkpoint)
         with contextlib.redirect_stdout(io.StringIO()):  # its "Loading latest experiment": rl-zoo prints it
             _, model_path, log_path = get_model_path(known.exp_id, known.folder, known.algo, env, *which)
-    except (AssertionError, ValueError):  # no such run or model: rl-zoo reports it
-        return
+    except (AssertionError, ValueError) as exc:  # no such run or model: rl-zoo's words, without its traceback
+        if "rl-trained-agents" in known.folder:
+            return  # rl-zoo downloads its own published agents into that folder
+        raise ConfigError(f"{exc} (--algo {known.algo} --env {known.env} -f {known.folder})") from None
     stats_file = Path(log_path) / env / normalization.STATS_FILE
     if not stats_file.is_file():
         return

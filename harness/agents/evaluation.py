@@ -185,7 +185,12 @@ def recorded_note(result: Evaluation) -> str | None:
     path = folder / "results.json" if folder is not None else None
     if path is None or not path.is_file():
         return None
-    recorded = json.loads(path.read_text())
+    try:
+        recorded = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        return f"{path} is not readable JSON ({exc}); nothing to compare these episodes with"
+    if not isinstance(recorded, dict):
+        return f"{path} does not hold a mapping; nothing to compare these episodes with"
     n = min(len(recorded.get("returns", [])), len(result.stats.returns))
     if recorded.get("seed") != result.seed or not n:
         mean = recorded.get("mean_return", float("nan"))

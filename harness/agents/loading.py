@@ -11,6 +11,7 @@ model file (:func:`from_model_file`), a hub repository (:func:`from_hub`) or a b
 
 from __future__ import annotations
 
+import pickle
 import re
 import zipfile
 from dataclasses import dataclass, field
@@ -109,11 +110,26 @@ def _zoo_env_kwargs(model: Path) -> tuple[dict[str, Any], str] | None:
 
 
 def _find_config_folder(model: Path) -> Path | None:
-    """The folder with the model's ``run.yml``: beside it (hub layout) or in ``<run>/<task>/`` (rl-zoo)."""
+    """The folder with the model's ``run.yml``: beside it (hub layout) or in ``<run>/<task>/`` (rl-zoo).
+
+    A sub-folder that holds a model of its own is a hub folder written into the run
+    (``push_to_hub``'s default ``<run>/hub/``), not the run's config folder.
+    """
     if (model.parent / "run.yml").is_file():
         return model.parent
-    nested = sorted(p.parent for p in model.parent.glob("*/run.yml"))
+    nested = [p.parent for p in sorted(model.parent.glob("*/run.yml")) if not any(p.parent.glob("*.zip"))]
+    if model.parent / model.stem in nested:  # <run>/<task>.zip and <run>/<task>/
+        return model.parent / model.stem
     return nested[0] if len(nested) == 1 else None
+
+
+def recorded_task(model: Path) -> tuple[str, Path] | None:
+    """The task the run of ``model`` trained on and the ``run.yml`` that says so (``None``: no record)."""
+    folder = _find_config_folder(model)
+    if folder is None:
+        return None
+    task = run_record.read_mapping(folder / "run.yml").get("task")
+    return (str(task), folder / "run.yml") if task else None
 
 
 def from_model_file(
@@ -125,6 +141,8 @@ def from_model_file(
     observation preset is assumed (override with ``--env-kwargs``).
     """
     model = Path(path)
+    if model.is_dir():
+        raise ConfigError(f"model file {str(model)!r} is a folder: name the .zip in it, or use -f, --algo and --env")
     if not model.is_file():
         raise ConfigError(f"model file {str(model)!r} does not exist")
     if not zipfile.is_zipfile(model):
@@ -366,8 +384,28 @@ def load_model(source: AgentSource, device: str = "auto") -> Any:
     custom_objects = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
     try:
         return cls.load(source.model_path, device=device, custom_objects=custom_objects)
-    except (zipfile.BadZipFile, KeyError, ValueError, RuntimeError, EOFError, OSError, TypeError) as exc:
-        raise ConfigError(f"cannot load model {str(source.model_path)!r}: {' '.join(str(exc).split())[:300]}") from None
+    except MODEL_LOAD_ERRORS as exc:
+        raise ConfigError(f"cannot load model {str(source.model_path)!r}: {load_error_text(exc)}") from None
+
+
+#: What SB3's ``load`` raises for a damaged zip: a torn archive, a missing entry, garbage in the
+#: parameters' ``.pth`` files (torch's unpickler), parameters of other shapes.
+MODEL_LOAD_ERRORS = (
+    zipfile.BadZipFile,
+    pickle.UnpicklingError,
+    KeyError,
+    ValueError,
+    RuntimeError,
+    EOFError,
+    OSError,
+    TypeError,
+)
+
+
+def load_error_text(exc: BaseException) -> str:
+    """One line (at most 300 characters) of a model-loading error, with its type when the text is bare."""
+    text = " ".join(str(exc).split())[:300]
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 def check_spaces(model: Any, env: Any, source: AgentSource) -> None:

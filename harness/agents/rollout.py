@@ -14,7 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from harness.cli.errors import ConfigError, check_int, choice_error
+from harness.cli.errors import ConfigError, check_episode_seeds, check_int, choice_error
 
 #: A policy maps one (unbatched) observation to one action.
 Policy = Callable[[Any], np.ndarray]
@@ -110,6 +110,7 @@ def play_episodes(
     :param recorder: films the first episodes when given.
     """
     check_int("the number of episodes", n_episodes)
+    check_episode_seeds("the first episode seed", seed, n_episodes)
     returns, lengths = [], []
     for episode in range(n_episodes):
         obs, _ = env.reset(seed=seed + episode)

@@ -86,6 +86,10 @@ def load_ref(ref: str, what: str) -> Any:
             obj = getattr(obj, part)
     except (ImportError, AttributeError) as exc:
         raise RegistryError(f"{what}: cannot load {ref!r} ({type(exc).__name__}: {exc})") from None
+    except SystemExit as exc:
+        # A module calling sys.exit() at import would end every command silently (a report of
+        # built-in runs included), with whatever exit code it chose.
+        raise RegistryError(f"{what}: importing {ref!r} called sys.exit({exc.code!r})") from None
     return obj
 
 

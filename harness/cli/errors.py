@@ -78,6 +78,25 @@ def check_int(what: str, value: object, minimum: int | None = 1, error: type[Har
     return value
 
 
+#: The largest seed an env's reset takes (gymnasium's seeding, and NumPy's below it: 2^32 - 1).
+MAX_EPISODE_SEED = 2**32 - 1
+
+
+def check_episode_seeds(what: str, seed: object, n_episodes: int) -> int:
+    """Return ``seed`` when episodes ``seed .. seed + n_episodes - 1`` all have valid env seeds, else raise.
+
+    :param what: names the flag (``--seed``).
+    :raises ConfigError: naming the allowed range for this many episodes.
+    """
+    top = MAX_EPISODE_SEED - max(n_episodes - 1, 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= top:
+        raise ConfigError(
+            f"{what} must be an integer in [0, {top}] for {n_episodes} episodes "
+            f"(episode i is reset with {what} + i, at most 2^32 - 1), got {seed!r}"
+        )
+    return seed
+
+
 def check_output_file(what: str, path: str | Path, error: type[HarnessError] = ConfigError) -> Path:
     """Return ``path`` as a :class:`~pathlib.Path` when a file can be written there, else raise.
 

@@ -157,7 +157,32 @@ def _check_policy_kwargs(algo: str, policy: str, policy_cls: type, kwargs: Any) 
             name = str(value).rsplit(".", 1)[-1]
             if name not in choices[key]:
                 raise choice_error(f"policy_kwargs {key}", name, choices[key])
+    if "net_arch" in kwargs:
+        _check_net_arch(algo, policy_cls, kwargs["net_arch"])
     return kwargs
+
+
+def _check_net_arch(algo: str, policy_cls: type, value: Any) -> None:
+    """Refuse a ``net_arch`` SB3 (or torch, at the first layer) would reject only with a traceback.
+
+    SB3's forms: a list of layer widths shared by every network, or a mapping of one list per
+    network: ``pi`` and ``vf`` for actor-critic policies, ``pi`` and ``qf`` for the off-policy ones.
+    """
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    def widths(layers: Any) -> bool:
+        positive = (isinstance(w, int) and not isinstance(w, bool) and w >= 1 for w in layers)
+        return isinstance(layers, list) and all(positive)
+
+    if widths(value):
+        return
+    heads = ("pi", "vf") if issubclass(policy_cls, ActorCriticPolicy) else ("pi", "qf")
+    if isinstance(value, dict) and set(value) == set(heads) and all(widths(v) for v in value.values()):
+        return
+    raise ConfigError(
+        f"policy_kwargs net_arch for {algo} must be a list of layer widths (integers >= 1), or a mapping "
+        f"{{{heads[0]}: [...], {heads[1]}: [...]}} of one such list per network; got {value!r}"
+    )
 
 
 @dataclass(frozen=True)

@@ -166,9 +166,11 @@ def read_yaml(path: Path, loader: type[yaml.SafeLoader] = yaml.SafeLoader) -> An
     :raises ConfigError: one line naming ``path`` when it is missing, unreadable or not valid YAML.
     """
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:  # a binary file where YAML belongs
+        raise ConfigError(f"cannot read {path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     try:
         return yaml.load(text, Loader=loader)  # a SafeLoader (sub)class: no arbitrary Python objects
     except yaml.YAMLError as exc:

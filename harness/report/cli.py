@@ -35,7 +35,7 @@ from pathlib import Path
 
 from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED
 from harness.cli import flags
-from harness.cli.errors import ConfigError, check_int, run_cli
+from harness.cli.errors import ConfigError, check_episode_seeds, check_int, run_cli
 from harness.cli.flags import flag, parse_args
 from harness.report.build import build_report
 from harness.report.curves import CURVE_STYLES
@@ -105,7 +105,8 @@ class Args:
         """Check every flag before any run folder is read or anything written."""
         if self.baseline_episodes is not None:
             check_int("--baseline-episodes", self.baseline_episodes, 0)
-        check_int("--baseline-seed", self.baseline_seed, 0)
+        episodes = ESTIMATE_EPISODES if self.baseline_episodes is None else self.baseline_episodes
+        check_episode_seeds("--baseline-seed", self.baseline_seed, episodes)
         check_int("--final-window", self.final_window, 1)
         for task in self.iqm_tasks or []:
             canonical = resolve_task(task).name  # an unknown task: one line with a "did you mean"

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from harness.agents.baselines import BASELINES
 from harness.algorithms import registry
 from harness.report.curves import (
     MOVING_AVERAGE,
@@ -19,7 +20,6 @@ from harness.report.curves import (
     seed_band,
     step_axis_label,
 )
-from harness.report.reference import BASELINE_ROWS
 from harness.report.reference_curves import ReferenceCurve
 from harness.report.runs import Run, algo_key, display_name
 from harness.report.stats import Cell, algo_means, algo_spread
@@ -160,7 +160,7 @@ def plot_eval_curves(
 
 
 def _baseline_lines(ax: Any, cells: dict[str, Cell]) -> None:
-    for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+    for policy, line in zip(BASELINES, ("--", ":"), strict=True):
         if policy in cells:
             ax.axhline(cells[policy].mean, color="gray", linestyle=line, label=f"{policy} policy (mean)")
 
@@ -243,7 +243,7 @@ def algo_bars_figure(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[
     ax.set_xticks(range(len(algos)), labels, fontsize=8)
     centre, half = (len(algos) - 1) / 2, max(len(algos), 3) / 2
     ax.set_xlim(centre - half, centre + half)  # one or two bars keep a bar's width, centred
-    for policy, line in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+    for policy, line in zip(BASELINES, ("--", ":"), strict=True):
         values = [b[policy].mean for b in baselines.values() if policy in b]
         if values:
             ax.axhline(float(np.mean(values)), color="gray", linestyle=line, label=f"{policy} policy (mean over tasks)")
@@ -285,7 +285,7 @@ def plot_bars(mer: dict[str, dict[str, Cell]], baselines: dict[str, dict[str, Ce
             capsize=3,
         )
         ax.set_xticks(range(len(algos)), [f"{display_name(a)}\nn={cells[a].n}" for a in algos], fontsize=8)
-        for policy, style in zip(BASELINE_ROWS, ("--", ":"), strict=True):
+        for policy, style in zip(BASELINES, ("--", ":"), strict=True):
             if policy in baselines.get(task, {}):
                 ax.axhline(baselines[task][policy].mean, color="gray", linestyle=style, label=f"{policy} policy (mean)")
         ax.set_title(task)

@@ -7,11 +7,10 @@ from collections import Counter, defaultdict
 from importlib import resources
 from pathlib import Path
 
+from harness.agents.baselines import BASELINES
 from harness.cli.errors import ConfigError
 from harness.report.runs import Run, row_task
 from harness.report.stats import Cell, cell
-
-BASELINE_ROWS = ("random", "zero")
 
 
 def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
@@ -19,7 +18,12 @@ def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
     if path is None:
         text = resources.files("harness").joinpath("data/rmbench_paper_mer.csv").read_text()
     else:
-        text = path.read_text()
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ConfigError(
+                f"--paper-csv {str(path)!r} is not a UTF-8 text file ({exc.reason} at byte {exc.start})"
+            ) from None
     table: dict[str, dict[str, Cell]] = defaultdict(dict)
     for number, row in enumerate(csv.DictReader(text.splitlines()), start=2):
         try:
@@ -57,7 +61,7 @@ def baseline_cells(
         if len(settings) > 1:
             notes.append(f"{task}: runs used {len(settings)} env settings; baselines use {dict(chosen)}")
         out[task] = {}
-        for policy in BASELINE_ROWS:
+        for policy in BASELINES:
             stats = cached_baseline(policy, row_task(task), n_episodes, seed, dict(chosen))
             out[task][policy] = cell(stats.returns, unit="episodes")
     return out, notes

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from harness.report.reference import BASELINE_ROWS
+from harness.agents.baselines import BASELINES
 from harness.report.reference_curves import ReferenceCurve
 from harness.report.runs import Run
 from harness.report.stats import Cell, cell_interval, mean_interval
@@ -120,7 +120,7 @@ class ReferenceComparison:
     @property
     def decided(self) -> bool:
         """Whether the rule can be applied (a reference point, seeds, and both baselines)."""
-        return bool(self.reference) and len(self.seeds) >= 2 and set(self.baseline_high) == set(BASELINE_ROWS)
+        return bool(self.reference) and len(self.seeds) >= 2 and set(self.baseline_high) == set(BASELINES)
 
     @property
     def verdict(self) -> str:
@@ -129,7 +129,7 @@ class ReferenceComparison:
             why = [
                 *(["the reference has no point at or before this frame"] if not self.reference else []),
                 *(["fewer than 2 seeds"] if len(self.seeds) < 2 else []),
-                *(["no baselines played"] if set(self.baseline_high) != set(BASELINE_ROWS) else []),
+                *(["no baselines played"] if set(self.baseline_high) != set(BASELINES) else []),
             ]
             return f"not decided ({'; '.join(why)})"
         failed = [*([] if self.within else ["(a)"]), *(["(b)"] if not all(self.beats(s) for s in self.seeds) else [])]
@@ -165,7 +165,7 @@ def compare(
         seeds=scores,
         reference=reference,
         reference_frames=frames if reference else (),
-        baseline_high={p: cell_interval(baselines[p])[1] for p in BASELINE_ROWS if p in baselines},
+        baseline_high={p: cell_interval(baselines[p])[1] for p in BASELINES if p in baselines},
     )
 
 

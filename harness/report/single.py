@@ -16,10 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.agents.baselines import ESTIMATE_SEED
+from harness.agents.baselines import BASELINES, ESTIMATE_SEED
 from harness.cli.errors import ConfigError
 from harness.report.curves import MOVING_AVERAGE, moving_average
-from harness.report.reference import BASELINE_ROWS
 from harness.report.reference_check import reference_points
 from harness.report.reference_curves import CURVES, ReferenceCurve
 from harness.report.runs import Run, read_run
@@ -40,7 +39,7 @@ def _baselines(run: Run, episodes: int, seed: int) -> dict[str, float]:
     if episodes <= 0:
         return {}
     kwargs = wrapper_kwargs(run.record.get("env") or {})
-    return {p: cached_baseline(p, run.task, episodes, seed, kwargs).mean for p in BASELINE_ROWS}
+    return {p: cached_baseline(p, run.task, episodes, seed, kwargs).mean for p in BASELINES}
 
 
 def _reference_lines(run: Run, curve: ReferenceCurve) -> list[str]:

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from harness.report.reference import BASELINE_ROWS
+from harness.agents.baselines import BASELINES
 from harness.report.runs import PAPER_ALGOS, Run, algo_key, paper_task, row_task
 from harness.report.stats import (
     BOOTSTRAP_REPS,
@@ -37,8 +37,8 @@ def mer_markdown(
 ) -> str:
     """Our MER table (tasks x algorithms, best three marked), then the paper's for the same tasks."""
     algos = sorted({a for by_algo in mer.values() for a in by_algo}, key=algo_key)
-    header = "| task | " + " | ".join(algos) + " | " + " | ".join(BASELINE_ROWS) + " |"
-    rule = "|---" * (1 + len(algos) + len(BASELINE_ROWS)) + "|"
+    header = "| task | " + " | ".join(algos) + " | " + " | ".join(BASELINES) + " |"
+    rule = "|---" * (1 + len(algos) + len(BASELINES)) + "|"
     lines = [
         "MER (mean training-episode return; mean ± population std over seeds, n = seeds). "
         "(1), (2), (3): the best three algorithms of the row by mean MER, the best in bold.",
@@ -49,7 +49,7 @@ def mer_markdown(
     for task, cells in mer.items():
         rank = ranks(cells)
         row = [_fmt_ranked(cells.get(a), rank.get(a)) for a in algos]
-        base = [baselines.get(task, {}).get(b) for b in BASELINE_ROWS]
+        base = [baselines.get(task, {}).get(b) for b in BASELINES]
         lines.append(f"| {task} | " + " | ".join(row) + " | " + " | ".join(b.text() if b else "—" for b in base) + " |")
     shown = sorted({paper_task(t) for t in mer if paper_task(t) in paper})
     if shown:

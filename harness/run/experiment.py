@@ -44,6 +44,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback,
 from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
+from harness.agents import loading
 from harness.cli import threads
 from harness.cli.errors import ConfigError
 from harness.cli.signals import StopOnSignal
@@ -273,13 +274,15 @@ class Experiment(ExperimentManager):
                 device=self.device,
                 **kwargs,
             )
-        except ValueError as exc:
+        except loading.MODEL_LOAD_ERRORS as exc:
             # SB3's check_for_correct_spaces: a model of another task or observation kind.
-            if "spaces do not match" not in str(exc):
-                raise
+            if isinstance(exc, ValueError) and "spaces do not match" in str(exc):
+                raise ConfigError(
+                    f"-i {self.trained_agent}: the model does not fit {self.resolved.task.name} with these env "
+                    f"settings ({exc}); continue it on the task and observation it was trained on"
+                ) from None
             raise ConfigError(
-                f"-i {self.trained_agent}: the model does not fit {self.resolved.task.name} with these env settings "
-                f"({exc}); continue it on the task and observation it was trained on"
+                f"-i {self.trained_agent}: cannot load the model: {loading.load_error_text(exc)}"
             ) from None
         replay_buffer = Path(self.trained_agent).parent / "replay_buffer.pkl"
         if replay_buffer.is_file():

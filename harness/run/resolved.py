@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import wrappers
+from harness.agents import loading
 from harness.algorithms import registry
 from harness.algorithms.registry import AlgoSpec
 from harness.cli import threads
@@ -183,6 +184,23 @@ def check_model_zip(path: Path, algo: str | AlgoSpec) -> None:
         )
 
 
+def check_continued_task(model: Path, task: str) -> None:
+    """Refuse ``-i`` of a model whose run record names another task than ``task``.
+
+    Tasks of the same observation shape (reach_duplo_features and lift_brick_features) load
+    each other's models without an error, and the run's hyperparameters and statistics, kept
+    under the task's name, would then be silently left behind.
+
+    :raises ConfigError: naming both tasks and the record.
+    """
+    recorded = loading.recorded_task(model)
+    if recorded is not None and recorded[0] != task:
+        theirs, record = recorded
+        raise ConfigError(
+            f"-i {model}: its run trained on {theirs} ({record}), not {task}: continue it with --env {theirs}"
+        )
+
+
 def recorded_config(model: Path, task: str) -> tuple[Path, str] | None:
     """The ``config.yml`` of the run a model zip belongs to, and that run's protocol.
 
@@ -230,6 +248,8 @@ def resolve(args: TrainArgs) -> ResolvedRun:
     params, env_kwargs = _parsed_overrides(args)
     # A tuned trial's entry, with -params still on top (rl-zoo's order).
     overrides = {**tuning_flags.trial_hyperparams(args, task.name), **params} if args.trial_id is not None else params
+    if args.trained_agent:
+        check_continued_task(Path(args.trained_agent), task.name)
     recorded = recorded_config(Path(args.trained_agent), task.name) if args.trained_agent else None
     if recorded is not None and args.conf_file:
         raise ConfigError(f"-i {args.trained_agent} continues with its run's {recorded[0]}; -conf cannot replace it")

@@ -21,7 +21,7 @@ CASES: list[tuple[str, Callable[[list[str]], int], list[str], str]] = [
     ("report", report.main, ["-f", "{empty}", "-o", "{out}", "--baseline-episodes", "-1"],
      "--baseline-episodes must be an integer >= 0, got -1"),
     ("report", report.main, ["-f", "{missing}", "-o", "{out}", "--baseline-seed", "-3"],
-     "--baseline-seed must be an integer >= 0, got -3"),
+     "--baseline-seed must be an integer in [0, "),
     ("report", report.main, ["-f", "{empty}", "-o", "{out}", "--iqm-tasks", "reach_sit"],
      "unknown task 'reach_sit'. Did you mean: 'reach_site'"),
     ("report", report.main, ["-f", "{empty}", "-o", "{out}", "--paper-csv", "{missing}.csv"],

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import signal
 from pathlib import Path
 
@@ -110,8 +111,15 @@ def test_continuing_a_model_of_another_task_is_one_line_and_leaves_no_run_folder
     root = Path(__file__).resolve().parents[3]
     model = root / "results" / "cpu_features" / "hub" / "td3-reach_site_features" / "td3-reach_site_features.zip"
     logs = tmp_path / "logs"
-    argv = ["--algo", "td3", "--env", "lift_brick_features", "-i", str(model), "-n", "10", "-f", str(logs)]
-    assert train.main(argv) == 2
+    argv = ["--algo", "td3", "--env", "lift_brick_features", "-n", "10", "-f", str(logs)]
+    assert train.main([*argv, "-i", str(model)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    # Its record names its task: refused by name before anything is built.
+    assert err[-1].startswith("error: -i ") and "its run trained on reach_site_features" in err[-1], err
+    # A bare zip (no record beside it): refused by its observation space once the env exists.
+    bare = tmp_path / "bare.zip"
+    shutil.copy(model, bare)
+    assert train.main([*argv, "-i", str(bare)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("error: -i ") and "does not fit lift_brick_features" in err[-1], err
     assert "Traceback" not in "\n".join(err)
