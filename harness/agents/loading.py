@@ -369,11 +369,16 @@ def load_model(source: AgentSource, device: str = "auto") -> Any:
     cls = class_for_model(source.algo, saved)
     policies = {policy.__module__ for policy in getattr(cls, "policy_aliases", {}).values()}
     if saved and policies and saved not in policies:
-        # The record beside the zip names another algorithm than the one that saved it (an
-        # edited or mixed-up run.yml): SB3 would fail deep inside the wrong class.
+        # The record beside the zip (an edited or mixed-up run.yml), or --algo for a bare zip,
+        # names another algorithm than the one that saved it: SB3 would fail deep inside.
+        said_by, verdict = (
+            ("the record beside it", "the model and its record disagree")
+            if source.folder is not None
+            else ("--algo", "pass the --algo that trained it")
+        )
         raise ConfigError(
-            f"{str(source.model_path)!r} holds a {saved} policy, but the record beside it says {source.algo} "
-            f"(whose policies live in {', '.join(sorted(policies))}): the model and its record disagree"
+            f"{str(source.model_path)!r} holds a {saved} policy, but {said_by} says {source.algo} "
+            f"(whose policies live in {', '.join(sorted(policies))}): {verdict}"
         )
     if cls is not get_algo(source.algo):
         import sys

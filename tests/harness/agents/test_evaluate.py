@@ -316,6 +316,13 @@ def test_a_hub_record_naming_another_algorithm_than_its_zip_is_one_line(
     err = capsys.readouterr().err.strip().splitlines()
     expected = "holds a stable_baselines3.td3.policies policy, but the record beside it says sac"
     assert len(err) == 1 and expected in err[0]
+    # A bare zip: it is --algo that says so, and the fix is another --algo.
+    bare = tmp_path / "bare.zip"
+    shutil.copy(folder / "td3-reach_site_features.zip", bare)
+    argv = ["--model", str(bare), "--algo", "sac", "--env", "reach_site_features", "--env-kwargs", "action_repeat:2"]
+    assert evaluate.main([*argv, "frame_stack:1", "-n", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "policy, but --algo says sac" in err[0] and "pass the --algo that trained it" in err[0]
 
 
 def test_render_settings_on_a_state_task_change_only_the_video(capsys: pytest.CaptureFixture[str]) -> None:
