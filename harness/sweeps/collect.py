@@ -61,6 +61,8 @@ def collected(source: Path, destination: Path, keep_models: bool) -> bool:
     done = destination / "done.yml"
     if not done.is_file() or done.read_bytes() != (source / "done.yml").read_bytes():
         return False
+    if run_identity(destination) != run_identity(source):
+        return False  # the same done.yml under another run's sweep_run.yml: require_same_run says so
     # Models asked for after the records were collected: copy again.
     return not keep_models or all((destination / model.name).is_file() for model in source.glob("*.zip"))
 

@@ -205,6 +205,8 @@ def test_collect_refuses_a_destination_holding_another_run(tmp_path: Path, capsy
         "another training": lambda root: fake_sweep_run(root, "earlier", {"seed": 0, "n_timesteps": 300}),
         # A plain run, not a sweep's.
         "no sweep_run.yml": lambda root: fake_train_run(root, "ppo"),
+        # The same done.yml bytes under other settings (a hand-made copy): counted as collected before.
+        "same done.yml, other settings": lambda root: fake_sweep_run(root, "this one", {"seed": 0, "n_timesteps": 999}),
     }
     for case, make in cases.items():
         destination = make(results / "tiny")
