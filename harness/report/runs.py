@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 from collections import defaultdict
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -50,6 +50,8 @@ class Run:
     :param eval_returns: mean evaluation return at each evaluation.
     :param eval_episodes: each evaluation's episode returns (evaluations x episodes).
     :param record: the run's ``run.yml``.
+    :param hyperparams: its resolved hyperparameters (``<task>/config.yml``) but the budget,
+        which :data:`SETTING_KEYS` compares already; ``{}`` when the file is missing.
     """
 
     folder: Path
@@ -63,6 +65,7 @@ class Run:
     eval_returns: np.ndarray
     record: dict[str, Any] = field(default_factory=dict)
     eval_episodes: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+    hyperparams: dict[str, Any] = field(default_factory=dict)
 
     @property
     def action_repeat(self) -> int:
@@ -147,7 +150,25 @@ def read_run(folder: Path, record: dict[str, Any] | None = None) -> Run | str:
         eval_returns=eval_returns,
         record=record,
         eval_episodes=eval_episodes,
+        hyperparams=_hyperparams(folder, str(record["task"])),
     )
+
+
+def _hyperparams(folder: Path, task: str) -> dict[str, Any]:
+    config = folder / task / "config.yml"
+    data = run_record.read_zoo_config(config) if config.is_file() else {}
+    return {str(k): v for k, v in data.items() if k != "n_timesteps"} if isinstance(data, dict) else {}
+
+
+def hyperparams_differences(runs: Sequence[Run]) -> list[str]:
+    """The hyperparameters whose values differ between ``runs``, as ``key (a | b)``; empty when alike."""
+    keys = sorted({k for r in runs for k in r.hyperparams})
+    out = []
+    for key in keys:
+        values = sorted({repr(r.hyperparams.get(key, "(unset)")) for r in runs})
+        if len(values) > 1:
+            out.append(f"{key} ({' | '.join(values)})")
+    return out
 
 
 def load_runs(root: Path) -> tuple[list[Run], list[str]]:
@@ -223,7 +244,9 @@ def unique_runs(runs: Iterable[Run], policy: str = "error") -> tuple[list[Run], 
         if run.folder.resolve() in seen:
             continue  # one folder reached through two -f: the same run, read once
         seen.add(run.folder.resolve())
-        key = (run.algo, run.task, run.seed, repr(sorted(settings_of(run).items())))
+        # Hyperparameters too: a rerun with others is another experiment, not a second copy.
+        made = repr(sorted(settings_of(run).items())) + repr(sorted(run.hyperparams.items()))
+        key = (run.algo, run.task, run.seed, made)
         by_key[key].append(run)
     kept: list[Run] = []
     notes: list[str] = []
@@ -261,7 +284,8 @@ def group(runs: Iterable[Run], refuse_mixed: bool = False) -> dict[str, dict[str
     :data:`SETTING_KEYS`, the task is split into one row per combination of the keys that
     differ, labelled ``task [key=value, ...]``, so a cell only pools runs made alike.
 
-    :raises ConfigError: with ``refuse_mixed``, naming the first cell whose runs differ.
+    :raises ConfigError: for a cell whose runs were trained with other hyperparameters (naming
+        them); with ``refuse_mixed``, for the first cell whose runs differ in any setting.
     """
     by_task: dict[str, list[Run]] = defaultdict(list)
     for run in runs:
@@ -276,6 +300,16 @@ def group(runs: Iterable[Run], refuse_mixed: bool = False) -> dict[str, dict[str
             for key in SETTING_KEYS
             if any(len({str(settings_of(r)[key]) for r in cell_runs}) > 1 for cell_runs in cells.values())
         ]
+        for algo, cell_runs in cells.items():
+            # Rows split by the env settings and the budget; seeds trained with other
+            # hyperparameters are another experiment, which no row label could name shortly.
+            differ = hyperparams_differences(cell_runs)
+            if differ:
+                raise ConfigError(
+                    f"{task}/{algo}: its runs were trained with other hyperparameters, {'; '.join(differ[:3])}"
+                    f"{' ...' if len(differ) > 3 else ''}; not pooled as seeds of one cell: report each "
+                    "configuration from its own -f folder"
+                )
         if varying and refuse_mixed:
             algo, cell_runs = next(
                 (a, c) for a, c in cells.items() if len({str(settings_of(r)[varying[0]]) for r in c}) > 1

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -567,6 +568,22 @@ def test_one_seed_in_two_run_folders_is_refused_or_the_newer_taken(tmp_path: Pat
         assert [float(r["final_return"]) for r in csv.DictReader(handle)] == [5.0]
 
 
+def test_seeds_trained_with_other_hyperparameters_are_never_pooled(tmp_path: Path) -> None:
+    # Two sweeps under one -f (DDPG and DDPG with twin critics, same budget and env) pooled as
+    # seeds of one cell; the same seed in both was called "the same settings" twice.
+    logs = tmp_path / "logs"
+    for seed, exp_id, critics in ((0, 1, None), (1, 2, None), (0, 3, 2)):
+        run = make_run(logs, "ddpg", "reach_site_features", seed, [(1.0, 100)] * 4, evals=[(400, [1.0])], exp_id=exp_id)
+        kwargs = {"net_arch": [8]} | ({"n_critics": critics} if critics else {})
+        config = {"n_timesteps": 400 + seed, "policy": "MlpPolicy", "policy_kwargs": kwargs}
+        (run / "reach_site_features" / "config.yml").write_text(yaml.safe_dump(config))
+    expected = r"reach_site_features/ddpg: its runs were trained with other hyperparameters, policy_kwargs \("
+    with pytest.raises(ConfigError, match=expected + r".*n_critics.*report each configuration from its own -f"):
+        build_report(logs, tmp_path / "out", baseline_episodes=0)
+    shutil.rmtree(run)  # the other configuration gone: the two alike seeds report (budgets aside)
+    assert "(n=2)" in build_report(logs, tmp_path / "out", baseline_episodes=0).read_text()
+
+
 def test_several_folders_report_together_and_a_copy_in_both_counts_once(tmp_path: Path) -> None:
     a, b = tmp_path / "a", tmp_path / "b"
     make_run(a, "sac", "reach_site_features", 0, [(1.0, 100)] * 4, evals=[(400, [1.0])])
@@ -640,9 +657,15 @@ def test_the_reference_band_is_drawn_only_beside_runs_at_the_references_settings
     assert "DrQ-v2 reference (evaluation return" in text and "MIT" in text and "not drawn" not in text
     grouped = group(load_runs(logs)[0])
     assert list(reference_curves.reference_bands(grouped)[0]) == ["reach_duplo"]
-    # One run at another learning rate: no band, and the report says which setting differs.
+    # One run at another learning rate is another experiment: never pooled with these seeds.
     _drqv2_run(logs, 2, learning_rate=3.0e-4)
-    bands, notes = reference_curves.reference_bands(group(load_runs(logs)[0]))
+    with pytest.raises(ConfigError, match=r"reach_duplo/drqv2: its runs were trained with other hyperparameters"):
+        group(load_runs(logs)[0])
+    # Runs all at another learning rate: no band, and the report says which setting differs.
+    other = tmp_path / "other"
+    for seed in (0, 1):
+        _drqv2_run(other, seed, learning_rate=3.0e-4)
+    bands, notes = reference_curves.reference_bands(group(load_runs(other)[0]))
     assert bands == {} and notes == [
         "reach_duplo: DrQ-v2 reference (evaluation return, mean and std of 10 seeds) not drawn: the runs differ "
         "from it in learning_rate=0.0003 (reference 0.0001)"
