@@ -14,3 +14,18 @@ segments:
   commit: 20fc94fbb75c5d4be97c633999e597b3e94f96d8
   host: vm
   pid: 18370
+- started_at: '2026-12-24T17:58:53+00:00'
+  from_step: 13682
+  commit: null
+  host: vm
+  pid: 10874
+- started_at: '2026-12-24T18:36:52+00:00'
+  from_step: 13682
+  commit: null
+  host: vm
+  pid: 19139
+- started_at: '2026-12-24T18:47:06+00:00'
+  from_step: 14100
+  commit: b8dcb438a08e18fcb69f3c145709ba025be0ede3
+  host: vm
+  pid: 22650
