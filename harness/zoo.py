@@ -28,6 +28,7 @@ import sys
 from pathlib import Path
 
 import wrappers  # noqa: F401  (registers the tasks with gymnasium; MUJOCO_GL before dm_control)
+from harness.agents.loading import saved_observation_space
 from harness.algorithms.classes import register_with_rl_zoo
 from harness.cli.errors import ConfigError, choice_error, run_cli
 from harness.config import normalization
@@ -91,7 +92,6 @@ def check_statistics(tool_args: list[str]) -> None:
     """
     from huggingface_sb3 import EnvironmentName
     from rl_zoo3.utils import get_model_path
-    from stable_baselines3.common.save_util import load_from_zip_file
 
     parser = argparse.ArgumentParser(add_help=False)
     parser.add_argument("--env")
@@ -120,8 +120,8 @@ def check_statistics(tool_args: list[str]) -> None:
     if not stats_file.is_file():
         return
     stats = normalization.load_stats(stats_file)
-    data, _, _ = load_from_zip_file(model_path, device="cpu")
-    model = argparse.Namespace(observation_space=(data or {}).get("observation_space"))
+    # The space only: rl-zoo loads the parameters itself, and says so if they are damaged.
+    model = argparse.Namespace(observation_space=saved_observation_space(Path(model_path)))
     normalization.check_matches(stats, model, str(stats_file), str(model_path), task=str(env))
 
 

@@ -343,8 +343,8 @@ def baseline_source(policy: str, task: str, env_kwargs: dict[str, Any] | None = 
     return AgentSource(policy, name, dict(settings), origin=f"baseline:{policy}", settings_source="protocol")
 
 
-def saved_policy_module(path: Path) -> str | None:
-    """The module of the policy class an SB3 zip records (``None`` when unreadable: loading then says why)."""
+def _saved_data(path: Path) -> dict[str, Any] | None:
+    # The JSON of an SB3 zip's "data" entry, without loading its parameters (None when unreadable).
     import json
 
     try:
@@ -352,8 +352,26 @@ def saved_policy_module(path: Path) -> str | None:
             data = json.loads(archive.read("data"))
     except (zipfile.BadZipFile, KeyError, ValueError, OSError):
         return None
-    module = data.get("policy_class", {}).get("__module__") if isinstance(data, dict) else None
+    return data if isinstance(data, dict) else None
+
+
+def saved_policy_module(path: Path) -> str | None:
+    """The module of the policy class an SB3 zip records (``None`` when unreadable: loading then says why)."""
+    data = _saved_data(path)
+    module = data.get("policy_class", {}).get("__module__") if data is not None else None
     return str(module) if module else None
+
+
+def saved_observation_space(path: Path) -> Any:
+    """The observation space an SB3 zip records, read without its parameters (``None`` when unreadable)."""
+    import json
+
+    from stable_baselines3.common.save_util import json_to_data
+
+    data = _saved_data(path)
+    if data is None or "observation_space" not in data:
+        return None
+    return json_to_data(json.dumps({"observation_space": data["observation_space"]})).get("observation_space")
 
 
 def load_model(source: AgentSource, device: str = "auto") -> Any:
