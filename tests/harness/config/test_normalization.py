@@ -259,10 +259,8 @@ def test_every_statistics_file_of_a_run_names_its_task(normalised_run: Path) -> 
         assert getattr(_stats(path), TASK_ATTR) == TASK, path
 
 
-def test_same_shaped_statistics_of_another_task_are_refused(
-    normalised_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    # The shape check cannot see them (same observation vector length): the task in the file can.
+def _copy_with_foreign_statistics(normalised_run: Path, tmp_path: Path) -> tuple[Path, Any]:
+    """A copy of the run under ``tmp_path`` whose statistics say they were gathered on reach_duplo_features."""
     copy = tmp_path / "ppo" / f"{TASK}_1"
     shutil.copytree(normalised_run, copy)
     stats_file = copy / TASK / "vecnormalize.pkl"
@@ -271,6 +269,15 @@ def test_same_shaped_statistics_of_another_task_are_refused(
     # SB3 pickles VecNormalize only with an env attached (set_venv), as a training run saves it.
     foreign.set_venv(DummyVecEnv([lambda: wrappers.make_env(TASK)]))
     foreign.save(str(stats_file))
+    return copy, foreign
+
+
+def test_same_shaped_statistics_of_another_task_are_refused(
+    normalised_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The shape check cannot see them (same observation vector length): the task in the file can.
+    copy, foreign = _copy_with_foreign_statistics(normalised_run, tmp_path)
+    stats_file = copy / TASK / "vecnormalize.pkl"
     code = evaluate.main(["--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1, err
@@ -304,14 +311,9 @@ def test_rl_zoo_tools_refuse_statistics_of_another_run(
     import gymnasium as gym
     from stable_baselines3.common.vec_env import VecNormalize
 
-    copy = tmp_path / "ppo" / f"{TASK}_1"
-    shutil.copytree(normalised_run, copy)
+    copy, _ = _copy_with_foreign_statistics(normalised_run, tmp_path)
     stats_file = copy / TASK / "vecnormalize.pkl"
     enjoy = ["enjoy", "--algo", "ppo", "--env", TASK, "-f", str(tmp_path), "-n", "1", "--no-render"]
-    foreign = _stats(stats_file)
-    setattr(foreign, TASK_ATTR, "reach_duplo_features")
-    foreign.set_venv(DummyVecEnv([lambda: wrappers.make_env(TASK)]))
-    foreign.save(str(stats_file))
     for tool in (enjoy, ["record_video", *enjoy[1:7], "-n", "2", "-o", str(tmp_path / "video")]):
         assert zoo.main(tool) == 2
         err = capsys.readouterr().err.strip().splitlines()
