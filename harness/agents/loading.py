@@ -93,39 +93,42 @@ def _source_from_run_record(model: Path, folder: Path, origin: str, trusted: boo
     )
 
 
-def _zoo_env_kwargs(model: Path) -> tuple[dict[str, Any], str] | None:
-    """Env settings from rl-zoo's ``env_kwargs.yml`` or ``config.yml`` beside the model (or one level in)."""
+def _zoo_env_kwargs(model: Path, task: str) -> tuple[dict[str, Any], str] | None:
+    """Env settings from rl-zoo's ``env_kwargs.yml`` or ``config.yml`` of the model's run."""
     for name in ("env_kwargs.yml", "config.yml"):
-        candidates = [model.parent / name, *sorted(model.parent.glob(f"*/{name}"))]
-        for path in candidates:
-            if not path.is_file():
-                continue
-            data = run_record.read_zoo_config(path)
-            if not isinstance(data, dict):
-                continue
-            settings = data if name == "env_kwargs.yml" else (data.get("env_kwargs") or {})
-            if isinstance(settings, dict):
-                return wrapper_kwargs(settings), path.name
+        folder = records_folder(model, name, task)
+        if folder is None:
+            continue
+        data = run_record.read_zoo_config(folder / name)
+        if not isinstance(data, dict):
+            continue
+        settings = data if name == "env_kwargs.yml" else (data.get("env_kwargs") or {})
+        if isinstance(settings, dict):
+            return wrapper_kwargs(settings), name
     return None
 
 
-def _find_config_folder(model: Path) -> Path | None:
-    """The folder with the model's ``run.yml``: beside it (hub layout) or in ``<run>/<task>/`` (rl-zoo).
+def records_folder(model: Path, name: str = "run.yml", task: str | None = None) -> Path | None:
+    """The folder holding the records file ``name`` of the run ``model`` belongs to (``None``: none).
 
-    A sub-folder that holds a model of its own is a hub folder written into the run
-    (``push_to_hub``'s default ``<run>/hub/``), not the run's config folder.
+    The one rule every reader of a model's records follows: beside the model (a hub folder),
+    else in one sub-folder (rl-zoo's ``<run>/<task>/`` beside ``<run>/<task>.zip``,
+    ``best_model.zip`` and ``rl_model_<k>_steps.zip``), the one named after the model or
+    ``task`` when there are several. A sub-folder that holds a model of its own is a hub folder
+    written into the run (``push_to_hub``'s default ``<run>/hub/``), not the run's records.
     """
-    if (model.parent / "run.yml").is_file():
+    if (model.parent / name).is_file():
         return model.parent
-    nested = [p.parent for p in sorted(model.parent.glob("*/run.yml")) if not any(p.parent.glob("*.zip"))]
-    if model.parent / model.stem in nested:  # <run>/<task>.zip and <run>/<task>/
-        return model.parent / model.stem
+    nested = [p.parent for p in sorted(model.parent.glob(f"*/{name}")) if not any(p.parent.glob("*.zip"))]
+    for preferred in (model.stem, task):
+        if preferred and model.parent / preferred in nested:
+            return model.parent / preferred
     return nested[0] if len(nested) == 1 else None
 
 
 def recorded_task(model: Path) -> tuple[str, Path] | None:
     """The task the run of ``model`` trained on and the ``run.yml`` that says so (``None``: no record)."""
-    folder = _find_config_folder(model)
+    folder = records_folder(model)
     if folder is None:
         return None
     task = run_record.read_mapping(folder / "run.yml").get("task")
@@ -154,7 +157,7 @@ def from_model_file(
         raise ConfigError(
             f"model file {str(model)!r} is a zip but not a Stable-Baselines3 model (no 'data' entry; it holds {shown})"
         )
-    folder = _find_config_folder(model)
+    folder = records_folder(model)
     source = _source_from_run_record(model, folder, origin or str(model), trusted) if folder else None
     if source is None:
         if algo is None or task is None:
@@ -162,7 +165,7 @@ def from_model_file(
                 f"no run.yml beside {str(model)!r} (nor in one sub-folder); pass --algo and --env to say what it is"
             )
         name = wrappers.resolve_task(task).name
-        zoo = _zoo_env_kwargs(model)
+        zoo = _zoo_env_kwargs(model, name)
         if zoo is not None:
             kwargs, where = zoo
             return _with_stats(
@@ -177,15 +180,13 @@ def from_model_file(
     return _with_stats(source)
 
 
-def _config_of(model: Path, folder: Path | None) -> dict[str, Any]:
-    # The resolved hyperparameters: beside run.yml (our layout), else rl-zoo's <task>/config.yml.
-    candidates = [folder / "config.yml"] if folder is not None else []
-    candidates += [model.parent / "config.yml", *sorted(model.parent.glob("*/config.yml"))]
-    for path in candidates:
-        if path.is_file():
-            data = run_record.read_zoo_config(path)
-            return data if isinstance(data, dict) else {}
-    return {}
+def _config_of(model: Path, task: str) -> dict[str, Any]:
+    # The resolved hyperparameters: config.yml of the model's run (ours and rl-zoo's alike).
+    folder = records_folder(model, "config.yml", task)
+    if folder is None:
+        return {}
+    data = run_record.read_zoo_config(folder / "config.yml")
+    return data if isinstance(data, dict) else {}
 
 
 def _with_stats(source: AgentSource) -> AgentSource:
@@ -196,7 +197,7 @@ def _with_stats(source: AgentSource) -> AgentSource:
 
     if source.model_path is None:
         return source
-    config = _config_of(source.model_path, source.folder)
+    config = _config_of(source.model_path, source.task)
     stats = normalization.stats_path(source.model_path, source.task)
     if not normalization.run_normalizes(config):
         if not stats.is_file():

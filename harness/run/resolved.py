@@ -204,16 +204,15 @@ def check_continued_task(model: Path, task: str) -> None:
 def recorded_config(model: Path, task: str) -> tuple[Path, str] | None:
     """The ``config.yml`` of the run a model zip belongs to, and that run's protocol.
 
-    rl-zoo's layout: ``<run>/<task>/config.yml`` beside ``<run>/<task>.zip``, ``best_model.zip``
-    and ``rl_model_<k>_steps.zip``; a hub folder keeps it beside the model. ``None`` for a bare
-    zip (and for the sweep's resume checkpoints, which rebuild the sweep's own settings).
+    Found as every reader of a model's records finds them (:func:`loading.records_folder`).
+    ``None`` for a bare zip (and for the sweep's resume checkpoints, which rebuild the sweep's
+    own settings).
     """
-    for folder in (model.parent / task, model.parent):
-        config = folder / "config.yml"
-        if config.is_file():
-            record = run_record.read_mapping(folder / "run.yml", missing_ok=True)
-            return config, str(record.get("protocol") or "custom")
-    return None
+    folder = loading.records_folder(model, "config.yml", task)
+    if folder is None:
+        return None
+    record = run_record.read_mapping(folder / "run.yml", missing_ok=True)
+    return folder / "config.yml", str(record.get("protocol") or "custom")
 
 
 def check_tensorboard() -> None:

@@ -173,6 +173,32 @@ def test_a_hub_folder_inside_its_run_is_not_the_runs_config_folder(tmp_path: Pat
     assert loading.recorded_task(run / "hub" / f"td3-{TASK}.zip") == (TASK, run / "hub" / "run.yml")
 
 
+def test_every_reader_of_a_models_records_finds_the_same_folder(tmp_path: Path) -> None:
+    # run.yml (evaluate), config.yml (-i continues with it; the statistics check reads it) and
+    # rl-zoo's env settings were found by three searches with rules of their own: the first
+    # skipped hub folders, the second took the first sub-folder by name (a run of rl-zoo's with
+    # a hub folder in it played with the hub's settings), the third looked under the task's name.
+    from harness.run import resolved
+
+    run = fake_train_run(tmp_path / "logs")
+    shutil.copytree(run / TASK, run / "hub")
+    shutil.copy(run / f"{TASK}.zip", run / "hub" / f"td3-{TASK}.zip")
+    (run / "other_task").mkdir()
+    (run / "other_task" / "config.yml").write_text("{}\n")  # a second candidate: the task's name picks
+    for model, folder in ((run / "best_model.zip", run / TASK), (run / "hub" / f"td3-{TASK}.zip", run / "hub")):
+        assert loading.records_folder(model) == folder
+        assert loading.records_folder(model, "config.yml", TASK) == folder
+        assert resolved.recorded_config(model, TASK) == (folder / "config.yml", "custom")
+    # Two candidates and neither named after the model or the task: no guess.
+    assert loading.records_folder(run / "best_model.zip", "config.yml", "reach_duplo_features") is None
+    # A run written by rl-zoo (no run.yml): its env settings come from <run>/<task>/config.yml.
+    (run / TASK / "run.yml").unlink()
+    (run / TASK / "config.yml").write_text("env_kwargs: {frame_stack: 3}\n")
+    (run / "hub" / "config.yml").write_text("env_kwargs: {frame_stack: 1}\n")
+    source = loading.from_model_file(run / "best_model.zip", "td3", TASK)
+    assert (source.env_kwargs, source.settings_source) == ({"frame_stack": 3}, "config.yml")
+
+
 # --------------------------------------------------------------------------- rl-zoo's tools
 
 
