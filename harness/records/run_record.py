@@ -158,6 +158,22 @@ def write_yaml(path: Path, data: Any) -> None:
     atomic_write_bytes(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=False).encode())
 
 
+def read_text(path: Path, named: str = "") -> str:
+    """The text of a file a user names (a config, a record, a CSV), as UTF-8.
+
+    :param named: how the message names the file (e.g. the flag that gave it); ``path`` by default.
+    :raises ConfigError: one line when it is unreadable or not UTF-8 text (a binary file where
+        text belongs).
+    """
+    named = named or str(path)
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read {named}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"cannot read {named}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
+
+
 def read_yaml(path: Path, loader: type[yaml.SafeLoader] = yaml.SafeLoader) -> Any:
     """Read a YAML file with the safe loader, or with ``loader``, a subclass of it.
 
@@ -165,12 +181,7 @@ def read_yaml(path: Path, loader: type[yaml.SafeLoader] = yaml.SafeLoader) -> An
         floats) and still builds no arbitrary Python objects.
     :raises ConfigError: one line naming ``path`` when it is missing, unreadable or not valid YAML.
     """
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read {path}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:  # a binary file where YAML belongs
-        raise ConfigError(f"cannot read {path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
+    text = read_text(path)
     try:
         return yaml.load(text, Loader=loader)  # a SafeLoader (sub)class: no arbitrary Python objects
     except yaml.YAMLError as exc:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from harness.agents.baselines import BASELINES
 from harness.cli.errors import ConfigError
+from harness.records import run_record
 from harness.report.runs import Run, row_task
 from harness.report.stats import Cell, cell
 
@@ -18,12 +19,7 @@ def load_paper(path: Path | None = None) -> dict[str, dict[str, Cell]]:
     if path is None:
         text = resources.files("harness").joinpath("data/rmbench_paper_mer.csv").read_text()
     else:
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise ConfigError(
-                f"--paper-csv {str(path)!r} is not a UTF-8 text file ({exc.reason} at byte {exc.start})"
-            ) from None
+        text = run_record.read_text(path, f"--paper-csv {str(path)!r}")
     table: dict[str, dict[str, Cell]] = defaultdict(dict)
     for number, row in enumerate(csv.DictReader(text.splitlines()), start=2):
         try:

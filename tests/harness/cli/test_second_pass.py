@@ -73,7 +73,7 @@ def test_a_binary_file_where_text_belongs_is_one_line(tmp_path: Path, capsys: py
     assert train.main(["--algo", "sac", "--env", TASK, "-conf", str(junk), "-f", str(tmp_path / "logs")]) == 2
     assert "not a UTF-8 text file" in one_error_line(capsys)
     assert report.main(["-f", str(COMMITTED), "-o", str(tmp_path / "r"), "--paper-csv", str(junk)]) == 2
-    assert f"--paper-csv {str(junk)!r} is not a UTF-8 text file" in one_error_line(capsys)
+    assert f"cannot read --paper-csv {str(junk)!r}: not a UTF-8 text file" in one_error_line(capsys)
     run = fake_train_run(tmp_path / "runs")
     (run / TASK / "run.yml").write_bytes(BINARY)
     assert evaluate.main(["--model", str(run / f"{TASK}.zip"), "-n", "1"]) == 2
