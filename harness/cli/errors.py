@@ -110,12 +110,9 @@ def check_output_file(what: str, path: str | Path, error: type[HarnessError] = C
     target = Path(path)
     if target.is_dir():
         raise error(f"{what} {str(target)!r} is a folder; give a file name")
-    existing = next(p for p in (target.parent, *target.parent.parents) if p.exists() or p == p.parent)
-    if not existing.is_dir():
-        raise error(f"{what} {str(target)!r}: {str(existing)!r} is a file where a folder is expected")
-    # The folder that would receive the file (or the folders made on the way), or the file itself.
-    if not os.access(existing, os.W_OK | os.X_OK) or (target.exists() and not os.access(target, os.W_OK)):
-        raise error(f"{what} {str(target)!r}: {str(target if target.exists() else existing)!r} is not writable")
+    _check_nearest_folder(what, target, target.parent, error)
+    if target.exists() and not os.access(target, os.W_OK):
+        raise error(f"{what} {str(target)!r} is not writable")
     return target
 
 
@@ -130,14 +127,21 @@ def check_output_folder(what: str, path: str | Path, error: type[HarnessError] =
     :raises HarnessError: one line naming the path and what is wrong, as ``error``.
     """
     target = Path(path)
-    existing = next(p for p in (target, *target.parents) if p.exists() or p == p.parent)
-    if existing == target and not target.is_dir():
-        raise error(f"{what} {str(target)!r} is a file where a folder is expected")
+    _check_nearest_folder(what, target, target, error)
+    return target
+
+
+def _check_nearest_folder(what: str, target: Path, folder: Path, error: type[HarnessError]) -> None:
+    """Raise unless the nearest existing one of ``folder`` and its parents is a writable folder.
+
+    That folder receives ``target`` (or the folders made on the way to it).
+    """
+    existing = next(p for p in (folder, *folder.parents) if p.exists() or p == p.parent)
     if not existing.is_dir():
-        raise error(f"{what} {str(target)!r}: {str(existing)!r} is a file where a folder is expected")
+        where = "" if existing == target else f": {str(existing)!r}"
+        raise error(f"{what} {str(target)!r}{where} is a file where a folder is expected")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise error(f"{what} {str(target)!r}: {str(existing)!r} is not writable")
-    return target
 
 
 #: The lower packages' error bases, by module: exceptions the user can fix, like HarnessError.
