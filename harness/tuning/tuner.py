@@ -190,8 +190,8 @@ class Tuner:
         self.checkpoints = [round(self.budget * k / self.n_evaluations) for k in range(1, self.n_evaluations + 1)]
         self.study_name = study_name(args, self.task.name)
         self.storage_url = storage_url(args, self.task.name)
-        #: The storages :meth:`open_study` opened, closed by :meth:`close`.
-        self.storages: list[BaseStorage] = []
+        #: The storage :meth:`open_study` opened, closed by :meth:`close`.
+        self.storage: BaseStorage | None = None
         self.export_path = Path(args.export_best or Path(args.log_folder) / args.algo / f"{self.study_name}_best.yml")
         self.trial_verbose = args.verbose if args.verbose >= 2 else 0
 
@@ -214,9 +214,10 @@ class Tuner:
         }
 
     def close(self) -> None:
-        """Close the database connections of the storages this tuner opened."""
-        while self.storages:
-            close_storage(self.storages.pop())
+        """Close the database connections of the storage this tuner opened."""
+        if self.storage is not None:
+            close_storage(self.storage)
+            self.storage = None
 
     def open_study(self) -> optuna.Study:
         """Create the study, or join it after checking it was set up the same way.
@@ -225,8 +226,9 @@ class Tuner:
         exist already: a mistyped path would otherwise create an empty study and report nothing.
         """
         summarise_only = self.args.n_trials == 0 and self.args.max_total_trials is None
+        self.close()  # a second call replaces the first's connection, and does not leak it
         storage = open_storage(self.storage_url, create=False) if summarise_only else open_storage(self.storage_url)
-        self.storages.append(storage)
+        self.storage = storage
         if summarise_only and self.study_name not in {s.study_name for s in storage.get_all_studies()}:
             raise ConfigError(
                 f"--n-trials 0: no study {self.study_name!r} in {redacted_url(self.storage_url)} to summarise"

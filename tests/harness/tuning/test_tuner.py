@@ -608,7 +608,7 @@ def test_a_trial_left_running_by_a_killed_worker_is_failed_and_queued_again(
     tuner.args = TrainArgs(algo="sac", env=TASK, verbose=0, sampler="random", n_startup_trials=1, pruner="none")
     tuner.sampler_seed = 0
     tuner.storage_url, tuner.study_name, tuner.n_evaluations = "sqlite:///x.db", "s", 1
-    tuner.storages = []
+    tuner.storage = None
     monkeypatch.setattr(tuner, "setup", lambda: {"algo": "sac"})
     opened = tuner.open_study()
     killed, retry = opened.get_trials()
