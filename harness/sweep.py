@@ -34,6 +34,7 @@ import os
 import time
 import warnings
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -154,16 +155,6 @@ class WorkerArgs:
     track: bool = flag("--track", default=False)
 
 
-#: The subcommands: their arguments dataclass and their one-line help.
-SUBCOMMANDS: dict[str, tuple[type[Any], str]] = {
-    "run": (RunArgs, "train every run that is not done"),
-    "status": (StatusArgs, "what each run of a sweep is doing"),
-    "plan": (PlanArgs, "what a sweep costs before launching it"),
-    "collect": (CollectArgs, "copy finished runs' small files (no models or checkpoints) elsewhere"),
-    "worker": (WorkerArgs, "(internal) train one run of a sweep"),
-}
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The CLI with its subcommands, each generated from its arguments dataclass."""
     p = argparse.ArgumentParser(
@@ -172,7 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=HelpFormatter,
     )
     sub = p.add_subparsers(dest="command", required=True)
-    for name, (cls, text) in SUBCOMMANDS.items():
+    for name, (cls, text, _) in SUBCOMMANDS.items():
         add_flags(sub.add_parser(name, help=text, formatter_class=HelpFormatter), cls)
     return p
 
@@ -431,30 +422,36 @@ def command_collect(args: CollectArgs) -> int:
     return 0
 
 
-def _dispatch(namespace: argparse.Namespace) -> int:
-    # One typed arguments object per subcommand; "command" names the subcommand, it is no flag.
-    args = from_namespace(SUBCOMMANDS[namespace.command][0], namespace, exclude=["command"])
-    if isinstance(args, RunArgs):
-        return command_run(args)
-    if isinstance(args, StatusArgs):
-        return command_status(args)
-    if isinstance(args, PlanArgs):
-        return command_plan(args)
-    return command_collect(args)
+def command_worker(args: WorkerArgs) -> int:
+    """``worker`` (internal): train one run of a sweep, as the runner's backends start it."""
+    from harness.sweeps.worker import worker_main
+
+    return worker_main(args.sweep, args.run, args.sweep_root, args.threads, args.track)
+
+
+#: The subcommands: their arguments dataclass, one-line help and the function that runs them.
+SUBCOMMANDS: dict[str, tuple[type[Any], str, Callable[[Any], int]]] = {
+    "run": (RunArgs, "train every run that is not done", command_run),
+    "status": (StatusArgs, "what each run of a sweep is doing", command_status),
+    "plan": (PlanArgs, "what a sweep costs before launching it", command_plan),
+    "collect": (CollectArgs, "copy finished runs' small files (no models or checkpoints) elsewhere", command_collect),
+    "worker": (WorkerArgs, "(internal) train one run of a sweep", command_worker),
+}
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; exit code 2 with one line on bad input."""
     namespace = build_parser().parse_args(argv)
+    # One typed arguments object per subcommand (its checks run as it is built); "command"
+    # names the subcommand, it is no flag.
+    cls, _, handler = SUBCOMMANDS[namespace.command]
     if namespace.command == "worker":
-        from harness.sweeps.worker import worker_main
-
-        worker = from_namespace(WorkerArgs, namespace, exclude=["command"])
-        return worker_main(worker.sweep, worker.run, worker.sweep_root, worker.threads, worker.track)
+        # The worker reports its run's failure in the run's own files, not as a CLI error line.
+        return handler(from_namespace(cls, namespace, exclude=["command"]))
     result: dict[str, int] = {}
 
     def body() -> None:
-        result["code"] = _dispatch(namespace)
+        result["code"] = handler(from_namespace(cls, namespace, exclude=["command"]))
 
     code = run_cli(body)
     return code if code else result.get("code", 0)

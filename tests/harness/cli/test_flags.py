@@ -83,7 +83,10 @@ CLIS: list[tuple[str, type[Any], Any]] = [
     ("push_to_hub", push_to_hub.Args, push_to_hub.build_parser),
     ("report", report_cli.Args, report_cli.build_parser),
     ("demo", demo.Args, demo.build_parser),
-    *[(f"sweep {name}", cls, lambda name=name: _sweep_parsers()[name]) for name, (cls, _) in sweep.SUBCOMMANDS.items()],
+    *[
+        (f"sweep {name}", cls, lambda name=name: _sweep_parsers()[name])
+        for name, (cls, *_) in sweep.SUBCOMMANDS.items()
+    ],
 ]
 
 

@@ -713,7 +713,7 @@ def test_a_niced_sweep_lowers_its_workers_sessions_too(tmp_path: Path) -> None:
     mine = Path("/proc/self/autogroup").read_text().split()[0]
     group, _, nice = (tmp_path / "console.log").read_text().split()
     assert group != mine  # the worker ran in a session of its own
-    assert nice == "7"
+    assert int(nice) == min(os.nice(0) + 7, 19)  # 7 over this process's (pytest may run niced)
 
 
 def test_sweep_speeds_keys_name_a_kind_or_a_task_and_a_bad_key_is_a_one_line_error() -> None:
