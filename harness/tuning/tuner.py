@@ -59,16 +59,7 @@ from harness.config.entries import ResolvedHyperparams, resolve_hyperparams
 from harness.records import run_record
 from harness.records.optuna_storage import close_storage, open_storage, redacted_url
 from harness.run import tracking
-
-# The flags (harness.run.args), their checks and a trial's replay (harness.run.tuning_flags) live
-# below the resolved run; re-exported here, where callers and plug-ins have imported them from.
-from harness.run.args import PRUNERS as PRUNERS
-from harness.run.args import SAMPLERS as SAMPLERS
-from harness.run.tuning_flags import SETUP_ATTR as SETUP_ATTR
-from harness.run.tuning_flags import check_arguments as check_arguments
-from harness.run.tuning_flags import storage_url as storage_url
-from harness.run.tuning_flags import study_name as study_name
-from harness.run.tuning_flags import trial_hyperparams as trial_hyperparams
+from harness.run.tuning_flags import SETUP_ATTR, storage_url, study_name
 from harness.tuning.study import (
     ERROR,
     OVER_BUDGET,
