@@ -92,6 +92,12 @@ def main() -> None:
         "(with no names: publish none, take the baselines' estimate again and check every claim against it)",
     )
     p.add_argument(
+        "--without-optimizer-state",
+        action="store_true",
+        help="ship each model zip without its optimizers' state (push_to_hub's flag: a pixel agent's 105 MB zip "
+        "becomes 46 MB and plays the same)",
+    )
+    p.add_argument(
         "--cards-only",
         action="store_true",
         help="only write each folder's model card again from its files (no evaluation; index.yml unchanged)",
@@ -135,6 +141,7 @@ def main() -> None:
             cmd += ["-f", str(sweep_folder), "--exp-id", str(best + 1), "--repo-id", f"{args.org}/{name}"]
             cmd += ["--output-dir", str(args.out / name), "--offline", "--n-eval-episodes", str(args.episodes)]
             cmd += ["--seed", str(ESTIMATE_SEED), "--num-threads", "1"]
+            cmd += ["--without-optimizer-state"] if args.without_optimizer_state else []
             print("+", " ".join(cmd[1:]), flush=True)
             subprocess.run(cmd, check=True, cwd=ROOT)
             results = run_record.read_mapping(args.out / name / "results.json")

@@ -8,7 +8,9 @@ The folder holds ``<algo>-<task>.zip``, ``config.yml``, ``args.yml``, ``env_kwar
 ``run.yml`` (seed, budget, commit, machine), ``results.json`` (a fresh evaluation),
 ``train_eval_metrics.zip`` (monitor and evaluation logs), ``replay.mp4`` and ``README.md`` (the
 model card). ``python -m harness.evaluate --repo-id ORG/NAME --trust-pickles`` loads it back.
-With ``--offline`` (or ``HF_HUB_OFFLINE=1``) only the folder is written.
+With ``--offline`` (or ``HF_HUB_OFFLINE=1``) only the folder is written. ``--without-optimizer-state``
+ships the networks without Adam's moments (a DrQ-v2 pixel agent's 105 MB zip becomes 46 MB); the
+agent plays the same, and the card says so.
 
 ``--output-dir`` must be missing, empty or a folder this command wrote (its ``.harness-hub-folder``
 lists the files it wrote, and only those are replaced): a run folder, or any folder with other
@@ -53,6 +55,12 @@ class Args:
     device: str = flag("--device", default="auto", help="torch device")
     num_threads: int = threads.flag()
     commit_message: str = flag("-m", "--commit-message", default="Upload rmbench-sb3 agent", help="hub commit message")
+    without_optimizer_state: bool = flag(
+        "--without-optimizer-state",
+        default=False,
+        help="ship the model zip without the optimizers' state (Adam's moments: over half of a DrQ-v2 zip); "
+        "it plays the same",
+    )
 
     def __post_init__(self) -> None:
         """Check the repository id and the counts before any run is read."""
@@ -84,6 +92,7 @@ def main(argv: list[str] | None = None) -> int:
             seed=args.seed,
             video_length=args.video_length,
             device=args.device,
+            optimizer_state=not args.without_optimizer_state,
         )
         print(f"wrote {folder}")
         if args.offline or os.environ.get("HF_HUB_OFFLINE", "0").lower() in ("1", "true", "yes"):

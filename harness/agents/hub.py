@@ -116,7 +116,7 @@ python -m harness.evaluate --repo-id {repo_id} --trust-pickles -n 10
 ```
 
 Loading a downloaded zip unpickles objects saved in it: only pass `--trust-pickles` for authors you trust.
-
+{_optimizer_paragraph(results)}
 ## Environment
 
 ```yaml
@@ -136,6 +136,17 @@ Commit `{git.get("commit")}`{" (uncommitted changes)" if git.get("dirty") else "
 {record.get("started_at")} to {record.get("finished_at")} ({record.get("wall_time_s")} s).
 """
     return body
+
+
+def _optimizer_paragraph(results: dict[str, Any]) -> str:
+    """What the card says when the zip was shipped without its optimizers' state (empty otherwise)."""
+    if results.get("optimizer_state", True):  # folders from before the key shipped it
+        return ""
+    return (
+        "\nThe zip holds the trained networks without the optimizers' state (Adam's moments, twice the\n"
+        "networks' size): it plays exactly as trained; training on from it (`harness.train -i`) starts\n"
+        "the optimizers afresh.\n"
+    )
 
 
 def selection_paragraph(selection: str) -> str:
@@ -247,6 +258,33 @@ def prepare_output_dir(out: Path, files: list[str]) -> Path:
     return out
 
 
+def copy_without_optimizer_state(model: Path, target: Path) -> None:
+    """Copy the Stable-Baselines3 zip ``model`` to ``target`` with its optimizers' state emptied.
+
+    Every entry is kept byte for byte except each optimizer's ``state_dict``, whose per-parameter
+    ``state`` (Adam's step and moments: as large as the networks twice over) is emptied, its
+    ``param_groups`` (learning rate, betas) kept. The networks are untouched, so the copy plays
+    exactly as the model does and ``load`` still finds every entry it expects; training on from
+    it starts the optimizers afresh, as a new optimizer would. Optimizer entries are recognised
+    by their content (a mapping of exactly ``state`` and ``param_groups``), not their names,
+    which differ between algorithms.
+    """
+    import io
+
+    import torch
+
+    with zipfile.ZipFile(model) as original, zipfile.ZipFile(target, "w") as copy:
+        for info in original.infolist():
+            data = original.read(info)
+            if info.filename.endswith(".pth"):
+                state = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
+                if isinstance(state, dict) and set(state) == {"state", "param_groups"}:
+                    buffer = io.BytesIO()
+                    torch.save({"state": {}, "param_groups": state["param_groups"]}, buffer)
+                    data = buffer.getvalue()
+            copy.writestr(info, data)
+
+
 def write_hub_folder(
     source: AgentSource,
     repo_id: str,
@@ -256,8 +294,14 @@ def write_hub_folder(
     seed: int = DEFAULT_SEED,
     video_length: int = 250,
     device: str = "auto",
+    optimizer_state: bool = True,
 ) -> Path:
-    """Write the hub folder of the run behind ``source``; return the folder."""
+    """Write the hub folder of the run behind ``source``; return the folder.
+
+    :param optimizer_state: ship the optimizers' state in the model zip (rl-zoo's folders do);
+        without it the zip is the networks' size (:func:`copy_without_optimizer_state`), which
+        ``results.json`` and the card say.
+    """
     if source.model_path is None or source.folder is None:
         raise ConfigError(f"{source.origin} is not a run with a model and a config folder")
     check_int("--n-eval-episodes", n_eval_episodes)
@@ -266,7 +310,10 @@ def write_hub_folder(
         load_stats(source)  # refuses a missing or unreadable file before anything is written
     model_name = f"{source.algo}-{source.task}.zip"
     out = prepare_output_dir(Path(output_dir), [model_name, *HUB_FILES])
-    shutil.copy(source.model_path, out / model_name)
+    if optimizer_state:
+        shutil.copy(source.model_path, out / model_name)
+    else:
+        copy_without_optimizer_state(source.model_path, out / model_name)
     for name in ("config.yml", "args.yml", "run.yml", "command.txt"):
         if (source.folder / name).is_file():
             shutil.copy(source.folder / name, out / name)
@@ -291,6 +338,7 @@ def write_hub_folder(
     # on the same kind of CPU.
     results["eval_machine"] = run_record.machine()
     results["video"] = "replay.mp4" if video_length else None
+    results["optimizer_state"] = optimizer_state
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     hyperparams = run_record.read_mapping(out / "config.yml", missing_ok=True)
     write_model_card(out / "README.md", source, repo_id, results, hyperparams)

@@ -7,7 +7,9 @@ on CPU. Torch runs on one thread here: on a shared 2-core machine two threads ar
 from __future__ import annotations
 
 import hashlib
+import io
 import json
+import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -631,13 +633,27 @@ def test_cli_trains_saves_and_resumes_drqv2(tmp_path: Path) -> None:
 
 def test_drqv2_hub_folder_loads_offline_and_replays_its_evaluation(tmp_path: Path, offline_hub: Path) -> None:
     # The pixel path of push_to_hub -> hub cache -> evaluate --repo-id: frame stack, action repeat
-    # and render quality travel with the folder; the replay matches the recorded episode.
+    # and render quality travel with the folder; the replay matches the recorded episode. The zip
+    # is shipped without the optimizers' state (a pixel agent's would be 105 MB, 46 without):
+    # results.json was played by the run's own zip, the replay below by the shipped one.
     assert main(cli_args(tmp_path)) == 0
     folder = tmp_path / "hub"
     argv = ["--algo", "drqv2", "--env", "reach_site", "-f", str(tmp_path), "--repo-id", "me/drqv2-reach_site"]
-    assert push_to_hub.main([*argv, "--output-dir", str(folder), "--n-eval-episodes", "1", "--num-threads", "1"]) == 0
+    argv += ["--output-dir", str(folder), "--n-eval-episodes", "1", "--num-threads", "1", "--without-optimizer-state"]
+    assert push_to_hub.main(argv) == 0
     recorded = json.loads((folder / "results.json").read_text())
     assert recorded["env_kwargs"]["action_repeat"] == 4 and recorded["env_kwargs"]["render_quality"] == "fast"
+    assert recorded["optimizer_state"] is False
+    assert "without the optimizers' state" in (folder / "README.md").read_text()
+    shipped, trained = folder / "drqv2-reach_site.zip", tmp_path / "drqv2" / "reach_site_1" / "reach_site.zip"
+    assert shipped.stat().st_size < 0.7 * trained.stat().st_size
+    with zipfile.ZipFile(shipped) as small, zipfile.ZipFile(trained) as full:
+        assert small.namelist() == full.namelist() and small.read("policy.pth") == full.read("policy.pth")
+        optimizers = [name for name in small.namelist() if "optimizer" in name]
+        assert len(optimizers) == 3
+        for name in optimizers:
+            kept = th.load(io.BytesIO(small.read(name)), weights_only=True)
+            assert kept["state"] == {} and kept["param_groups"] == th.load(io.BytesIO(full.read(name)))["param_groups"]
     fill_hub_cache(offline_hub, "me/drqv2-reach_site", folder)
     out = tmp_path / "again.json"
     argv = ["--repo-id", "me/drqv2-reach_site", "--trust-pickles", "-n", "1", "--seed", str(recorded["seed"])]
