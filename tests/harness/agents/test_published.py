@@ -23,12 +23,16 @@ settings must match on any CPU (a wrong action repeat doubles the length). The c
 ``index.yml`` (which baselines each agent beats, by non-overlapping 95% Student-t intervals, the
 report's rule) are checked against the baselines' returns it records, whose first episodes are
 played again here, and the agents the README names (:data:`MUST_BEAT`) must beat both.
+rl-zoo's own ``load_from_hub`` and ``enjoy`` (through ``harness.zoo``) play a folder too.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -146,3 +150,33 @@ def test_one_baseline_estimate_everywhere() -> None:
     makefile = (root.parent / "Makefile").read_text()
     counts = re.findall(r"harness\.evaluate --algo (?:random|zero) --env \S+ -n (\d+)", makefile)
     assert counts and {int(n) for n in counts} == {ESTIMATE_EPISODES}, "make demo's baselines"
+
+
+def test_rl_zoos_own_tools_play_a_published_folder(tmp_path: Path) -> None:
+    # A user of rl-zoo's commands: load_from_hub lays the folder out as its download would
+    # (--from-folder: these files, not the hub's), then enjoy plays it from that layout. Its
+    # first episode, seeded as the recorded evaluation's first, is that episode again.
+    name = "td3-reach_duplo_features"
+    folder = HUB / name
+    recorded: dict[str, Any] = json.loads((folder / "results.json").read_text())
+    logs = tmp_path / "zoo"
+
+    def zoo(*args: str) -> str:
+        proc = subprocess.run(
+            [sys.executable, "-m", "harness.zoo", *args], cwd=HUB.parents[2], capture_output=True, text=True,
+            env={**os.environ, "HF_HUB_OFFLINE": "1", "OMP_NUM_THREADS": "1"}, timeout=300,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        return proc.stdout
+
+    task = FOLDERS[name]["task"]
+    zoo("load_from_hub", "--algo", "td3", "--env", task, "-f", str(logs), "--from-folder", str(folder))
+    run = logs / "td3" / f"{task}_1"
+    assert (run / f"{task}.zip").read_bytes() == (folder / f"{name}.zip").read_bytes()
+    assert {p.name for p in (run / task).iterdir()} == {"config.yml", "args.yml", "env_kwargs.yml"}
+    out = zoo("enjoy", "--algo", "td3", "--env", task, "-f", str(logs), "-n", str(recorded["lengths"][0]),
+              "--no-render", "--seed", str(recorded["seed"]))  # fmt: skip
+    first = float(re.findall(r"Episode Reward: (-?[\d.]+)", out)[0])
+    if same_cpu_kind(recorded.get("eval_machine") or {}):  # elsewhere it may diverge (the module's docstring)
+        assert first == pytest.approx(recorded["returns"][0], abs=0.005)  # enjoy prints 2 decimals
+    assert f"Episode Length {recorded['lengths'][0]}" in out
