@@ -23,9 +23,10 @@ from harness.records.run_record import atomic_write_bytes
 
 BASELINES = ("random", "zero")
 #: The one baseline estimate per task that every report, published agent's claim and the demo
-#: quote: this many episodes, episode i seeded ``ESTIMATE_SEED + i``. Thirty keep a report of
-#: pixel tasks affordable; the seeds are the evaluation episodes' (:data:`ESTIMATE_SEED`), so an
-#: agent evaluated from the default seed plays the same episodes first.
+#: quote: this many episodes, episode i seeded ``ESTIMATE_SEED + i`` (chosen when a pixel task's
+#: episodes were rendered; they no longer are, :func:`played_as`). The seeds are the evaluation
+#: episodes' (:data:`ESTIMATE_SEED`), so an agent evaluated from the default seed plays the same
+#: episodes first.
 ESTIMATE_EPISODES = 30
 #: The first episode seed of evaluations and of the baseline estimate: apart from training seeds
 #: (small) and from training-time evaluation (seed + 1e6).
@@ -47,6 +48,7 @@ __all__ = [
     "check_baseline",
     "code_digest",
     "estimate",
+    "played_as",
     "run_baseline",
 ]
 
@@ -93,6 +95,29 @@ def run_baseline(
         env.close()
 
 
+def played_as(task: str, env_kwargs: dict[str, Any] | None = None) -> tuple[str, dict[str, Any]]:
+    """The task and env settings that play ``task``'s baseline episodes: a pixel task's ``_features`` twin.
+
+    Only the action repeat is kept, for any task: it sums rewards, while the frame stack, the
+    observation mode and the render quality change only what is observed.
+
+    A baseline's actions never depend on what it observes, and what a task observes changes
+    neither its physics, its reward nor its seeded start: dm_control builds both variants from
+    one task class with other observables, none of them noisy. So the twin plays the same
+    episodes return for return, without rendering (tens of seconds an episode from pixels on
+    this project's CPU, under one from features); ``tests/harness/agents/test_baselines.py``
+    checks the equality on episodes with large returns.
+
+    :raises wrappers.errors.EnvConfigError: for settings ``task`` itself does not take.
+    """
+    from wrappers.factory import resolve_settings
+
+    spec = wrappers.resolve_task(task)
+    settings = resolve_settings(spec, **(env_kwargs or {}))  # refused as the task itself would refuse them
+    twin = spec if spec.modality is not wrappers.Modality.VISION else wrappers.resolve_task(f"{spec.base}_features")
+    return twin.name, {"action_repeat": settings.action_repeat}
+
+
 def cache_dir() -> Path:
     """The baseline cache's folder (see :data:`CACHE_ENV`)."""
     root = os.environ.get(CACHE_ENV)
@@ -123,6 +148,9 @@ def cached_baseline(
 ) -> EpisodeStats:
     """:func:`run_baseline`, played once per (policy, task, episodes, seed, env settings, code).
 
+    A pixel task's episodes are played on its ``_features`` twin (:func:`played_as`): the same
+    returns without rendering a frame.
+
     The episodes are kept in :func:`cache_dir` under a key that digests every input and
     :func:`code_digest`, so a report regenerated with the same inputs replays nothing, and a
     changed episode count, env setting or env code plays again. An unreadable cache file is
@@ -131,13 +159,13 @@ def cached_baseline(
     :raises ConfigError: for an unknown policy.
     """
     check_baseline(policy)
-    task = wrappers.resolve_task(task).name
+    task, env_kwargs = played_as(task, env_kwargs)
     key = {
         "policy": policy,
         "task": task,
         "n_episodes": n_episodes,
         "seed": seed,
-        "env_kwargs": {k: (env_kwargs or {})[k] for k in sorted(env_kwargs or {})},
+        "env_kwargs": {k: env_kwargs[k] for k in sorted(env_kwargs)},
         "code": code_digest(),
     }
     name = hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:32]

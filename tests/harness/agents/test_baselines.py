@@ -10,6 +10,7 @@ import pytest
 from harness.agents import baselines
 from harness.agents.baselines import run_baseline
 from harness.cli.errors import ConfigError
+from wrappers.errors import EnvConfigError
 
 
 def test_baselines_are_reproducible_and_differ() -> None:
@@ -76,3 +77,38 @@ def test_cached_baselines_play_once_per_inputs_and_code(tmp_path: Path, monkeypa
 def test_the_code_digest_follows_the_env_code() -> None:
     digest = baselines.code_digest()
     assert digest == baselines.code_digest() and len(digest) == 64
+
+
+#: reach_site episodes with large baseline returns (results/cpu_features/hub/index.yml): zero's
+#: episode seeded 2000023 returns 119.8, random's seeded 2000001 6.5.
+LARGE_RETURNS = (("zero", 2_000_023), ("random", 2_000_001))
+
+
+@pytest.mark.parametrize(("policy", "seed"), LARGE_RETURNS)
+def test_a_pixel_tasks_baseline_is_its_features_twins_return_for_return(policy: str, seed: int) -> None:
+    # Why the estimate plays a pixel task's baselines without rendering (baselines.played_as): the
+    # actions ignore the observation, and the observation changes no physics, reward or start.
+    pixels = {"observation": "pixels", "frame_stack": 3, "action_repeat": 2, "render_quality": "fast"}
+    rendered = run_baseline(policy, "reach_site", 1, seed, pixels)
+    assert rendered.returns[0] > 5, "an episode where a difference would show"
+    assert run_baseline(policy, "reach_site_features", 1, seed, {"action_repeat": 2}) == rendered
+
+
+def test_the_estimate_plays_a_pixel_task_on_its_twin(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(baselines.CACHE_ENV, str(tmp_path))
+    played: list[tuple[Any, ...]] = []
+
+    def recording(*args: Any) -> baselines.EpisodeStats:
+        played.append(args)
+        return baselines.EpisodeStats((1.0,), (125,))
+
+    monkeypatch.setattr(baselines, "run_baseline", recording)
+    pixels = {"observation": "pixels", "frame_stack": 3, "action_repeat": 2}
+    baselines.cached_baseline("zero", "reach_duplo", 1, 7, pixels)
+    assert played == [("zero", "reach_duplo_features", 1, 7, {"action_repeat": 2})]
+    # The twin's own estimate with the same action repeat is the same entry: nothing plays.
+    baselines.cached_baseline("zero", "reach_duplo_features", 1, 7, {"action_repeat": 2, "frame_stack": 1})
+    assert len(played) == 1
+    # Settings the pixel task refuses are refused, not dropped with the rest.
+    with pytest.raises(EnvConfigError, match="frame_stack"):
+        baselines.cached_baseline("zero", "reach_duplo", 1, 7, {"frame_stack": 0})
