@@ -76,9 +76,10 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # argparse's --help and errors, and the tools' own exits
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     except ValueError as exc:
-        if tool != "load_from_hub":
+        # load_from_hub's one refusal (the run folder exists: --force or --exp-id 0) is raised
+        # as a traceback; anything else is a bug and stays one.
+        if tool != "load_from_hub" or "already exists" not in str(exc):
             raise
-        # Its one refusal (the run folder exists: --force or --exp-id 0), raised as a traceback.
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0
