@@ -208,6 +208,23 @@ def test_rl_zoo_tools_on_a_missing_run_folder_are_one_line(tmp_path: Path, capsy
     assert f"error: The {missing}/td3 folder was not found" in one_error_line(capsys)
 
 
+def test_rl_zoo_load_from_hub_from_a_folder_is_one_line_when_it_cannot(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder, logs = HUB / "td3-reach_duplo_features", tmp_path / "zoo"
+    argv = ["load_from_hub", "--env", "reach_duplo_features", "-f", str(logs), "--from-folder", str(folder)]
+    assert zoo.main([*argv, "--algo", "sac"]) == 2  # the folder holds td3's model
+    line = one_error_line(capsys)
+    assert "lacks sac-reach_duplo_features.zip" in line and "it holds td3-reach_duplo_features.zip" in line, line
+    assert zoo.main(["load_from_hub", "--algo", "td3", "--env", "reach_duplo_features", "--from-folder", "nosuch"]) == 2
+    assert "--from-folder 'nosuch' is not a folder" in one_error_line(capsys)
+    assert zoo.main([*argv, "--algo", "td3", "--exp-id", "1"]) == 0
+    assert (logs / "td3" / "reach_duplo_features_1" / "reach_duplo_features.zip").is_file()
+    capsys.readouterr()
+    assert zoo.main([*argv, "--algo", "td3", "--exp-id", "1"]) == 2  # rl-zoo's ValueError, not its traceback
+    assert "already exists, use --force" in capsys.readouterr().err
+
+
 # --------------------------------------------------------------------------- sweeps
 
 
