@@ -6,7 +6,7 @@ machine: 'cpu: vm: 2 CPUs, Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36, 2 runs 
   2 runs side by side x 1 thread (16 rows); vm: 2 CPUs, Linux-6.18.44-fc-v1782-x86_64-with-glibc2.36,
   1 runs side by side x 1 thread (1 rows); vm: 2 CPUs, Linux-6.18.44-fc-v2836-x86_64-with-glibc2.36,
   2 runs side by side x 1 thread (2 rows); vm: 2 CPUs, Linux-7.3.0-fc-v793-x86_64-with-glibc2.36,
-  1 runs side by side x 1 thread (1 rows)'
+  2 runs side by side x 1 thread (1 rows)'
 slots: 2
 speeds:
   cpu:
@@ -33,7 +33,7 @@ speeds:
         trpo: 174.04
         ppo: 176.93
       reach_duplo:
-        drqv2: 0.78
+        drqv2: 0.69
     paper:
       features: {}
       pixels:
@@ -147,6 +147,20 @@ sources:
     side x 1 thread'
   wall_time_s: 238
   rows:
+  - default/reach_duplo/drqv2
+  entries:
+    default/reach_duplo/drqv2:
+      task: reach_duplo
+      digest: 49850f948ec4
+- command: python benchmarks/sweep_speeds.py --jobs 2 --window 120.0
+  commit: 8b1a6efec5a332ca14176dd9a47b5ca80f9a37dd
+  date: '2026-12-24T23:03:34+00:00'
+  device: cpu
+  machine: 'vm: 2 CPUs, Linux-7.3.0-fc-v793-x86_64-with-glibc2.36, 2 runs side by
+    side x 1 thread'
+  wall_time_s: 298
+  rows:
+  - default/reach_duplo/drqv2
   - default/reach_duplo/drqv2
   entries:
     default/reach_duplo/drqv2:
