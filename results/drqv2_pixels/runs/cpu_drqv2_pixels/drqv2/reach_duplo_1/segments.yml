@@ -29,3 +29,8 @@ segments:
   commit: b8dcb438a08e18fcb69f3c145709ba025be0ede3
   host: vm
   pid: 22650
+- started_at: '2026-12-24T21:55:53+00:00'
+  from_step: 20078
+  commit: 2a049e9fa94f752af1f3de2de0c90ec5e82d21f7
+  host: vm
+  pid: 18040
