@@ -34,3 +34,8 @@ segments:
   commit: 2a049e9fa94f752af1f3de2de0c90ec5e82d21f7
   host: vm
   pid: 18040
+- started_at: '2026-12-25T00:27:17+00:00'
+  from_step: 27332
+  commit: f1a330d92ed95abb337ff1e975fc07c5e754aac4
+  host: vm
+  pid: 28726

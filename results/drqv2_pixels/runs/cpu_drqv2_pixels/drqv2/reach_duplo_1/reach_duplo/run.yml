@@ -8,7 +8,7 @@ hyperparams_entry: default
 seed: 0
 eval_seed: 1000000
 n_timesteps: 150000
-continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000020078/model.zip
+continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000027332/model.zip
 env:
   task: reach_duplo
   observation: pixels
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 2a049e9fa94f752af1f3de2de0c90ec5e82d21f7
+  commit: f1a330d92ed95abb337ff1e975fc07c5e754aac4
   dirty: false
 machine:
   hostname: vm
@@ -44,10 +44,10 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-24T21:55:53+00:00'
+started_at: '2026-12-25T00:27:17+00:00'
 sweep:
   name: cpu_drqv2_pixels
   file: benchmarks/sweeps/cpu_drqv2_pixels.yml
   run: drqv2/reach_duplo/0
-resumed_from_step: 20078
-segments: 7
+resumed_from_step: 27332
+segments: 8
