@@ -318,7 +318,9 @@ def command_status(args: StatusArgs) -> int:
         out = {"sweep": sweep.name, "folder": str(root), "totals": dict(counts), "runs": [s.as_dict() for s in states]}
         print(json.dumps(out, indent=2))
         return 0
-    print(f"sweep {sweep.name} in {root}")
+    # A mistyped -f would otherwise read as a sweep that has not started.
+    started = "" if root.is_dir() else " (not started there: no such folder)"
+    print(f"sweep {sweep.name} in {root}{started}")
     print(f"{'run':<44} {'status':<12} {'steps':>17} {'steps/s':>8} {'ETA':>8}  detail")
     for s in states:
         print(_status_row(s))
@@ -333,7 +335,8 @@ def command_status(args: StatusArgs) -> int:
 
 
 def _status_row(s: RunState) -> str:
-    speed = f"{s.steps_per_s:.0f}" if s.steps_per_s else "-"
+    # Three significant figures: a pixel run makes about one agent step a second, a state run hundreds.
+    speed = f"{s.steps_per_s:.3g}" if s.steps_per_s else "-"
     steps = f"{s.steps}/{s.spec.n_timesteps}"
     return f"{s.spec.run_id:<44} {s.status:<12} {steps:>17} {speed:>8} {_format_duration(s.eta_s):>8}  {s.detail}"
 

@@ -201,6 +201,23 @@ def test_bad_sweep_file_is_one_line_and_starts_nothing(
     assert not logs.exists()
 
 
+def test_status_says_when_the_folder_does_not_exist_and_keeps_a_slow_runs_speed(tmp_path: Path, capsys: Any) -> None:
+    # A mistyped -f read as a sweep not started; a pixel run's 0.71 steps/s printed as "1".
+    from harness.sweep import _status_row
+    from harness.sweeps.state import RunState
+
+    path = write_sweep(tmp_path)
+    assert main(["status", str(path), "-f", str(tmp_path / "typo")]) == 0
+    header = capsys.readouterr().out.splitlines()[0]
+    assert header.endswith("tiny (not started there: no such folder)"), header
+    (tmp_path / "logs" / "tiny").mkdir(parents=True)
+    assert main(["status", str(path), "-f", str(tmp_path / "logs")]) == 0
+    assert "not started" not in capsys.readouterr().out
+    spec = load_sweep(path).runs[0]
+    row = _status_row(RunState(spec, tmp_path, "running", steps=10, steps_per_s=0.714, eta_s=100.0))
+    assert row.split()[3] == "0.714", row
+
+
 def test_missing_required_key(tmp_path: Path, capsys: Any) -> None:
     path = tmp_path / "s.yml"
     path.write_text("name: s\nalgos: [ppo]\ntasks: [reach_site_features]\n")
