@@ -31,8 +31,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -45,6 +43,7 @@ from harness.agents.baselines import ESTIMATE_EPISODES, ESTIMATE_SEED, run_basel
 from harness.algorithms import registry
 from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
+from tests.cli_run import module_output
 from tests.hub_cache import fill_hub_cache
 
 HUB = Path(__file__).resolve().parents[3] / "results" / "cpu_features" / "hub"
@@ -162,12 +161,7 @@ def test_rl_zoos_own_tools_play_a_published_folder(tmp_path: Path) -> None:
     logs = tmp_path / "zoo"
 
     def zoo(*args: str) -> str:
-        proc = subprocess.run(
-            [sys.executable, "-m", "harness.zoo", *args], cwd=HUB.parents[2], capture_output=True, text=True,
-            env={**os.environ, "HF_HUB_OFFLINE": "1", "OMP_NUM_THREADS": "1"}, timeout=300,
-        )  # fmt: skip
-        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
-        return proc.stdout
+        return module_output("harness.zoo", *args, env={**os.environ, "HF_HUB_OFFLINE": "1", "OMP_NUM_THREADS": "1"})
 
     task = FOLDERS[name]["task"]
     zoo("load_from_hub", "--algo", "td3", "--env", task, "-f", str(logs), "--from-folder", str(folder))

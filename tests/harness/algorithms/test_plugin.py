@@ -20,6 +20,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from tests.cli_run import module_output
 from tests.sweep_helpers import ROOT
 
 PLUGIN = ROOT / "examples" / "rmbench_drq"
@@ -48,14 +49,8 @@ def plugin_env(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
 
 
 def cli(env: dict[str, str], module: str, *args: str, timeout: float = 900) -> str:
-    """Run ``python -m module args`` from the project root; fail with its output unless it exits 0."""
-    proc = subprocess.run(
-        [sys.executable, "-m", module, *args], env=env, cwd=ROOT, capture_output=True, text=True, timeout=timeout
-    )
-    assert proc.returncode == 0, (
-        f"{module} {args}: exit {proc.returncode}\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
-    )
-    return proc.stdout
+    """Run ``python -m module args`` from the project root where the plug-in is installed; its stdout."""
+    return module_output(module, *args, env=env, timeout=timeout)
 
 
 @pytest.mark.slow
@@ -125,11 +120,7 @@ def test_the_example_plugin_works_everywhere_a_builtin_does(plugin_env: dict[str
 @pytest.mark.slow
 def test_the_example_plugins_own_tests_pass_where_it_is_installed(plugin_env: dict[str, str]) -> None:
     # Its unit tests (tiny fake envs) import it as an installed package, as its users do.
-    proc = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(PLUGIN / "tests")],
-        env=plugin_env, cwd=ROOT, capture_output=True, text=True, timeout=900,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stdout[-4000:]
+    module_output("pytest", "-q", "-p", "no:cacheprovider", str(PLUGIN / "tests"), env=plugin_env, timeout=900)
 
 
 @pytest.mark.slow

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import subprocess
-import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import yaml
 from harness import evaluate, push_to_hub, sweep, train
 from harness.cli.errors import ConfigError, check_output_file, os_error_line, run_cli
 from harness.report import cli as report
+from tests.cli_run import run_module
 from tests.harness.test_no_data_loss import fake_sweep_run, fake_train_run, hashes
 from tests.sweep_helpers import ROOT, write_sweep
 
@@ -140,14 +140,7 @@ def make_dist(site: Path, entry_points: dict[str, dict[str, str]], modules: dict
 
 def _cli(site: Path, *args: str) -> subprocess.CompletedProcess[str]:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    return subprocess.run(
-        [sys.executable, "-m", *args],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        env={**env, "PYTHONPATH": str(site), "OMP_NUM_THREADS": "1"},
-        timeout=300,
-    )
+    return run_module(*args, env={**env, "PYTHONPATH": str(site), "OMP_NUM_THREADS": "1"}, timeout=300)
 
 
 @pytest.mark.parametrize(

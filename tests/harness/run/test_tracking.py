@@ -12,8 +12,6 @@ from __future__ import annotations
 import json
 import os
 import struct
-import subprocess
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -21,7 +19,8 @@ from typing import Any
 import pytest
 import yaml
 
-from tests.sweep_helpers import ROOT, write_sweep
+from tests.cli_run import module_output, run_module
+from tests.sweep_helpers import write_sweep
 
 pytest.importorskip("wandb", reason="the [track] extra (make setup installs it)")
 
@@ -35,12 +34,8 @@ def offline_env() -> dict[str, str]:
 
 
 def run(module: str, *args: str, env: dict[str, str] | None = None, timeout: float = 600) -> str:
-    proc = subprocess.run(
-        [sys.executable, "-m", module, *args], cwd=ROOT, env=env or offline_env(), capture_output=True, text=True,
-        timeout=timeout,
-    )  # fmt: skip
-    assert proc.returncode == 0, f"{module}: exit {proc.returncode}\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
-    return proc.stdout
+    """``python -m module args``'s stdout, offline unless ``env`` says otherwise; fails unless it exits 0."""
+    return module_output(module, *args, env=env or offline_env(), timeout=timeout)
 
 
 # --------------------------------------------------------------------------- W&B's offline files
@@ -130,9 +125,9 @@ def test_track_without_wandb_is_one_line_and_starts_nothing(tmp_path: Path) -> N
     fake.mkdir(parents=True)
     (fake / "__init__.py").write_text("raise ImportError(\"No module named 'wandb'\")\n")
     env = {**offline_env(), "PYTHONPATH": str(tmp_path / "site")}
-    proc = subprocess.run(
-        [sys.executable, "-m", "harness.train", "--algo", "ppo", "--env", TASK, "-n", "64", "-f", str(tmp_path / "l"),
-         "--track"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300,
+    proc = run_module(
+        "harness.train", "--algo", "ppo", "--env", TASK, "-n", "64", "-f", str(tmp_path / "l"), "--track",
+        env=env, timeout=300,
     )  # fmt: skip
     assert proc.returncode == 2, proc.stderr[-2000:]
     assert proc.stderr.strip().splitlines() == [

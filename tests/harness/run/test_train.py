@@ -15,6 +15,7 @@ import yaml
 from harness.algorithms import registry
 from harness.algorithms.classes import get_algo
 from harness.train import main
+from tests.cli_run import run_module
 
 # Tiny settings per algorithm so a CLI run takes seconds on CPU.
 TINY: dict[str, list[str]] = {
@@ -256,12 +257,7 @@ def test_bad_input_leaves_existing_run_untouched(tmp_path: Path) -> None:
 
 
 def test_cli_error_has_no_traceback_and_exits_nonzero(tmp_path: Path) -> None:
-    result = subprocess.run(
-        [sys.executable, "-m", "harness.train", "--algo", "sac", "--env", "reach_sight", "-f", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = run_module("harness.train", "--algo", "sac", "--env", "reach_sight", "-f", str(tmp_path), timeout=120)
     assert result.returncode == 2
     assert "Traceback" not in result.stderr
     assert "error: unknown task 'reach_sight'" in result.stderr
