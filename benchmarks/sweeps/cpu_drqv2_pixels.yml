@@ -29,7 +29,8 @@
 # the replay buffer (about 3.3 GB at 150k transitions), the newest intact one kept.
 #   python -m harness.sweep plan benchmarks/sweeps/cpu_drqv2_pixels.yml
 #   python -m harness.sweep run benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --only seed=0 --threads-per-run 2
-#   python -m harness.sweep run benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --threads-per-run 2
+#   python -m harness.sweep run benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --workers 2 --threads-per-run 1
+#   (seeds 1 and 2 side by side: 1.23x the throughput of one at a time, results/benchmarks/drqv2_side_by_side.md)
 #   python -m harness.sweep collect benchmarks/sweeps/cpu_drqv2_pixels.yml -f ../runs_pixels --to results/drqv2_pixels/runs --include-unfinished
 #   python -m harness.report -f results/drqv2_pixels/runs/cpu_drqv2_pixels -o results/drqv2_pixels
 # (harness.report applies the rule above: final.md's "Against the published reference curve".)
