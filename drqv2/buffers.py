@@ -36,7 +36,7 @@ It pickles (``save_replay_buffer``/``load_replay_buffer``) without the unfilled 
 from __future__ import annotations
 
 import warnings
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import torch as th
@@ -431,9 +431,9 @@ class FrameStackReplayBuffer(ReplayBuffer):
         last = window[:, -1]
         rewards = self._normalize_reward(self.rewards[window, envs[:, None]], env)
         if self.n_steps > 1:
-            assert self.gamma is not None  # checked in __init__
-            returns = (rewards * self.gamma ** np.arange(self.n_steps, dtype=np.float32)).sum(axis=1)
-            discounts: np.ndarray | None = np.full((len(slots), 1), self.gamma**self.n_steps, dtype=np.float32)
+            gamma = cast(float, self.gamma)  # __init__ refuses n_steps > 1 without a gamma
+            returns = (rewards * gamma ** np.arange(self.n_steps, dtype=np.float32)).sum(axis=1)
+            discounts: np.ndarray | None = np.full((len(slots), 1), gamma**self.n_steps, dtype=np.float32)
         else:
             returns, discounts = rewards[:, 0], None
         dones = self.dones[last, envs] * (1.0 - self.timeouts[last, envs])

@@ -334,8 +334,12 @@ class DrQV2(OffPolicyAlgorithm):
         return {"actor_loss": actor_loss.item()}
 
     def _batch_prefetcher(self) -> BatchPrefetcher:
-        # Built on first use and rebuilt when load_replay_buffer replaced the buffer.
-        assert isinstance(self.replay_buffer, FrameStackReplayBuffer)  # checked in _setup_model
+        # Built on first use and rebuilt when load_replay_buffer replaced the buffer, which can
+        # put any pickled buffer here: _setup_model checked only the class it builds.
+        if not isinstance(self.replay_buffer, FrameStackReplayBuffer):
+            raise DrQV2ConfigError(
+                f"prefetch needs a FrameStackReplayBuffer, the replay buffer is {type(self.replay_buffer).__name__}"
+            )
         if self._prefetcher is None or self._prefetcher.buffer is not self.replay_buffer:
             if self._prefetcher is not None:
                 self._prefetcher.close()
@@ -343,7 +347,8 @@ class DrQV2(OffPolicyAlgorithm):
         return self._prefetcher
 
     def _next_batch(self, batch_size: int) -> ReplayBufferSamples:
-        assert self.replay_buffer is not None  # set by _setup_model; for mypy
+        if self.replay_buffer is None:  # _setup_model makes it; a subclass that skips it lands here
+            raise RuntimeError("DrQ-v2 samples from the replay buffer that _setup_model makes, and there is none")
         if not self.prefetch:
             return self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
         saved, self._prefetched_indices = self._prefetched_indices, None
@@ -351,7 +356,6 @@ class DrQV2(OffPolicyAlgorithm):
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         """Do ``gradient_steps`` DrQ-v2 updates from replay (see the module docstring)."""
-        assert self.replay_buffer is not None  # set by _setup_model; for mypy
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizers)
         std = float(self.stddev_schedule(self.num_timesteps))

@@ -504,6 +504,11 @@ def test_prefetch_needs_the_frame_buffer() -> None:
         tiny_model(prefetch=True, replay_buffer_class=NStepReplayBuffer, replay_buffer_kwargs={})
     with pytest.raises(DrQV2ConfigError, match="prefetch must be true or false, got 'yes'"):
         tiny_model(prefetch="yes")
+    # load_replay_buffer can put another class's buffer in place of the one _setup_model checked.
+    model = tiny_model(prefetch=True)
+    model.replay_buffer = NStepReplayBuffer(2000, model.observation_space, model.action_space, device="cpu")
+    with pytest.raises(DrQV2ConfigError, match="prefetch needs a FrameStackReplayBuffer, the replay buffer is NStep"):
+        model._next_batch(16)  # train's first batch
 
 
 def test_saved_model_keeps_the_waiting_batch(tmp_path: Path) -> None:
