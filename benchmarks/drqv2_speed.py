@@ -135,17 +135,23 @@ def filled_model(device: th.device | str, batch_size: int, **kwargs: Any) -> DrQ
         **kwargs,
     )
     model.set_logger(Logger(folder=None, output_formats=[]))  # train() records metrics; learn() would set it
-    assert isinstance(model.replay_buffer, FrameStackReplayBuffer)
-    fill_replay(model.replay_buffer, model.replay_buffer.buffer_size, np.random.default_rng(0))
+    buffer = frame_replay(model)
+    fill_replay(buffer, buffer.buffer_size, np.random.default_rng(0))
     model.num_timesteps = 100_000  # mid-schedule; the std only scales noise
     return model
+
+
+def frame_replay(model: DrQV2) -> FrameStackReplayBuffer:
+    """The model's replay buffer, which these timings need to be DrQ-v2's frame-storing one."""
+    if not isinstance(model.replay_buffer, FrameStackReplayBuffer):
+        raise TypeError(f"the timings need a FrameStackReplayBuffer, got {type(model.replay_buffer).__name__}")
+    return model.replay_buffer
 
 
 def bench_updates(device: th.device, batch_size: int, repeats: int) -> None:
     """Print updates/s for each compute setting."""
     model = filled_model(device, batch_size)
-    buffer = model.replay_buffer
-    assert isinstance(buffer, FrameStackReplayBuffer)
+    buffer = frame_replay(model)
     sample = timed(lambda: buffer.sample(batch_size), repeats * 3, device)
     print(f"sample (uint8 stacks rebuilt from frames)  {sample * 1e3:8.1f} ms per batch")
     if device.type == "cuda":
@@ -181,8 +187,7 @@ def bench_prefetch(model: DrQV2, batch_size: int, repeats: int, device: th.devic
     Each case is timed in 3 rounds, alternating with the plain update (medians). ``hidden`` is
     the part of one sample's time the case took off the update.
     """
-    buffer = model.replay_buffer
-    assert isinstance(buffer, FrameStackReplayBuffer)
+    buffer = frame_replay(model)
     cases = [("prefetch", True, False)]
     if device.type == "cuda":
         cases += [("pin_memory", False, True), ("pin_memory + prefetch", True, True)]

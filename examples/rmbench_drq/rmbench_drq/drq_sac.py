@@ -179,7 +179,8 @@ class DrQSAC(SAC):
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
         """SAC's update (``SAC.train``), on replay batches shifted by :meth:`augment`."""
         buffer = self.replay_buffer
-        assert buffer is not None  # set by _setup_model; for mypy
+        if buffer is None:  # _setup_model makes it; a subclass that skips it lands here
+            raise RuntimeError("DrQ-SAC trains from the replay buffer that _setup_model makes, and there is none")
         # SAC.train reads its batches only through self.replay_buffer.sample. A stand-in whose
         # samples come back shifted, in place for this update only, augments every buffer
         # class alike (SB3's, FrameStackReplayBuffer, dict buffers) and is never seen by what
