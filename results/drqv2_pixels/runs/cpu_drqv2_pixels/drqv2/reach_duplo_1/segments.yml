@@ -39,3 +39,8 @@ segments:
   commit: f1a330d92ed95abb337ff1e975fc07c5e754aac4
   host: vm
   pid: 28726
+- started_at: '2026-12-25T01:16:16+00:00'
+  from_step: 28324
+  commit: d884c7ea5295d88155b70ef02f0cb07a36754fb5
+  host: vm
+  pid: 5082
