@@ -1,9 +1,10 @@
-"""The published agents of results/cpu_features/hub/ load offline and do what index.yml says.
+"""The published agents of every ``results/*/hub/`` load offline and do what its index.yml says.
 
 Each folder is loaded the way a user loads it (``harness.evaluate --repo-id`` from a hub cache,
-network off) and replays the first 20 episodes of its recorded deterministic evaluation (the
-whole evaluation is 50: 20 keep the test to about 10 s per folder): same model, same episode
-seeds, deterministic actions.
+network off) and replays the first episodes of its recorded deterministic evaluation (the whole
+evaluation is 50; 10 of a state-vector agent keep the test to about 10 s a folder, 2 of a pixel
+agent's, rendered at about 17 s an episode here): same model, same episode seeds, deterministic
+actions.
 
 On the kind of CPU that recorded an evaluation (``eval_machine`` in ``results.json``: model name
 and torch's vector code path) the replay is bitwise the same, and the test asks for that. On
@@ -46,12 +47,21 @@ from harness.report.stats import beats_interval, mean_interval
 from tests.cli_run import module_output
 from tests.hub_cache import fill_hub_cache
 
-HUB = Path(__file__).resolve().parents[3] / "results" / "cpu_features" / "hub"
-INDEX = yaml.safe_load((HUB / "index.yml").read_text())
+RESULTS = Path(__file__).resolve().parents[3] / "results"
+#: Every published hub of results/ (a folder of hub folders with an index.yml), by its results folder.
+HUBS = {path.parent.parent.name: path.parent for path in sorted(RESULTS.glob("*/hub/index.yml"))}
+INDEXES = {name: yaml.safe_load((hub / "index.yml").read_text()) for name, hub in HUBS.items()}
+#: (results folder, hub folder) of every published agent.
+PUBLISHED = [(name, entry["folder"]) for name, index in INDEXES.items() for entry in index["folders"]]
+#: (results folder, task) of every task whose baselines an index records.
+BASELINE_TASKS = [(name, task) for name, index in INDEXES.items() for task in index["baselines"]]
+#: The CPU table's hub, whose layout and claims the README states.
+HUB = HUBS["cpu_features"]
+INDEX = INDEXES["cpu_features"]
 FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
-#: Episodes replayed per folder (the first ones of its recorded evaluation).
-REPLAYED = 10
+#: Episodes replayed per folder (the first ones of its recorded evaluation), by observation kind.
+REPLAYED = {"features": 10, "pixels": 2}
 #: Baseline episodes played again per task and policy (the first ones of the recorded estimate).
 REPLAYED_BASELINE = 4
 #: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
@@ -77,21 +87,36 @@ def same_cpu_kind(recorded_machine: dict[str, Any]) -> bool:
     return all(recorded_machine.get(key) == value for key, value in HERE.items())
 
 
-@pytest.mark.parametrize("name", sorted(FOLDERS))
-def test_folder_loads_offline_and_replays_its_evaluation(name: str, offline_hub: Path, tmp_path: Path) -> None:
-    folder = HUB / name
+def index_entry(results: str, name: str) -> dict[str, Any]:
+    """The entry of hub folder ``name`` in ``results/<results>/hub/index.yml``."""
+    return next(entry for entry in INDEXES[results]["folders"] if entry["folder"] == name)
+
+
+def test_every_hub_indexes_exactly_its_folders() -> None:
+    assert "cpu_features" in HUBS, "the CPU table's published agents"
+    for results, hub in HUBS.items():
+        listed = [entry["folder"] for entry in INDEXES[results]["folders"]]
+        assert sorted(listed) == sorted({p.name for p in hub.iterdir() if p.is_dir()}), results
+
+
+@pytest.mark.parametrize(("results", "name"), PUBLISHED)
+def test_folder_loads_offline_and_replays_its_evaluation(
+    results: str, name: str, offline_hub: Path, tmp_path: Path
+) -> None:
+    folder, entry = HUBS[results] / name, index_entry(results, name)
     recorded: dict[str, Any] = json.loads((folder / "results.json").read_text())
     fill_hub_cache(offline_hub, f"rmbench-sb3/{name}", folder)
     out = tmp_path / "again.json"
-    assert len(recorded["returns"]) == INDEX["episodes"]
-    assert np.mean(recorded["returns"]) == pytest.approx(FOLDERS[name]["published_eval"]["mean"], rel=1e-9)
-    argv = ["--repo-id", f"rmbench-sb3/{name}", "--trust-pickles", "-n", str(REPLAYED)]
+    assert len(recorded["returns"]) == INDEXES[results]["episodes"]
+    assert np.mean(recorded["returns"]) == pytest.approx(entry["published_eval"]["mean"], rel=1e-9)
+    n = REPLAYED["features" if entry["task"].endswith("_features") else "pixels"]
+    argv = ["--repo-id", f"rmbench-sb3/{name}", "--trust-pickles", "-n", str(n)]
     argv += ["--seed", str(recorded["seed"]), "--json", str(out), "--num-threads", "1"]
     assert evaluate.main(argv) == 0
     again = json.loads(out.read_text())
-    assert (again["algo"], again["env_kwargs"]) == (FOLDERS[name]["algo"], recorded["env_kwargs"])
-    replayed, twins = np.asarray(again["returns"]), np.asarray(recorded["returns"][:REPLAYED])
-    assert again["lengths"] == recorded["lengths"][:REPLAYED]
+    assert (again["algo"], again["env_kwargs"]) == (entry["algo"], recorded["env_kwargs"])
+    replayed, twins = np.asarray(again["returns"]), np.asarray(recorded["returns"][:n])
+    assert again["lengths"] == recorded["lengths"][:n]
     if same_cpu_kind(recorded.get("eval_machine") or {}):
         np.testing.assert_allclose(replayed, twins, rtol=1e-9, atol=1e-12)
         return
@@ -101,32 +126,33 @@ def test_folder_loads_offline_and_replays_its_evaluation(name: str, offline_hub:
     differences = np.where(apart, replayed - twins, 0.0)
     low, high = mean_interval(differences, level=AGREEMENT_LEVEL)
     assert low <= 0.0 <= high, (
-        f"{apart.sum()} of {REPLAYED} episodes replay apart; replayed minus recorded return: mean "
+        f"{apart.sum()} of {n} episodes replay apart; replayed minus recorded return: mean "
         f"{differences.mean():.2f}, {AGREEMENT_LEVEL:.2%} interval ({low:.2f}, {high:.2f}) excludes 0"
     )
 
 
-@pytest.mark.parametrize("task", TASKS)
-def test_index_claims_match_baselines_played_again(task: str) -> None:
+@pytest.mark.parametrize(("results", "task"), BASELINE_TASKS)
+def test_index_claims_match_baselines_played_again(results: str, task: str) -> None:
     # index.yml keeps the baselines' per-episode returns; the claims are checked against them and
     # the first REPLAYED_BASELINE episodes are played again (episode i is seeded eval_seed + i and
     # the random policy draws its actions in episode order, so a prefix replays alone). The
     # baselines' actions do not depend on the state: they replay within 1e-6 on any CPU.
-    n, seed = INDEX["baseline_episodes"], INDEX["eval_seed"]
-    env_kwargs = json.loads((HUB / f"td3-{task}" / "results.json").read_text())["env_kwargs"]
-    played = {a: json.loads((HUB / f"{a}-{task}" / "results.json").read_text())["returns"] for a in ALGOS}
+    hub, index = HUBS[results], INDEXES[results]
+    n, seed = index["baseline_episodes"], index["eval_seed"]
+    entries = [entry for entry in index["folders"] if entry["task"] == task]
+    env_kwargs = json.loads((hub / entries[0]["folder"] / "results.json").read_text())["env_kwargs"]
+    played = {e["folder"]: json.loads((hub / e["folder"] / "results.json").read_text())["returns"] for e in entries}
     for policy in ("random", "zero"):
-        stored = INDEX["baselines"][task][policy]
+        stored = index["baselines"][task][policy]
         assert len(stored["returns"]) == n
         again = run_baseline(policy, task, REPLAYED_BASELINE, seed, env_kwargs).returns
         np.testing.assert_allclose(again, stored["returns"][:REPLAYED_BASELINE], rtol=1e-6, atol=1e-6)
         low, high = mean_interval(stored["returns"])
         assert (stored["ci_low"], stored["ci_high"]) == pytest.approx((low, high), rel=1e-9, abs=1e-12)
-        for algo in ALGOS:
-            entry = FOLDERS[f"{algo}-{task}"]
-            assert entry[f"beats_{policy}"] == beats_interval(played[algo], high), (algo, policy)
-            if algo in MUST_BEAT:
-                assert entry[f"beats_{policy}"], f"{algo} on {task} does not beat {policy}"
+        for entry in entries:
+            assert entry[f"beats_{policy}"] == beats_interval(played[entry["folder"]], high), (entry["folder"], policy)
+            if results == "cpu_features" and entry["algo"] in MUST_BEAT:
+                assert entry[f"beats_{policy}"], f"{entry['algo']} on {task} does not beat {policy}"
 
 
 def test_one_baseline_estimate_everywhere() -> None:
@@ -151,24 +177,30 @@ def test_one_baseline_estimate_everywhere() -> None:
     assert counts and {int(n) for n in counts} == {ESTIMATE_EPISODES}, "make demo's baselines"
 
 
-def test_rl_zoos_own_tools_play_a_published_folder(tmp_path: Path) -> None:
+#: One folder of each hub that rl-zoo's own tools play: the CPU table's TD3 on reach_duplo, else the first.
+ZOO_PLAYED = [
+    (r, "td3-reach_duplo_features" if r == "cpu_features" else INDEXES[r]["folders"][0]["folder"]) for r in HUBS
+]
+
+
+@pytest.mark.parametrize(("results", "name"), ZOO_PLAYED)
+def test_rl_zoos_own_tools_play_a_published_folder(results: str, name: str, tmp_path: Path) -> None:
     # A user of rl-zoo's commands: load_from_hub lays the folder out as its download would
     # (--from-folder: these files, not the hub's), then enjoy plays it from that layout. Its
     # first episode, seeded as the recorded evaluation's first, is that episode again.
-    name = "td3-reach_duplo_features"
-    folder = HUB / name
+    folder, entry = HUBS[results] / name, index_entry(results, name)
     recorded: dict[str, Any] = json.loads((folder / "results.json").read_text())
     logs = tmp_path / "zoo"
 
     def zoo(*args: str) -> str:
         return module_output("harness.zoo", *args, env={**os.environ, "HF_HUB_OFFLINE": "1", "OMP_NUM_THREADS": "1"})
 
-    task = FOLDERS[name]["task"]
-    zoo("load_from_hub", "--algo", "td3", "--env", task, "-f", str(logs), "--from-folder", str(folder))
-    run = logs / "td3" / f"{task}_1"
+    algo, task = entry["algo"], entry["task"]
+    zoo("load_from_hub", "--algo", algo, "--env", task, "-f", str(logs), "--from-folder", str(folder))
+    run = logs / algo / f"{task}_1"
     assert (run / f"{task}.zip").read_bytes() == (folder / f"{name}.zip").read_bytes()
     assert {p.name for p in (run / task).iterdir()} == {"config.yml", "args.yml", "env_kwargs.yml"}
-    out = zoo("enjoy", "--algo", "td3", "--env", task, "-f", str(logs), "-n", str(recorded["lengths"][0]),
+    out = zoo("enjoy", "--algo", algo, "--env", task, "-f", str(logs), "-n", str(recorded["lengths"][0]),
               "--no-render", "--seed", str(recorded["seed"]))  # fmt: skip
     first = float(re.findall(r"Episode Reward: (-?[\d.]+)", out)[0])
     if same_cpu_kind(recorded.get("eval_machine") or {}):  # elsewhere it may diverge (the module's docstring)
