@@ -44,3 +44,8 @@ segments:
   commit: d884c7ea5295d88155b70ef02f0cb07a36754fb5
   host: vm
   pid: 5082
+- started_at: '2026-12-25T03:45:35+00:00'
+  from_step: 36700
+  commit: 3bf291476121dd91e1b1f16c6f7491dfa1d04afb
+  host: vm
+  pid: 11597

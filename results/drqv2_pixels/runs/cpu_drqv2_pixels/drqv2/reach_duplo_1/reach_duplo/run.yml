@@ -8,7 +8,7 @@ hyperparams_entry: default
 seed: 0
 eval_seed: 1000000
 n_timesteps: 150000
-continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000028324/model.zip
+continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000036700/model.zip
 env:
   task: reach_duplo
   observation: pixels
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: d884c7ea5295d88155b70ef02f0cb07a36754fb5
+  commit: 3bf291476121dd91e1b1f16c6f7491dfa1d04afb
   dirty: false
 machine:
   hostname: vm
@@ -44,10 +44,10 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-25T01:16:16+00:00'
+started_at: '2026-12-25T03:45:35+00:00'
 sweep:
   name: cpu_drqv2_pixels
   file: benchmarks/sweeps/cpu_drqv2_pixels.yml
   run: drqv2/reach_duplo/0
-resumed_from_step: 28324
-segments: 9
+resumed_from_step: 36700
+segments: 10
