@@ -46,13 +46,14 @@ from harness.records import run_record
 from harness.report.stats import beats_interval, mean_interval
 from tests.cli_run import module_output
 from tests.hub_cache import fill_hub_cache
+from wrappers import Modality, resolve_task
 
 RESULTS = Path(__file__).resolve().parents[3] / "results"
 #: Every published hub of results/ (a folder of hub folders with an index.yml), by its results folder.
 HUBS = {path.parent.parent.name: path.parent for path in sorted(RESULTS.glob("*/hub/index.yml"))}
 INDEXES = {name: yaml.safe_load((hub / "index.yml").read_text()) for name, hub in HUBS.items()}
-#: (results folder, hub folder) of every published agent.
-PUBLISHED = [(name, entry["folder"]) for name, index in INDEXES.items() for entry in index["folders"]]
+#: Every published agent's index entry, by (results folder, hub folder).
+ENTRIES = {(name, entry["folder"]): entry for name, index in INDEXES.items() for entry in index["folders"]}
 #: (results folder, task) of every task whose baselines an index records.
 BASELINE_TASKS = [(name, task) for name, index in INDEXES.items() for task in index["baselines"]]
 #: The CPU table's hub, whose layout and claims the README states.
@@ -60,8 +61,8 @@ HUB = HUBS["cpu_features"]
 INDEX = INDEXES["cpu_features"]
 FOLDERS = {entry["folder"]: entry for entry in INDEX["folders"]}
 TASKS = tuple(INDEX["baselines"])
-#: Episodes replayed per folder (the first ones of its recorded evaluation), by observation kind.
-REPLAYED = {"features": 10, "pixels": 2}
+#: Episodes replayed per folder (the first ones of its recorded evaluation), by what its task observes.
+REPLAYED = {Modality.FEATURES: 10, Modality.VISION: 2}
 #: Baseline episodes played again per task and policy (the first ones of the recorded estimate).
 REPLAYED_BASELINE = 4
 #: Level of the interval of the mean replayed-minus-recorded return that must contain zero.
@@ -74,8 +75,7 @@ MUST_BEAT = ("td3", "sac")
 
 def test_one_folder_per_algorithm_and_reach_task() -> None:
     assert set(TASKS) <= {"reach_site_features", "reach_duplo_features"} and TASKS
-    assert set(FOLDERS) == {f"{a}-{t}" for a in ALGOS for t in TASKS}
-    assert {p.name for p in HUB.iterdir() if p.is_dir()} == set(FOLDERS)
+    assert set(FOLDERS) == {f"{a}-{t}" for a in ALGOS for t in TASKS}  # and no other folder: the test below
 
 
 #: This machine's CPU model and torch code path: a replay is bitwise only where they are the recording's.
@@ -87,11 +87,6 @@ def same_cpu_kind(recorded_machine: dict[str, Any]) -> bool:
     return all(recorded_machine.get(key) == value for key, value in HERE.items())
 
 
-def index_entry(results: str, name: str) -> dict[str, Any]:
-    """The entry of hub folder ``name`` in ``results/<results>/hub/index.yml``."""
-    return next(entry for entry in INDEXES[results]["folders"] if entry["folder"] == name)
-
-
 def test_every_hub_indexes_exactly_its_folders() -> None:
     assert "cpu_features" in HUBS, "the CPU table's published agents"
     for results, hub in HUBS.items():
@@ -99,17 +94,17 @@ def test_every_hub_indexes_exactly_its_folders() -> None:
         assert sorted(listed) == sorted({p.name for p in hub.iterdir() if p.is_dir()}), results
 
 
-@pytest.mark.parametrize(("results", "name"), PUBLISHED)
+@pytest.mark.parametrize(("results", "name"), list(ENTRIES))
 def test_folder_loads_offline_and_replays_its_evaluation(
     results: str, name: str, offline_hub: Path, tmp_path: Path
 ) -> None:
-    folder, entry = HUBS[results] / name, index_entry(results, name)
+    folder, entry = HUBS[results] / name, ENTRIES[results, name]
     recorded: dict[str, Any] = json.loads((folder / "results.json").read_text())
     fill_hub_cache(offline_hub, f"rmbench-sb3/{name}", folder)
     out = tmp_path / "again.json"
     assert len(recorded["returns"]) == INDEXES[results]["episodes"]
     assert np.mean(recorded["returns"]) == pytest.approx(entry["published_eval"]["mean"], rel=1e-9)
-    n = REPLAYED["features" if entry["task"].endswith("_features") else "pixels"]
+    n = REPLAYED[resolve_task(entry["task"]).modality]
     argv = ["--repo-id", f"rmbench-sb3/{name}", "--trust-pickles", "-n", str(n)]
     argv += ["--seed", str(recorded["seed"]), "--json", str(out), "--num-threads", "1"]
     assert evaluate.main(argv) == 0
@@ -188,7 +183,7 @@ def test_rl_zoos_own_tools_play_a_published_folder(results: str, name: str, tmp_
     # A user of rl-zoo's commands: load_from_hub lays the folder out as its download would
     # (--from-folder: these files, not the hub's), then enjoy plays it from that layout. Its
     # first episode, seeded as the recorded evaluation's first, is that episode again.
-    folder, entry = HUBS[results] / name, index_entry(results, name)
+    folder, entry = HUBS[results] / name, ENTRIES[results, name]
     recorded: dict[str, Any] = json.loads((folder / "results.json").read_text())
     logs = tmp_path / "zoo"
 
