@@ -49,3 +49,8 @@ segments:
   commit: 3bf291476121dd91e1b1f16c6f7491dfa1d04afb
   host: vm
   pid: 11597
+- started_at: '2026-12-25T04:34:35+00:00'
+  from_step: 37730
+  commit: d721ead43376120b28c1a77237823a9e8e834eca
+  host: vm
+  pid: 20971
