@@ -54,3 +54,8 @@ segments:
   commit: d721ead43376120b28c1a77237823a9e8e834eca
   host: vm
   pid: 20971
+- started_at: '2026-12-25T07:01:29+00:00'
+  from_step: 48044
+  commit: 548ceda996c0b8dead00b0ed60075cf97ab11ca6
+  host: vm
+  pid: 22134

@@ -8,7 +8,7 @@ hyperparams_entry: default
 seed: 0
 eval_seed: 1000000
 n_timesteps: 150000
-continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000037730/model.zip
+continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000048044/model.zip
 env:
   task: reach_duplo
   observation: pixels
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: d721ead43376120b28c1a77237823a9e8e834eca
+  commit: 548ceda996c0b8dead00b0ed60075cf97ab11ca6
   dirty: false
 machine:
   hostname: vm
@@ -44,10 +44,10 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-25T04:34:35+00:00'
+started_at: '2026-12-25T07:01:29+00:00'
 sweep:
   name: cpu_drqv2_pixels
   file: benchmarks/sweeps/cpu_drqv2_pixels.yml
   run: drqv2/reach_duplo/0
-resumed_from_step: 37730
-segments: 11
+resumed_from_step: 48044
+segments: 12
