@@ -59,3 +59,8 @@ segments:
   commit: 548ceda996c0b8dead00b0ed60075cf97ab11ca6
   host: vm
   pid: 22134
+- started_at: '2026-12-25T07:48:39+00:00'
+  from_step: 49354
+  commit: f9b526431b2349eabf29470b2b53afffaab93696
+  host: vm
+  pid: 31505

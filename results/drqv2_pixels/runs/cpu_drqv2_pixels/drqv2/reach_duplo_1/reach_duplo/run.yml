@@ -1,4 +1,4 @@
-status: interrupted
+status: running
 algo: drqv2
 task: reach_duplo
 gym_id: rmbench/reach_duplo-v0
@@ -8,7 +8,7 @@ hyperparams_entry: default
 seed: 0
 eval_seed: 1000000
 n_timesteps: 150000
-continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000048044/model.zip
+continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000049354/model.zip
 env:
   task: reach_duplo
   observation: pixels
@@ -21,7 +21,7 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 548ceda996c0b8dead00b0ed60075cf97ab11ca6
+  commit: f9b526431b2349eabf29470b2b53afffaab93696
   dirty: false
 machine:
   hostname: vm
@@ -44,10 +44,10 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-25T07:01:29+00:00'
+started_at: '2026-12-25T07:48:39+00:00'
 sweep:
   name: cpu_drqv2_pixels
   file: benchmarks/sweeps/cpu_drqv2_pixels.yml
   run: drqv2/reach_duplo/0
-resumed_from_step: 48044
-segments: 12
+resumed_from_step: 49354
+segments: 13
