@@ -42,6 +42,15 @@ def _baselines(run: Run, episodes: int, seed: int) -> dict[str, float]:
     return {p: cached_baseline(p, run.task, episodes, seed, kwargs).mean for p in BASELINES}
 
 
+def return_text(value: float) -> str:
+    """A return as the reference table prints it: one decimal, three under 1.
+
+    One decimal would print 0.026 against a lowest reference seed of 0.031 as "0.0 ... 0.0 to
+    61.8 ... below the range": the row must show the comparison it states.
+    """
+    return f"{value:.3f}" if abs(value) < 1 else f"{value:.1f}"
+
+
 def _reference_lines(run: Run, curve: ReferenceCurve) -> list[str]:
     points = reference_points(curve)
     lines = [
@@ -58,7 +67,8 @@ def _reference_lines(run: Run, curve: ReferenceCurve) -> list[str]:
         ref = np.array(list(points[frame].values()))
         where = "below the range" if value < ref.min() else "above the range" if value > ref.max() else "inside"
         lines.append(
-            f"| {int(step)} | {frame} | {value:.1f} | {ref.mean():.1f} | {ref.min():.1f} to {ref.max():.1f} | {where} |"
+            f"| {int(step)} | {frame} | {return_text(value)} | {return_text(ref.mean())} | "
+            f"{return_text(ref.min())} to {return_text(ref.max())} | {where} |"
         )
     return lines
 

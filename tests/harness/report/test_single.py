@@ -31,6 +31,16 @@ def test_a_drqv2_run_at_the_references_settings_is_placed_against_its_seeds(tmp_
     text = (tmp_path / "out" / "run.md").read_text()
     # 1.0 at 20k frames: inside the reference's range there (0.0 to 9.6 or so); 50 at 300k: inside 40.4-134.7
     assert "| 10000 | 20000 | 1.0 |" in text and "| 150000 | 300000 | 50.0 | 87.5 | 40.4 to 134.7 | inside |" in text
+    # under 1, three decimals: the lowest reference seed at 120k frames is 0.031, not "0.0"
+    assert "| 60000 | 120000 | 1.0 | 24.4 | 0.031 to 61.8 | inside |" in text
+
+
+def test_a_return_under_1_keeps_the_digits_its_comparison_needs(tmp_path: Path) -> None:
+    # 0.026 at 300k frames, below the reference's range there: one decimal would print "0.0"
+    folder = _run(tmp_path / "logs", 0, [0.026] * 10)
+    assert main(["--run", str(folder), "-o", str(tmp_path / "out")]) == 0
+    text = (tmp_path / "out" / "run.md").read_text()
+    assert "| 150000 | 300000 | 0.026 | 87.5 | 40.4 to 134.7 | below the range |" in text
 
 
 def test_bad_run_arguments_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
