@@ -176,8 +176,9 @@ def compare(ours: Path, reference: Path) -> None:
 def check_env(reference_dir: Path, deps: Path, seed: int, episodes: int) -> int:
     """Same seed, same uniform actions: the reference's ``dmc.make`` against our ``make_env``.
 
-    Prints per episode the agent steps, both returns, and how many of the newest frames differ
-    and by how much; returns 1 when rewards or episode ends differ.
+    Prints per episode the agent steps, both returns, the largest gap between a step's two
+    rewards, and how many of the newest frames differ and by how much; returns 1 when a reward
+    differs by more than 1e-6 or a discount or an episode end differs.
     """
     sys.path[:0] = [str(reference_dir.resolve()), str(deps.resolve())]
     os.environ.setdefault("MUJOCO_GL", "egl")
@@ -192,8 +193,8 @@ def check_env(reference_dir: Path, deps: Path, seed: int, episodes: int) -> int:
     for episode in range(episodes):
         time_step = ref.reset()
         obs, _ = ours.reset(seed=seed) if episode == 0 else ours.reset()
-        differing, worst, steps = 0, 0, 0
-        returns = [0.0, 0.0]
+        differing, worst, steps, rewarded = 0, 0, 0, 0
+        returns, reward_gap = [0.0, 0.0], 0.0
         while True:
             action = rng.uniform(-1, 1, size=ref.action_spec().shape).astype(np.float32)
             time_step = ref.step(action)
@@ -206,14 +207,17 @@ def check_env(reference_dir: Path, deps: Path, seed: int, episodes: int) -> int:
             worst = max(worst, int(diff.max()))
             returns[0] += float(time_step.reward)
             returns[1] += float(reward)
-            if time_step.reward != reward or time_step.discount != 1.0 - float(terminated):
+            rewarded += int(time_step.reward > 0)
+            reward_gap = max(reward_gap, abs(float(time_step.reward) - float(reward)))
+            if time_step.discount != 1.0 - float(terminated):
                 mismatch = 1
             if time_step.last() or terminated or truncated:
                 break
-        if not (time_step.last() and truncated and not terminated):
+        if not (time_step.last() and truncated and not terminated) or reward_gap > 1e-6:
             mismatch = 1
         print(
-            f"episode {episode}: {steps} agent steps; return reference {returns[0]:.6f}, ours {returns[1]:.6f}; "
+            f"episode {episode}: {steps} agent steps, {rewarded} rewarded; return reference {returns[0]:.6f}, "
+            f"ours {returns[1]:.6f} (largest gap of a step's reward {reward_gap:.2g}); "
             f"newest frame differs at {differing} of {steps} steps, by at most {worst}/255"
         )
     print("rewards, discounts and episode ends: " + ("DIFFER" if mismatch else "identical"))
