@@ -34,6 +34,7 @@ import importlib.util
 import os
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -53,8 +54,12 @@ METRIC_TOLERANCE = 1e-4
 PARAMETER_TOLERANCE = 1e-3
 
 
-def _record_updates(rows: list[dict[str, float]]) -> None:
-    """Make every DrQ-v2 update append its metrics (and its batch's mean reward) to ``rows``."""
+def _record_updates(rows: list[dict[str, float]], done: Callable[[dict[str, float]], None]) -> None:
+    """Make every DrQ-v2 update append its metrics (and its batch's mean reward) to ``rows``.
+
+    ``done`` gets each update's row once the actor's metrics are in it, so a caller can write the
+    rows as they come (a stopped run keeps what it recorded).
+    """
     from drqv2.drqv2 import DrQV2
 
     critic_step = DrQV2._critic_step
@@ -77,6 +82,7 @@ def _record_updates(rows: list[dict[str, float]]) -> None:
     def recording_actor_step(self: DrQV2, features: Any, std: float) -> dict[str, float]:
         metrics = actor_step(self, features, std)
         rows[-1].update(metrics)
+        done(rows[-1])
         return metrics
 
     DrQV2._critic_step = recording_critic_step  # type: ignore[method-assign]
@@ -88,21 +94,30 @@ def run_ours(seed: int, frames: int, out: Path, threads: int) -> None:
     from harness import train
 
     rows: list[dict[str, float]] = []
-    _record_updates(rows)
+    out.mkdir(parents=True, exist_ok=True)
+    sink = (out / "updates.csv").open("w", newline="")
+    writers: list[csv.DictWriter[str]] = []
+
+    def write(row: dict[str, float]) -> None:
+        if not writers:  # the columns are known once the first update has run
+            writers.append(csv.DictWriter(sink, fieldnames=sorted(row)))
+            writers[0].writeheader()
+        writers[0].writerow(row)
+        sink.flush()
+
+    _record_updates(rows, write)
     steps = frames // ACTION_REPEAT
     argv = [
         "--algo", "drqv2", "--env", "reach_duplo", "-n", str(steps), "--seed", str(seed),
         "--num-threads", str(threads), "--eval-freq", "0", "-f", str(out),
         "-params", "compute_dtype:float32",
     ]  # fmt: skip
-    code = train.main(argv)
+    try:
+        code = train.main(argv)
+    finally:
+        sink.close()
     if code:
         raise SystemExit(code)
-    out.mkdir(parents=True, exist_ok=True)
-    with (out / "updates.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=sorted({k for row in rows for k in row}))
-        writer.writeheader()
-        writer.writerows(rows)
     print(f"ours: {len(rows)} updates recorded in {out / 'updates.csv'}")
 
 
