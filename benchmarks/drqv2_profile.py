@@ -50,7 +50,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import sys
 import threading
 import time
@@ -346,7 +345,8 @@ def main() -> None:
     header = [
         f"# Command: python benchmarks/drqv2_profile.py {' '.join(sys.argv[1:])}",
         f"# Date: {run_record.now()}, commit {run_record.git_state()['commit']}",
-        f"# {machine['hostname']}: {machine['cpus']} CPUs ({platform.processor() or platform.machine()}), {card}",
+        f"# {machine['hostname']}: {machine['cpus']} CPUs ({machine['cpu']}, {machine['cpu_identity']}, "
+        f"{machine['cpu_capability']}), {card}",
         f"# torch {th.__version__}, {th.get_num_threads()} torch threads, device {args.device}; "
         + ", ".join(f"{k}={os.environ.get(k, '(unset)')}" for k in ("OMP_NUM_THREADS", "LP_NUM_THREADS", "MUJOCO_GL")),
         f"# task {args.task}, default protocol entries; seed phase {args.seed_steps} agent steps, "

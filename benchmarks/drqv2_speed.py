@@ -42,6 +42,7 @@ import wrappers  # before anything that imports dm_control (drqv2 does not)
 from drqv2 import DrQV2
 from drqv2.augmentation import RandomShiftsAug
 from drqv2.buffers import FrameStackReplayBuffer
+from harness.records import run_record
 
 #: (compute_dtype, channels_last, augmentation_mode); the first is the reference's arithmetic.
 SETTINGS = [
@@ -104,13 +105,8 @@ def timed(fn: Callable[[], object], repeats: int, device: th.device) -> float:
 
 def machine_line(device: th.device) -> str:
     """One line naming the machine and, on CUDA, the card and its memory."""
-    cpu = platform.processor() or "cpu"
+    cpu = f"{run_record.cpu_model() or 'cpu'}, {run_record.cpu_identity() or 'unknown generation'}"
     if os.path.exists("/proc/cpuinfo"):
-        with open("/proc/cpuinfo") as info:
-            for line in info:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
         with open("/proc/cpuinfo") as info:
             amx = "amx_bf16" in info.read()
         cpu += ", AMX" if amx else ", no AMX"

@@ -70,21 +70,42 @@ def git_state() -> dict[str, Any]:
     return {"commit": commit, "dirty": None if status is None else bool(status)}
 
 
-def cpu_model() -> str | None:
+def _cpuinfo(path: Path) -> dict[str, str]:
+    """The first processor's ``key: value`` lines of a Linux ``/proc/cpuinfo`` (empty elsewhere)."""
+    fields: dict[str, str] = {}
+    try:
+        with path.open(encoding="utf-8") as f:
+            for line in f:
+                if not line.strip():
+                    if fields:
+                        break  # the first processor's block is enough: a VM's are alike
+                    continue
+                key, _, value = line.partition(":")
+                fields.setdefault(key.strip(), value.strip())
+    except OSError:
+        pass  # not Linux: the callers fall back or record nothing
+    return fields
+
+
+def cpu_model(cpuinfo: Path = Path("/proc/cpuinfo")) -> str | None:
     """The CPU's model name (``/proc/cpuinfo`` on Linux, else what ``platform`` knows).
 
     Recorded because the same model replays an evaluation bitwise only on the same kind of CPU:
     torch's kernels round differently on other vector units, and contact dynamics amplify it.
     """
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                key, _, value = line.partition(":")
-                if key.strip() == "model name":
-                    return value.strip()
-    except OSError:
-        pass  # not Linux: platform's answer below
-    return platform.processor() or None
+    return _cpuinfo(cpuinfo).get("model name") or platform.processor() or None
+
+
+def cpu_identity(cpuinfo: Path = Path("/proc/cpuinfo")) -> str | None:
+    """The CPU's generation as x86 numbers it: ``"family 23 model 1 stepping 2"``, or None.
+
+    A cloud VM's model name is often only the vendor's line ("AMD EPYC"), shared by generations
+    whose vector units differ 2x in speed (family 23 model 1 is Zen 1, with half-width AVX2;
+    model 49 is Zen 2): the speeds and costs recorded beside a run need this to compare.
+    """
+    fields = _cpuinfo(cpuinfo)
+    parts = [f"{key.split()[-1]} {fields[key]}" for key in ("cpu family", "model", "stepping") if key in fields]
+    return " ".join(parts) or None
 
 
 def machine() -> dict[str, Any]:
@@ -95,6 +116,7 @@ def machine() -> dict[str, Any]:
         "hostname": socket.gethostname(),
         "platform": platform.platform(),
         "cpu": cpu_model(),
+        "cpu_identity": cpu_identity(),
         "cpu_capability": torch.backends.cpu.get_cpu_capability(),
         "cpus": os.cpu_count(),
         "python": sys.version.split()[0],

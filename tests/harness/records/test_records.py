@@ -71,3 +71,16 @@ def test_a_study_storage_is_created_only_when_asked(tmp_path: Path) -> None:
     assert not (tmp_path / "none.db").exists()
     open_storage(f"sqlite:///{tmp_path / 'new.db'}")
     assert (tmp_path / "new.db").is_file()
+
+
+def test_the_cpu_is_named_with_its_generation(tmp_path: Path) -> None:
+    """Two VMs both called "AMD EPYC" differ 2x in speed; the family/model numbers tell them apart."""
+    block = (
+        "processor\t: {n}\nvendor_id\t: AuthenticAMD\ncpu family\t: {family}\n"
+        "model\t\t: {model}\nmodel name\t: AMD EPYC\nstepping\t: 2\n"
+    )
+    cpuinfo = tmp_path / "cpuinfo"
+    cpuinfo.write_text(block.format(n=0, family=23, model=1) + "\n" + block.format(n=1, family=25, model=17) + "\n")
+    assert run_record.cpu_model(cpuinfo) == "AMD EPYC"
+    assert run_record.cpu_identity(cpuinfo) == "family 23 model 1 stepping 2"  # the first processor's
+    assert run_record.cpu_identity(tmp_path / "absent") is None
