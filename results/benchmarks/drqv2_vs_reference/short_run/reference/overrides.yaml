@@ -1,0 +1,7 @@
+- task@_global_=reach_duplo
+- device=cpu
+- use_tb=true
+- save_video=false
+- num_train_frames=6002
+- replay_buffer_num_workers=1
+- seed=1
