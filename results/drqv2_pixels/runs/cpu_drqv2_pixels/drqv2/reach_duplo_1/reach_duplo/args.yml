@@ -1,0 +1,48 @@
+algo: drqv2
+conf_file: null
+device: auto
+env: reach_duplo
+env_kwargs:
+  frame_stack: 3
+  action_repeat: 2
+eval_env_kwargs:
+  frame_stack: 3
+  action_repeat: 2
+eval_episodes: 10
+eval_freq: 10000
+export_best: null
+hyperparams:
+- compute_dtype:"float32"
+- n_timesteps:150000
+log_folder: ../runs_pixels/cpu_drqv2_pixels
+log_interval: -1
+max_total_trials: null
+n_eval_envs: 1
+n_evaluations: null
+n_jobs: 1
+n_seeds: 1
+n_startup_trials: 10
+n_timesteps: 150000
+n_trials: 500
+num_threads: 2
+optimize_hyperparameters: false
+progress: false
+protocol: default
+pruner: median
+sampler: tpe
+save_freq: -1
+save_replay_buffer: false
+seed: 0
+storage: null
+study_name: null
+tensorboard_log: ''
+track: false
+trained_agent: ''
+trial_id: null
+uuid: false
+vec_env: dummy
+verbose: 1
+wandb_entity: null
+wandb_group: null
+wandb_project_name: rmbench
+wandb_tags: []
