@@ -1,4 +1,4 @@
-status: running
+status: interrupted
 algo: drqv2
 task: reach_duplo
 gym_id: rmbench/reach_duplo-v0
