@@ -8,7 +8,7 @@ hyperparams_entry: default
 seed: 0
 eval_seed: 1000000
 n_timesteps: 150000
-continued_from: null
+continued_from: ../runs_pixels/cpu_drqv2_pixels/drqv2/reach_duplo_1/resume/ckpt-000000005040/model.zip
 env:
   task: reach_duplo
   observation: pixels
@@ -21,12 +21,13 @@ env:
 render_quality: default
 device: auto
 git:
-  commit: 68f09d0f144e9a66a4538316944201178648c62b
+  commit: 95adb93735330063399a13aa5b72814f1edb88c0
   dirty: false
 machine:
   hostname: vm
   platform: Linux-7.3.0-fc-v793-x86_64-with-glibc2.36
   cpu: AMD EPYC
+  cpu_identity: family 23 model 1 stepping 2
   cpu_capability: AVX2
   cpus: 2
   python: 3.11.7
@@ -44,10 +45,10 @@ versions:
   mujoco: 4.0.1
   numpy: 2.4.6
   optuna: 5.1.0
-started_at: '2026-12-25T13:17:12+00:00'
+started_at: '2026-12-25T14:47:49+00:00'
 sweep:
   name: cpu_drqv2_pixels
   file: benchmarks/sweeps/cpu_drqv2_pixels.yml
   run: drqv2/reach_duplo/0
-resumed_from_step: null
-segments: 1
+resumed_from_step: 5040
+segments: 2
