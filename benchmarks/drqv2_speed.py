@@ -106,10 +106,7 @@ def timed(fn: Callable[[], object], repeats: int, device: th.device) -> float:
 def machine_line(device: th.device) -> str:
     """One line naming the machine and, on CUDA, the card and its memory."""
     cpu = f"{run_record.cpu_model() or 'cpu'}, {run_record.cpu_identity() or 'unknown generation'}"
-    if os.path.exists("/proc/cpuinfo"):
-        with open("/proc/cpuinfo") as info:
-            amx = "amx_bf16" in info.read()
-        cpu += ", AMX" if amx else ", no AMX"
+    cpu += ", AMX" if th.cpu._is_amx_tile_supported() else ", no AMX"
     text = f"# {platform.node()}: {os.cpu_count()} CPUs ({cpu}), torch {th.__version__}, {th.get_num_threads()} threads"
     if device.type == "cuda":
         props = th.cuda.get_device_properties(device)

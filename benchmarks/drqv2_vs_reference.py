@@ -48,41 +48,39 @@ ACTION_REPEAT = 2
 EPISODE_STEPS = 125
 #: The reference's seed phase: 4000 frames.
 SEED_FRAMES = 4000
+#: The exploration std schedule of the reference's reach_duplo config and the default protocol.
+STDDEV_SCHEDULE = "linear(1.0,0.1,500000)"
 #: ``check-update``: the largest relative difference of a logged metric (losses, Q, target).
 METRIC_TOLERANCE = 1e-4
 #: ``check-update``: the largest ``|ours - theirs| / |theirs|`` (L2, over a module's parameters).
 PARAMETER_TOLERANCE = 1e-3
 
 
-def _record_updates(rows: list[dict[str, float]], done: Callable[[dict[str, float]], None]) -> None:
-    """Make every DrQ-v2 update append its metrics (and its batch's mean reward) to ``rows``.
+def _record_updates(done: Callable[[dict[str, float]], None]) -> None:
+    """Hand every DrQ-v2 update's metrics (and its batch's mean reward) to ``done``, as it runs.
 
-    ``done`` gets each update's row once the actor's metrics are in it, so a caller can write the
-    rows as they come (a stopped run keeps what it recorded).
+    The row is handed on once the actor's metrics are in it, so a caller can write the rows as
+    they come (a stopped run keeps what it recorded).
     """
     from drqv2.drqv2 import DrQV2
 
     critic_step = DrQV2._critic_step
     actor_step = DrQV2._actor_step
+    row: dict[str, float] = {}  # the update in progress: its critic's half, then its actor's
 
     @functools.wraps(critic_step)
     def recording_critic_step(self: DrQV2, obs: Any, replay_data: Any, next_obs: Any, std: float) -> Any:
         features, metrics = critic_step(self, obs, replay_data, next_obs, std)
-        rows.append(
-            {
-                "step": float(self.num_timesteps),
-                "batch_reward": replay_data.rewards.mean().item(),
-                "stddev": std,
-                **metrics,
-            }
-        )
+        row.clear()
+        row.update(step=float(self.num_timesteps), batch_reward=replay_data.rewards.mean().item(), stddev=std)
+        row.update(metrics)
         return features, metrics
 
     @functools.wraps(actor_step)
     def recording_actor_step(self: DrQV2, features: Any, std: float) -> dict[str, float]:
         metrics = actor_step(self, features, std)
-        rows[-1].update(metrics)
-        done(rows[-1])
+        row.update(metrics)
+        done(row)
         return metrics
 
     DrQV2._critic_step = recording_critic_step  # type: ignore[method-assign]
@@ -93,19 +91,21 @@ def run_ours(seed: int, frames: int, out: Path, threads: int) -> None:
     """Train with ``harness.train`` (default protocol, float32) and write ``updates.csv``."""
     from harness import train
 
-    rows: list[dict[str, float]] = []
     out.mkdir(parents=True, exist_ok=True)
     sink = (out / "updates.csv").open("w", newline="")
-    writers: list[csv.DictWriter[str]] = []
+    writer: csv.DictWriter[str] | None = None
+    recorded = 0
 
     def write(row: dict[str, float]) -> None:
-        if not writers:  # the columns are known once the first update has run
-            writers.append(csv.DictWriter(sink, fieldnames=sorted(row)))
-            writers[0].writeheader()
-        writers[0].writerow(row)
+        nonlocal writer, recorded
+        if writer is None:  # the columns are known once the first update has run
+            writer = csv.DictWriter(sink, fieldnames=sorted(row))
+            writer.writeheader()
+        writer.writerow(row)
         sink.flush()
+        recorded += 1
 
-    _record_updates(rows, write)
+    _record_updates(write)
     steps = frames // ACTION_REPEAT
     argv = [
         "--algo", "drqv2", "--env", "reach_duplo", "-n", str(steps), "--seed", str(seed),
@@ -118,7 +118,7 @@ def run_ours(seed: int, frames: int, out: Path, threads: int) -> None:
         sink.close()
     if code:
         raise SystemExit(code)
-    print(f"ours: {len(rows)} updates recorded in {out / 'updates.csv'}")
+    print(f"ours: {recorded} updates recorded in {out / 'updates.csv'}")
 
 
 def run_reference(reference_dir: Path, deps: Path, seed: int, frames: int, out: Path, threads: int) -> None:
@@ -166,7 +166,7 @@ def _reference_episodes(folder: Path) -> list[dict[str, float]]:
     for row in csv.DictReader((folder / "train.csv").open()):
         step = float(row["frame"]) / ACTION_REPEAT
         values = {key: float(row[key]) for key in COLUMNS[:-1]}
-        # linear(1.0, 0.1, 500000) at the episode's middle agent step
+        # STDDEV_SCHEDULE at the episode's middle agent step (a half step: parse_schedule takes ints)
         values["stddev"] = 1.0 - 0.9 * min((step - EPISODE_STEPS / 2) / 500_000, 1.0)
         rows.append({"frame": float(row["frame"]), **values})
     return rows
@@ -292,12 +292,12 @@ def check_update(
     agent = reference.DrQV2Agent(
         obs_shape=(9, 84, 84), action_shape=(9,), device="cpu", lr=1e-4, feature_dim=50, hidden_dim=1024,
         critic_target_tau=0.01, num_expl_steps=2000, update_every_steps=2,
-        stddev_schedule="linear(1.0,0.1,500000)", stddev_clip=0.3, use_tb=True,
+        stddev_schedule=STDDEV_SCHEDULE, stddev_clip=0.3, use_tb=True,
     )  # fmt: skip
     model = DrQV2(
         "CnnPolicy", Spaces(), buffer_size=10, learning_starts=0, batch_size=256, learning_rate=1e-4,
         tau=0.01, gamma=0.99, n_steps=3, replay_buffer_kwargs={"frame_stack": 3},
-        stddev_schedule="linear(1.0,0.1,500000)", stddev_clip=0.3, augmentation_pad=4,
+        stddev_schedule=STDDEV_SCHEDULE, stddev_clip=0.3, augmentation_pad=4,
         augmentation_mode=augmentation_mode,
         compute_dtype="float32", channels_last=channels_last,
         policy_kwargs={"feature_dim": 50, "net_arch": [1024, 1024]}, seed=seed, device="cpu",
